@@ -1,0 +1,2 @@
+//! ocp-transcribe: direct transcription of optimal control problems into sparse NLPs.
+#![warn(missing_docs)]
