@@ -1,3 +1,53 @@
-//! ocp-ad: symbolic expression graphs (hash-consed DAGs) compiled to flat tapes, with exact
-//! sparse Jacobians and Hessians, and dual numbers for forward mode.
+//! # ocp-ad: symbolic expression graphs, compiled tapes, exact sparse derivatives, duals
+//!
+//! A model is a set of scalar functions `y = F(x)`, `F: R^n -> R^m`, written with [`Expr`]
+//! (or generically over any [`Scalar`]). Expressions are hash-consed DAG nodes: structurally
+//! equal sub-expressions are one node, constants are folded and trivial identities applied at
+//! construction, so common sub-expressions are shared for free.
+//!
+//! * **Compilation.** [`Function::new`] turns outputs into a flat tape of scalar instructions
+//!   over a register file (registers reused by liveness). Evaluation is generic over
+//!   `T: Scalar`, allocation-free with a caller-owned [`Workspace`], and `Function` is
+//!   `Send + Sync`.
+//! * **Derivatives by source transformation.** [`gradient`], [`jacobian`], [`hessian`],
+//!   [`jvp`], [`vjp`] build new expression graphs. Reverse mode on the DAG: for an output `y`
+//!   the adjoints `ȳ_v = ∂y/∂v` satisfy `ȳ_y = 1`, `ȳ_c = Σ_{p parent of c} ȳ_p ∂p/∂c`, one
+//!   sweep in reverse topological order, linear in the DAG size. A Jacobian takes one sweep per
+//!   output row; the Hessian of `f` is the Jacobian of the gradient graph `∇f` (forward-over-
+//!   reverse in effect), lower triangle only. Only paths that exist create entries and zeros are
+//!   folded away, so the sparsity pattern is exactly the structural one.
+//!   [`Function::jacobian`] and [`Function::hessian_of_weighted_sum`] give compiled
+//!   [`SparseFunction`]s whose [`Sparsity`] is known without evaluation; the latter is
+//!   `∇²_x Σ_k w_k F_k(x)` with the weights `w` as extra inputs (an NLP passes multipliers).
+//! * **Dual numbers.** [`Dual`] (`a + b ε`, `ε² = 0`) gives directional derivatives, and
+//!   [`HyperDual`] (`a + b ε₁ + c ε₂ + d ε₁ε₂`, `ε₁² = ε₂² = 0`) gives exact second derivatives
+//!   `∂²f/∂x_i∂x_j` in the `ε₁ε₂` part.
+//! * **Linear algebra.** [`linalg`] has `Vec3`, `Mat3` with rotations, and dynamic
+//!   `Vector`/`Matrix`, all generic over `Scalar`.
+//!
+//! ```ignore
+//! use ocp_ad::{Expr, Function};
+//! # fn main() -> Result<(), ocp_ad::AdError> {
+//! let x = Expr::symbol("x");
+//! let y = Expr::symbol("y");
+//! let f = (x.sin() * &y + 2.0 * &x).exp() / (1.0 + &y * &y);
+//! let fun = Function::new("f", &[&x, &y], &[&f, &(&x * &y)])?;
+//! let out = fun.eval(&[0.3, 1.2])?;
+//! assert!((out[1] - 0.36).abs() < 1e-15);
+//! let jac = fun.jacobian()?; // 2 x 2, all four entries structurally nonzero
+//! assert_eq!(jac.pattern.nnz(), 4);
+//! let hess = fun.hessian_of_weighted_sum()?; // inputs x, y, w0, w1; lower triangle
+//! assert_eq!(hess.function.n_in(), 4);
+//! # Ok(())
+//! # }
+//! ```
 #![warn(missing_docs)]
+
+mod error;
+mod expr;
+pub mod linalg;
+mod scalar;
+
+pub use error::AdError;
+pub use expr::Expr;
+pub use scalar::Scalar;

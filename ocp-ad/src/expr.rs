@@ -1,0 +1,975 @@
+//! Hash-consed expression graphs.
+//!
+//! An [`Expr`] is a cheap handle (`Rc`) to a node of a directed acyclic graph. Nodes are
+//! interned in a thread-local table keyed by (operation, operand identities), so structurally
+//! equal expressions are the same node and equality is identity. Constructors fold constants and
+//! apply the trivial identities (`0 + a = a`, `1 * a = a`, `0 * a = 0`, `a - a = 0`, `a / a = 1`,
+//! `--a = a`, ...), which is what makes derivative sparsity exact. As in every symbolic AD tool,
+//! `0 * a` folds to `0` even where `a` would evaluate to infinity or NaN.
+
+use std::cell::{Cell, RefCell};
+use std::collections::HashMap;
+use std::fmt;
+use std::hash::{Hash, Hasher};
+use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+use std::rc::{Rc, Weak};
+
+use crate::scalar::Scalar;
+
+/// Unary operations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum UnOp {
+    Neg,
+    Sin,
+    Cos,
+    Tan,
+    Asin,
+    Acos,
+    Atan,
+    Sinh,
+    Cosh,
+    Tanh,
+    Exp,
+    Ln,
+    Sqrt,
+    Abs,
+    Sign,
+}
+
+impl UnOp {
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            UnOp::Neg => "-",
+            UnOp::Sin => "sin",
+            UnOp::Cos => "cos",
+            UnOp::Tan => "tan",
+            UnOp::Asin => "asin",
+            UnOp::Acos => "acos",
+            UnOp::Atan => "atan",
+            UnOp::Sinh => "sinh",
+            UnOp::Cosh => "cosh",
+            UnOp::Tanh => "tanh",
+            UnOp::Exp => "exp",
+            UnOp::Ln => "ln",
+            UnOp::Sqrt => "sqrt",
+            UnOp::Abs => "abs",
+            UnOp::Sign => "sign",
+        }
+    }
+
+    /// Apply to any scalar.
+    #[inline(always)]
+    pub(crate) fn apply<T: Scalar>(self, a: &T) -> T {
+        match self {
+            UnOp::Neg => -a.clone(),
+            UnOp::Sin => a.sin(),
+            UnOp::Cos => a.cos(),
+            UnOp::Tan => a.tan(),
+            UnOp::Asin => a.asin(),
+            UnOp::Acos => a.acos(),
+            UnOp::Atan => a.atan(),
+            UnOp::Sinh => a.sinh(),
+            UnOp::Cosh => a.cosh(),
+            UnOp::Tanh => a.tanh(),
+            UnOp::Exp => a.exp(),
+            UnOp::Ln => a.ln(),
+            UnOp::Sqrt => a.sqrt(),
+            UnOp::Abs => a.abs(),
+            UnOp::Sign => a.sign(),
+        }
+    }
+}
+
+/// Binary operations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Pow,
+    Atan2,
+    Min,
+    Max,
+}
+
+impl BinOp {
+    fn commutative(self) -> bool {
+        matches!(self, BinOp::Add | BinOp::Mul | BinOp::Min | BinOp::Max)
+    }
+
+    /// Apply to any scalar.
+    #[inline(always)]
+    pub(crate) fn apply<T: Scalar>(self, a: &T, b: &T) -> T {
+        match self {
+            BinOp::Add => a.clone() + b.clone(),
+            BinOp::Sub => a.clone() - b.clone(),
+            BinOp::Mul => a.clone() * b.clone(),
+            BinOp::Div => a.clone() / b.clone(),
+            BinOp::Pow => a.pow(b),
+            BinOp::Atan2 => a.atan2(b),
+            BinOp::Min => a.min(b),
+            BinOp::Max => a.max(b),
+        }
+    }
+}
+
+/// What a node computes.
+pub(crate) enum Kind {
+    Const(f64),
+    Symbol(Rc<str>),
+    Unary(UnOp, Expr),
+    Binary(BinOp, Expr, Expr),
+    Powi(Expr, i32),
+    Select(Expr, Expr, Expr),
+    /// Placeholder left behind by the iterative destructor.
+    Dead,
+}
+
+pub(crate) struct Node {
+    pub(crate) id: u64,
+    pub(crate) kind: Kind,
+}
+
+/// A handle to a node of a hash-consed expression DAG. Cloning is cheap (reference count).
+///
+/// Equality and hashing are by node identity, which, thanks to hash-consing, coincides with
+/// structural equality of the simplified expressions. `Expr` is not `Send`: build a model on the
+/// thread that uses it, and compile it to a [`crate::Function`] (which is `Send + Sync`) to share.
+#[derive(Clone)]
+pub struct Expr(pub(crate) Rc<Node>);
+
+#[derive(Clone, PartialEq, Eq, Hash)]
+enum Key {
+    Const(u64),
+    Un(UnOp, u64),
+    Bin(BinOp, u64, u64),
+    Powi(u64, i32),
+    Sel(u64, u64, u64),
+}
+
+fn key_of(kind: &Kind) -> Option<Key> {
+    Some(match kind {
+        Kind::Const(v) => Key::Const(canonical_bits(*v)),
+        Kind::Symbol(_) | Kind::Dead => return None,
+        Kind::Unary(op, a) => Key::Un(*op, a.id()),
+        Kind::Binary(op, a, b) => Key::Bin(*op, a.id(), b.id()),
+        Kind::Powi(a, n) => Key::Powi(a.id(), *n),
+        Kind::Select(c, a, b) => Key::Sel(c.id(), a.id(), b.id()),
+    })
+}
+
+/// Bits of a constant; all NaNs are one constant.
+fn canonical_bits(v: f64) -> u64 {
+    if v.is_nan() {
+        f64::NAN.to_bits()
+    } else {
+        v.to_bits()
+    }
+}
+
+struct Interner {
+    map: HashMap<Key, Weak<Node>>,
+    purge_at: usize,
+}
+
+thread_local! {
+    static INTERNER: RefCell<Interner> = RefCell::new(Interner { map: HashMap::new(), purge_at: 1 << 12 });
+    static NEXT_ID: Cell<u64> = const { Cell::new(1) };
+}
+
+fn next_id() -> u64 {
+    NEXT_ID.with(|c| {
+        let id = c.get();
+        c.set(id + 1);
+        id
+    })
+}
+
+fn forget(node: &Node) {
+    if let Some(key) = key_of(&node.kind) {
+        let _ = INTERNER.try_with(|i| {
+            if let Ok(mut i) = i.try_borrow_mut() {
+                if i.map.get(&key).is_some_and(|w| w.strong_count() == 0) {
+                    i.map.remove(&key);
+                }
+            }
+        });
+    }
+}
+
+fn take_children(kind: &mut Kind, stack: &mut Vec<Expr>) {
+    match std::mem::replace(kind, Kind::Dead) {
+        Kind::Unary(_, a) | Kind::Powi(a, _) => stack.push(a),
+        Kind::Binary(_, a, b) => {
+            stack.push(a);
+            stack.push(b);
+        }
+        Kind::Select(c, a, b) => {
+            stack.push(c);
+            stack.push(a);
+            stack.push(b);
+        }
+        Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => {}
+    }
+}
+
+impl Drop for Node {
+    // Iterative, so that dropping a long chain does not overflow the stack.
+    fn drop(&mut self) {
+        forget(self);
+        let mut stack = Vec::new();
+        take_children(&mut self.kind, &mut stack);
+        while let Some(e) = stack.pop() {
+            if let Ok(mut node) = Rc::try_unwrap(e.0) {
+                forget(&node);
+                take_children(&mut node.kind, &mut stack);
+            }
+        }
+    }
+}
+
+fn intern(kind: Kind) -> Expr {
+    let Some(key) = key_of(&kind) else {
+        return Expr(Rc::new(Node {
+            id: next_id(),
+            kind,
+        }));
+    };
+    let found = INTERNER.with(|i| i.borrow().map.get(&key).and_then(Weak::upgrade));
+    if let Some(node) = found {
+        return Expr(node);
+    }
+    let node = Rc::new(Node {
+        id: next_id(),
+        kind,
+    });
+    INTERNER.with(|i| {
+        let mut i = i.borrow_mut();
+        i.map.insert(key, Rc::downgrade(&node));
+        if i.map.len() > i.purge_at {
+            i.map.retain(|_, w| w.strong_count() > 0);
+            i.purge_at = (2 * i.map.len()).max(1 << 12);
+        }
+    });
+    Expr(node)
+}
+
+impl Expr {
+    /// A new independent symbol. Every call gives a distinct symbol, whatever the name.
+    pub fn symbol(name: &str) -> Expr {
+        intern(Kind::Symbol(Rc::from(name)))
+    }
+
+    /// `n` new symbols named `name_0 .. name_{n-1}`.
+    pub fn symbols(name: &str, n: usize) -> Vec<Expr> {
+        (0..n)
+            .map(|i| Expr::symbol(&format!("{name}_{i}")))
+            .collect()
+    }
+
+    /// A constant.
+    pub fn constant(v: f64) -> Expr {
+        intern(Kind::Const(v))
+    }
+
+    /// The unique id of the node (identity; stable while the node lives).
+    pub fn id(&self) -> u64 {
+        self.0.id
+    }
+
+    pub(crate) fn kind(&self) -> &Kind {
+        &self.0.kind
+    }
+
+    /// `Some(v)` for a constant node.
+    pub fn as_constant(&self) -> Option<f64> {
+        match self.0.kind {
+            Kind::Const(v) => Some(v),
+            _ => None,
+        }
+    }
+
+    fn is_const(&self, v: f64) -> bool {
+        self.as_constant() == Some(v)
+    }
+
+    /// True for the constant 0.
+    pub fn is_zero(&self) -> bool {
+        self.is_const(0.0)
+    }
+
+    /// True for a symbol.
+    pub fn is_symbol(&self) -> bool {
+        matches!(self.0.kind, Kind::Symbol(_))
+    }
+
+    /// The name of a symbol.
+    pub fn name(&self) -> Option<String> {
+        match &self.0.kind {
+            Kind::Symbol(n) => Some(n.to_string()),
+            _ => None,
+        }
+    }
+
+    /// The operands of this node (empty for constants and symbols).
+    pub(crate) fn children(&self) -> ChildIter<'_> {
+        let (a, b, c) = match &self.0.kind {
+            Kind::Unary(_, a) | Kind::Powi(a, _) => (Some(a), None, None),
+            Kind::Binary(_, a, b) => (Some(a), Some(b), None),
+            Kind::Select(c, a, b) => (Some(c), Some(a), Some(b)),
+            _ => (None, None, None),
+        };
+        ChildIter {
+            items: [a, b, c],
+            pos: 0,
+        }
+    }
+
+    /// All nodes reachable from `roots`, children before parents (iterative post-order).
+    pub(crate) fn topo_order(roots: &[Expr]) -> Vec<Expr> {
+        let mut seen: std::collections::HashSet<u64> = std::collections::HashSet::new();
+        let mut order = Vec::new();
+        let mut stack: Vec<(Expr, bool)> = Vec::new();
+        for r in roots.iter().rev() {
+            stack.push((r.clone(), false));
+        }
+        while let Some((e, expanded)) = stack.pop() {
+            if expanded {
+                order.push(e);
+                continue;
+            }
+            if !seen.insert(e.id()) {
+                continue;
+            }
+            stack.push((e.clone(), true));
+            let ch: Vec<&Expr> = e.children().collect();
+            for c in ch.into_iter().rev() {
+                if !seen.contains(&c.id()) {
+                    stack.push((c.clone(), false));
+                }
+            }
+        }
+        order
+    }
+
+    /// Number of distinct nodes in the DAG of `roots`.
+    pub fn dag_size(roots: &[Expr]) -> usize {
+        Expr::topo_order(roots).len()
+    }
+
+    /// The distinct symbols `roots` depend on, in order of first appearance.
+    pub fn free_symbols(roots: &[Expr]) -> Vec<Expr> {
+        Expr::topo_order(roots)
+            .into_iter()
+            .filter(Expr::is_symbol)
+            .collect()
+    }
+
+    /// Tree-walking evaluation (memoised on shared nodes) with the given symbol values.
+    /// A reference implementation, independent of the tape; `None` if a symbol has no value.
+    pub fn eval_tree(&self, symbols: &[Expr], values: &[f64]) -> Option<f64> {
+        let mut memo: HashMap<u64, f64> = symbols
+            .iter()
+            .zip(values)
+            .map(|(s, v)| (s.id(), *v))
+            .collect();
+        fn go(e: &Expr, memo: &mut HashMap<u64, f64>) -> Option<f64> {
+            if let Some(v) = memo.get(&e.id()) {
+                return Some(*v);
+            }
+            let v = match e.kind() {
+                Kind::Const(c) => *c,
+                Kind::Symbol(_) | Kind::Dead => return None,
+                Kind::Unary(op, a) => op.apply(&go(a, memo)?),
+                Kind::Binary(op, a, b) => {
+                    let (a, b) = (go(a, memo)?, go(b, memo)?);
+                    op.apply(&a, &b)
+                }
+                Kind::Powi(a, n) => go(a, memo)?.powi(*n),
+                Kind::Select(c, a, b) => {
+                    let (c, a, b) = (go(c, memo)?, go(a, memo)?, go(b, memo)?);
+                    <f64 as Scalar>::select(&c, &a, &b)
+                }
+            };
+            memo.insert(e.id(), v);
+            Some(v)
+        }
+        go(self, &mut memo)
+    }
+
+    pub(crate) fn unary(op: UnOp, a: &Expr) -> Expr {
+        if let Some(c) = a.as_constant() {
+            return Expr::constant(op.apply(&c));
+        }
+        match (op, a.kind()) {
+            (UnOp::Neg, Kind::Unary(UnOp::Neg, x)) => return x.clone(),
+            (UnOp::Neg, Kind::Binary(BinOp::Sub, x, y)) => {
+                return Expr::binary(BinOp::Sub, y, x);
+            }
+            (UnOp::Abs, Kind::Unary(UnOp::Abs | UnOp::Sign, _)) => return a.clone(),
+            (UnOp::Abs, Kind::Unary(UnOp::Neg, x)) => return Expr::unary(UnOp::Abs, x),
+            (UnOp::Sign, Kind::Unary(UnOp::Sign, _)) => return a.clone(),
+            _ => {}
+        }
+        intern(Kind::Unary(op, a.clone()))
+    }
+
+    pub(crate) fn binary(op: BinOp, a: &Expr, b: &Expr) -> Expr {
+        if let (Some(x), Some(y)) = (a.as_constant(), b.as_constant()) {
+            return Expr::constant(op.apply(&x, &y));
+        }
+        let neg_of = |e: &Expr| match e.kind() {
+            Kind::Unary(UnOp::Neg, x) => Some(x.clone()),
+            _ => None,
+        };
+        match op {
+            BinOp::Add => {
+                if a.is_zero() {
+                    return b.clone();
+                }
+                if b.is_zero() {
+                    return a.clone();
+                }
+                if let Some(y) = neg_of(b) {
+                    return Expr::binary(BinOp::Sub, a, &y);
+                }
+                if let Some(x) = neg_of(a) {
+                    return Expr::binary(BinOp::Sub, b, &x);
+                }
+            }
+            BinOp::Sub => {
+                if b.is_zero() {
+                    return a.clone();
+                }
+                if a.is_zero() {
+                    return Expr::unary(UnOp::Neg, b);
+                }
+                if a == b {
+                    return Expr::constant(0.0);
+                }
+                if let Some(y) = neg_of(b) {
+                    return Expr::binary(BinOp::Add, a, &y);
+                }
+            }
+            BinOp::Mul => {
+                if a.is_zero() || b.is_zero() {
+                    return Expr::constant(0.0);
+                }
+                if a.is_const(1.0) {
+                    return b.clone();
+                }
+                if b.is_const(1.0) {
+                    return a.clone();
+                }
+                if a.is_const(-1.0) {
+                    return Expr::unary(UnOp::Neg, b);
+                }
+                if b.is_const(-1.0) {
+                    return Expr::unary(UnOp::Neg, a);
+                }
+                if let (Some(x), Some(y)) = (neg_of(a), neg_of(b)) {
+                    return Expr::binary(BinOp::Mul, &x, &y);
+                }
+            }
+            BinOp::Div => {
+                if b.is_const(1.0) {
+                    return a.clone();
+                }
+                if b.is_const(-1.0) {
+                    return Expr::unary(UnOp::Neg, a);
+                }
+                if a.is_zero() {
+                    return Expr::constant(0.0);
+                }
+                if a == b {
+                    return Expr::constant(1.0);
+                }
+            }
+            BinOp::Pow => {
+                if let Some(p) = b.as_constant() {
+                    if p == 0.0 {
+                        return Expr::constant(1.0);
+                    }
+                    if p == 1.0 {
+                        return a.clone();
+                    }
+                    if p.fract() == 0.0 && p.abs() <= 1024.0 {
+                        return Expr::powi_of(a, p as i32);
+                    }
+                    if p == 0.5 {
+                        return Expr::unary(UnOp::Sqrt, a);
+                    }
+                }
+                if a.is_const(1.0) {
+                    return Expr::constant(1.0);
+                }
+            }
+            BinOp::Min | BinOp::Max => {
+                if a == b {
+                    return a.clone();
+                }
+            }
+            BinOp::Atan2 => {}
+        }
+        if op.commutative() && a.id() > b.id() {
+            intern(Kind::Binary(op, b.clone(), a.clone()))
+        } else {
+            intern(Kind::Binary(op, a.clone(), b.clone()))
+        }
+    }
+
+    pub(crate) fn powi_of(a: &Expr, n: i32) -> Expr {
+        if n == 0 {
+            return Expr::constant(1.0);
+        }
+        if n == 1 {
+            return a.clone();
+        }
+        if let Some(c) = a.as_constant() {
+            return Expr::constant(c.powi(n));
+        }
+        if let Kind::Powi(x, m) = a.kind() {
+            if let Some(k) = m.checked_mul(n) {
+                return Expr::powi_of(x, k);
+            }
+        }
+        intern(Kind::Powi(a.clone(), n))
+    }
+
+    /// `a` where `cond > 0`, else `b`. Its derivative is the `select` of the derivatives, so it
+    /// suits piecewise definitions that are smooth away from the switch.
+    pub fn select(cond: &Expr, a: &Expr, b: &Expr) -> Expr {
+        if let Some(c) = cond.as_constant() {
+            return if c > 0.0 { a.clone() } else { b.clone() };
+        }
+        if a == b {
+            return a.clone();
+        }
+        intern(Kind::Select(cond.clone(), a.clone(), b.clone()))
+    }
+
+    /// Sine.
+    pub fn sin(&self) -> Expr {
+        Expr::unary(UnOp::Sin, self)
+    }
+    /// Cosine.
+    pub fn cos(&self) -> Expr {
+        Expr::unary(UnOp::Cos, self)
+    }
+    /// Tangent.
+    pub fn tan(&self) -> Expr {
+        Expr::unary(UnOp::Tan, self)
+    }
+    /// Arc sine.
+    pub fn asin(&self) -> Expr {
+        Expr::unary(UnOp::Asin, self)
+    }
+    /// Arc cosine.
+    pub fn acos(&self) -> Expr {
+        Expr::unary(UnOp::Acos, self)
+    }
+    /// Arc tangent.
+    pub fn atan(&self) -> Expr {
+        Expr::unary(UnOp::Atan, self)
+    }
+    /// Hyperbolic sine.
+    pub fn sinh(&self) -> Expr {
+        Expr::unary(UnOp::Sinh, self)
+    }
+    /// Hyperbolic cosine.
+    pub fn cosh(&self) -> Expr {
+        Expr::unary(UnOp::Cosh, self)
+    }
+    /// Hyperbolic tangent.
+    pub fn tanh(&self) -> Expr {
+        Expr::unary(UnOp::Tanh, self)
+    }
+    /// Exponential.
+    pub fn exp(&self) -> Expr {
+        Expr::unary(UnOp::Exp, self)
+    }
+    /// Natural logarithm.
+    pub fn ln(&self) -> Expr {
+        Expr::unary(UnOp::Ln, self)
+    }
+    /// Square root.
+    pub fn sqrt(&self) -> Expr {
+        Expr::unary(UnOp::Sqrt, self)
+    }
+    /// Absolute value (derivative `sign`).
+    pub fn abs(&self) -> Expr {
+        Expr::unary(UnOp::Abs, self)
+    }
+    /// Sign (-1, 0, 1; derivative 0).
+    pub fn sign(&self) -> Expr {
+        Expr::unary(UnOp::Sign, self)
+    }
+    /// `self^2`.
+    pub fn square(&self) -> Expr {
+        Expr::powi_of(self, 2)
+    }
+    /// Integer power.
+    pub fn powi(&self, n: i32) -> Expr {
+        Expr::powi_of(self, n)
+    }
+    /// Real power with a constant exponent.
+    pub fn powf(&self, p: f64) -> Expr {
+        Expr::binary(BinOp::Pow, self, &Expr::constant(p))
+    }
+    /// Real power `self^p` (for non-constant `p`, defined for `self > 0`).
+    pub fn pow(&self, p: &Expr) -> Expr {
+        Expr::binary(BinOp::Pow, self, p)
+    }
+    /// Four-quadrant arc tangent of `self / x` (`self` is y).
+    pub fn atan2(&self, x: &Expr) -> Expr {
+        Expr::binary(BinOp::Atan2, self, x)
+    }
+    /// Minimum (`self` if `self < other`).
+    pub fn min(&self, other: &Expr) -> Expr {
+        Expr::binary(BinOp::Min, self, other)
+    }
+    /// Maximum (`self` if `self > other`).
+    pub fn max(&self, other: &Expr) -> Expr {
+        Expr::binary(BinOp::Max, self, other)
+    }
+}
+
+pub(crate) struct ChildIter<'a> {
+    items: [Option<&'a Expr>; 3],
+    pos: usize,
+}
+
+impl<'a> Iterator for ChildIter<'a> {
+    type Item = &'a Expr;
+    fn next(&mut self) -> Option<&'a Expr> {
+        while self.pos < 3 {
+            let it = self.items[self.pos];
+            self.pos += 1;
+            if it.is_some() {
+                return it;
+            }
+        }
+        None
+    }
+}
+
+impl PartialEq for Expr {
+    fn eq(&self, other: &Expr) -> bool {
+        Rc::ptr_eq(&self.0, &other.0)
+    }
+}
+impl Eq for Expr {}
+impl Hash for Expr {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        self.0.id.hash(state)
+    }
+}
+
+impl From<f64> for Expr {
+    fn from(v: f64) -> Expr {
+        Expr::constant(v)
+    }
+}
+
+impl Default for Expr {
+    fn default() -> Expr {
+        Expr::constant(0.0)
+    }
+}
+
+// ---------------------------------------------------------------- printing
+
+const PREC_ADD: u8 = 1;
+const PREC_MUL: u8 = 2;
+const PREC_NEG: u8 = 3;
+const PREC_ATOM: u8 = 4;
+
+fn prec(e: &Expr) -> u8 {
+    match e.kind() {
+        Kind::Const(v) if *v < 0.0 || (*v == 0.0 && v.is_sign_negative()) => PREC_NEG,
+        Kind::Binary(BinOp::Add | BinOp::Sub, _, _) => PREC_ADD,
+        Kind::Binary(BinOp::Mul | BinOp::Div, _, _) => PREC_MUL,
+        Kind::Unary(UnOp::Neg, _) => PREC_NEG,
+        _ => PREC_ATOM,
+    }
+}
+
+fn write_prec(e: &Expr, min: u8, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+    if prec(e) < min {
+        write!(f, "(")?;
+        write_expr(e, f)?;
+        write!(f, ")")
+    } else {
+        write_expr(e, f)
+    }
+}
+
+fn write_const(v: f64, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+    if v.is_nan() {
+        write!(f, "nan")
+    } else if v.is_infinite() {
+        write!(f, "{}inf", if v < 0.0 { "-" } else { "" })
+    } else {
+        // `{:?}` is the shortest representation that round-trips; drop a trailing ".0".
+        let s = format!("{v:?}");
+        write!(f, "{}", s.strip_suffix(".0").unwrap_or(&s))
+    }
+}
+
+fn write_expr(e: &Expr, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+    match e.kind() {
+        Kind::Const(v) => write_const(*v, f),
+        Kind::Symbol(n) => write!(f, "{n}"),
+        Kind::Dead => write!(f, "<dead>"),
+        Kind::Unary(UnOp::Neg, a) => {
+            write!(f, "-")?;
+            write_prec(a, PREC_NEG + 1, f)
+        }
+        Kind::Unary(op, a) => {
+            write!(f, "{}(", op.name())?;
+            write_expr(a, f)?;
+            write!(f, ")")
+        }
+        Kind::Binary(op, a, b) => {
+            let infix = match op {
+                BinOp::Add => Some((" + ", PREC_ADD, PREC_ADD)),
+                BinOp::Sub => Some((" - ", PREC_ADD, PREC_ADD + 1)),
+                BinOp::Mul => Some((" * ", PREC_MUL, PREC_MUL)),
+                BinOp::Div => Some((" / ", PREC_MUL, PREC_MUL + 1)),
+                _ => None,
+            };
+            if let Some((s, pl, pr)) = infix {
+                write_prec(a, pl, f)?;
+                write!(f, "{s}")?;
+                // A negated right operand needs parentheses: `a - -b` is legal but obscure.
+                write_prec(
+                    b,
+                    pr.max(if prec(b) == PREC_NEG { PREC_ATOM } else { 0 }),
+                    f,
+                )
+            } else {
+                let name = match op {
+                    BinOp::Pow => "pow",
+                    BinOp::Atan2 => "atan2",
+                    BinOp::Min => "min",
+                    _ => "max",
+                };
+                write!(f, "{name}(")?;
+                write_expr(a, f)?;
+                write!(f, ", ")?;
+                write_expr(b, f)?;
+                write!(f, ")")
+            }
+        }
+        Kind::Powi(a, n) => {
+            write!(f, "pow(")?;
+            write_expr(a, f)?;
+            write!(f, ", {n})")
+        }
+        Kind::Select(c, a, b) => {
+            write!(f, "select(")?;
+            write_expr(c, f)?;
+            write!(f, ", ")?;
+            write_expr(a, f)?;
+            write!(f, ", ")?;
+            write_expr(b, f)?;
+            write!(f, ")")
+        }
+    }
+}
+
+impl fmt::Display for Expr {
+    /// Infix text such as `sin(x) * y + 2`; shared sub-expressions are printed in full.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write_expr(self, f)
+    }
+}
+
+impl fmt::Debug for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Expr({self})")
+    }
+}
+
+// ---------------------------------------------------------------- operators
+
+macro_rules! expr_binop {
+    ($tr:ident, $m:ident, $atr:ident, $am:ident, $op:expr) => {
+        impl $tr<&Expr> for &Expr {
+            type Output = Expr;
+            fn $m(self, rhs: &Expr) -> Expr {
+                Expr::binary($op, self, rhs)
+            }
+        }
+        impl $tr<Expr> for &Expr {
+            type Output = Expr;
+            fn $m(self, rhs: Expr) -> Expr {
+                Expr::binary($op, self, &rhs)
+            }
+        }
+        impl $tr<&Expr> for Expr {
+            type Output = Expr;
+            fn $m(self, rhs: &Expr) -> Expr {
+                Expr::binary($op, &self, rhs)
+            }
+        }
+        impl $tr<Expr> for Expr {
+            type Output = Expr;
+            fn $m(self, rhs: Expr) -> Expr {
+                Expr::binary($op, &self, &rhs)
+            }
+        }
+        impl $tr<f64> for &Expr {
+            type Output = Expr;
+            fn $m(self, rhs: f64) -> Expr {
+                Expr::binary($op, self, &Expr::constant(rhs))
+            }
+        }
+        impl $tr<f64> for Expr {
+            type Output = Expr;
+            fn $m(self, rhs: f64) -> Expr {
+                Expr::binary($op, &self, &Expr::constant(rhs))
+            }
+        }
+        impl $tr<&Expr> for f64 {
+            type Output = Expr;
+            fn $m(self, rhs: &Expr) -> Expr {
+                Expr::binary($op, &Expr::constant(self), rhs)
+            }
+        }
+        impl $tr<Expr> for f64 {
+            type Output = Expr;
+            fn $m(self, rhs: Expr) -> Expr {
+                Expr::binary($op, &Expr::constant(self), &rhs)
+            }
+        }
+        impl $atr<Expr> for Expr {
+            fn $am(&mut self, rhs: Expr) {
+                *self = Expr::binary($op, self, &rhs);
+            }
+        }
+        impl $atr<&Expr> for Expr {
+            fn $am(&mut self, rhs: &Expr) {
+                *self = Expr::binary($op, self, rhs);
+            }
+        }
+        impl $atr<f64> for Expr {
+            fn $am(&mut self, rhs: f64) {
+                *self = Expr::binary($op, self, &Expr::constant(rhs));
+            }
+        }
+    };
+}
+
+expr_binop!(Add, add, AddAssign, add_assign, BinOp::Add);
+expr_binop!(Sub, sub, SubAssign, sub_assign, BinOp::Sub);
+expr_binop!(Mul, mul, MulAssign, mul_assign, BinOp::Mul);
+expr_binop!(Div, div, DivAssign, div_assign, BinOp::Div);
+
+impl Neg for Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        Expr::unary(UnOp::Neg, &self)
+    }
+}
+impl Neg for &Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        Expr::unary(UnOp::Neg, self)
+    }
+}
+
+impl std::iter::Sum for Expr {
+    fn sum<I: Iterator<Item = Expr>>(iter: I) -> Expr {
+        iter.fold(Expr::constant(0.0), |a, b| a + b)
+    }
+}
+impl<'a> std::iter::Sum<&'a Expr> for Expr {
+    fn sum<I: Iterator<Item = &'a Expr>>(iter: I) -> Expr {
+        iter.fold(Expr::constant(0.0), |a, b| a + b)
+    }
+}
+impl std::iter::Product for Expr {
+    fn product<I: Iterator<Item = Expr>>(iter: I) -> Expr {
+        iter.fold(Expr::constant(1.0), |a, b| a * b)
+    }
+}
+
+impl Scalar for Expr {
+    fn zero() -> Self {
+        Expr::constant(0.0)
+    }
+    fn one() -> Self {
+        Expr::constant(1.0)
+    }
+    fn sin(&self) -> Self {
+        Expr::sin(self)
+    }
+    fn cos(&self) -> Self {
+        Expr::cos(self)
+    }
+    fn tan(&self) -> Self {
+        Expr::tan(self)
+    }
+    fn asin(&self) -> Self {
+        Expr::asin(self)
+    }
+    fn acos(&self) -> Self {
+        Expr::acos(self)
+    }
+    fn atan(&self) -> Self {
+        Expr::atan(self)
+    }
+    fn sinh(&self) -> Self {
+        Expr::sinh(self)
+    }
+    fn cosh(&self) -> Self {
+        Expr::cosh(self)
+    }
+    fn tanh(&self) -> Self {
+        Expr::tanh(self)
+    }
+    fn exp(&self) -> Self {
+        Expr::exp(self)
+    }
+    fn ln(&self) -> Self {
+        Expr::ln(self)
+    }
+    fn sqrt(&self) -> Self {
+        Expr::sqrt(self)
+    }
+    fn abs(&self) -> Self {
+        Expr::abs(self)
+    }
+    fn sign(&self) -> Self {
+        Expr::sign(self)
+    }
+    fn square(&self) -> Self {
+        Expr::square(self)
+    }
+    fn powi(&self, n: i32) -> Self {
+        Expr::powi(self, n)
+    }
+    fn powf(&self, p: f64) -> Self {
+        Expr::powf(self, p)
+    }
+    fn pow(&self, p: &Self) -> Self {
+        Expr::pow(self, p)
+    }
+    fn atan2(&self, x: &Self) -> Self {
+        Expr::atan2(self, x)
+    }
+    fn min(&self, other: &Self) -> Self {
+        Expr::min(self, other)
+    }
+    fn max(&self, other: &Self) -> Self {
+        Expr::max(self, other)
+    }
+    fn select(cond: &Self, a: &Self, b: &Self) -> Self {
+        Expr::select(cond, a, b)
+    }
+    fn to_f64(&self) -> Option<f64> {
+        self.as_constant()
+    }
+}
