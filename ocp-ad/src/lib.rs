@@ -25,7 +25,7 @@
 //! * **Linear algebra.** [`linalg`] has `Vec3`, `Mat3` with rotations, and dynamic
 //!   `Vector`/`Matrix`, all generic over `Scalar`.
 //!
-//! ```ignore
+//! ```
 //! use ocp_ad::{Expr, Function};
 //! # fn main() -> Result<(), ocp_ad::AdError> {
 //! let x = Expr::symbol("x");
@@ -43,11 +43,17 @@
 //! ```
 #![warn(missing_docs)]
 
+mod derivative;
+mod dual;
 mod error;
 mod expr;
+mod function;
 pub mod linalg;
 mod scalar;
 
+pub use derivative::{gradient, hessian, jacobian, jvp, vjp, SparseExpr};
+pub use dual::{Dual, HyperDual};
 pub use error::AdError;
 pub use expr::Expr;
+pub use function::{Function, SparseFunction, Sparsity, Workspace};
 pub use scalar::Scalar;

@@ -1,0 +1,276 @@
+//! Symbolic derivatives by source transformation on the DAG.
+//!
+//! Reverse mode: seed the adjoint of each output, visit nodes in reverse topological order and
+//! push `adj(parent) * ∂parent/∂child` to each child that depends on a differentiation variable.
+//! Each node is visited once per sweep, so a sweep is linear in the size of the DAG whatever
+//! the sharing. Forward mode ([`jvp`]) is the mirror image. The local partials are themselves
+//! expressions built with the folding constructors, so derivatives of any order follow and
+//! structural zeros vanish.
+
+use std::collections::{HashMap, HashSet};
+
+use crate::expr::{BinOp, Kind, UnOp};
+use crate::function::Sparsity;
+use crate::Expr;
+
+/// A sparse matrix of expressions as triplets `(row, col, value)` in column-major order; only
+/// structural nonzeros are stored.
+#[derive(Clone, Debug)]
+pub struct SparseExpr {
+    /// Number of rows.
+    pub nrows: usize,
+    /// Number of columns.
+    pub ncols: usize,
+    /// `(row, col, value)`, sorted by column then row.
+    pub entries: Vec<(usize, usize, Expr)>,
+}
+
+impl SparseExpr {
+    /// The pattern (row and column of each entry).
+    pub fn pattern(&self) -> Sparsity {
+        Sparsity {
+            nrows: self.nrows,
+            ncols: self.ncols,
+            rows: self.entries.iter().map(|e| e.0).collect(),
+            cols: self.entries.iter().map(|e| e.1).collect(),
+        }
+    }
+    /// The values in pattern order.
+    pub fn values(&self) -> Vec<Expr> {
+        self.entries.iter().map(|e| e.2.clone()).collect()
+    }
+    /// Number of structural nonzeros.
+    pub fn nnz(&self) -> usize {
+        self.entries.len()
+    }
+    /// Entry `(row, col)`: the stored value, or the constant 0.
+    pub fn get(&self, row: usize, col: usize) -> Expr {
+        self.entries
+            .iter()
+            .find(|e| e.0 == row && e.1 == col)
+            .map(|e| e.2.clone())
+            .unwrap_or_else(|| Expr::constant(0.0))
+    }
+    /// Dense row-major copy.
+    pub fn to_dense(&self) -> Vec<Vec<Expr>> {
+        let mut d = vec![vec![Expr::constant(0.0); self.ncols]; self.nrows];
+        for (r, c, v) in &self.entries {
+            d[*r][*c] = v.clone();
+        }
+        d
+    }
+}
+
+/// Local partial derivatives `∂e/∂child` of one node (children may repeat, e.g. `a * a`).
+fn partials(e: &Expr) -> Vec<(Expr, Expr)> {
+    let one = || Expr::constant(1.0);
+    let zero = || Expr::constant(0.0);
+    match e.kind() {
+        Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => vec![],
+        Kind::Unary(op, a) => {
+            let d = match op {
+                UnOp::Neg => Expr::constant(-1.0),
+                UnOp::Sin => a.cos(),
+                UnOp::Cos => -a.sin(),
+                UnOp::Tan => 1.0 + e.square(),
+                UnOp::Asin => 1.0 / (1.0 - a.square()).sqrt(),
+                UnOp::Acos => -1.0 / (1.0 - a.square()).sqrt(),
+                UnOp::Atan => 1.0 / (1.0 + a.square()),
+                UnOp::Sinh => a.cosh(),
+                UnOp::Cosh => a.sinh(),
+                UnOp::Tanh => 1.0 - e.square(),
+                UnOp::Exp => e.clone(),
+                UnOp::Ln => 1.0 / a,
+                UnOp::Sqrt => 0.5 / e,
+                UnOp::Abs => a.sign(),
+                UnOp::Sign => return vec![],
+            };
+            vec![(a.clone(), d)]
+        }
+        Kind::Powi(a, n) => {
+            let d = f64::from(*n) * a.powi(n - 1);
+            vec![(a.clone(), d)]
+        }
+        Kind::Binary(op, a, b) => match op {
+            BinOp::Add => vec![(a.clone(), one()), (b.clone(), one())],
+            BinOp::Sub => vec![(a.clone(), one()), (b.clone(), Expr::constant(-1.0))],
+            BinOp::Mul => vec![(a.clone(), b.clone()), (b.clone(), a.clone())],
+            BinOp::Div => vec![(a.clone(), 1.0 / b), (b.clone(), -(e / b))],
+            BinOp::Pow => {
+                let mut v = vec![(a.clone(), b * a.pow(&(b - 1.0)))];
+                if b.as_constant().is_none() {
+                    v.push((b.clone(), e * a.ln()));
+                }
+                v
+            }
+            BinOp::Atan2 => {
+                // e = atan2(a = y, b = x)
+                let r2 = a.square() + b.square();
+                vec![(a.clone(), b / &r2), (b.clone(), -(a / &r2))]
+            }
+            BinOp::Min | BinOp::Max => {
+                // min: a if a < b, i.e. b - a > 0; max: a if a - b > 0.
+                let c = if *op == BinOp::Min { b - a } else { a - b };
+                vec![
+                    (a.clone(), Expr::select(&c, &one(), &zero())),
+                    (b.clone(), Expr::select(&c, &zero(), &one())),
+                ]
+            }
+        },
+        Kind::Select(c, a, b) => vec![
+            (a.clone(), Expr::select(c, &one(), &zero())),
+            (b.clone(), Expr::select(c, &zero(), &one())),
+        ],
+    }
+}
+
+/// Nodes of `order` (topological) that depend on some node of `wrt`.
+fn active_set(order: &[Expr], wrt: &HashSet<u64>) -> HashSet<u64> {
+    let mut active = HashSet::new();
+    for e in order {
+        if wrt.contains(&e.id()) || e.children().any(|c| active.contains(&c.id())) {
+            active.insert(e.id());
+        }
+    }
+    active
+}
+
+/// One reverse sweep over `order`, seeded with `(node, adjoint)` pairs; returns the adjoints.
+fn reverse_sweep(
+    order: &[Expr],
+    seeds: &[(Expr, Expr)],
+    active: &HashSet<u64>,
+) -> HashMap<u64, Expr> {
+    let mut adj: HashMap<u64, Expr> = HashMap::new();
+    for (node, s) in seeds {
+        if active.contains(&node.id()) {
+            accumulate(&mut adj, node.id(), s.clone());
+        }
+    }
+    for e in order.iter().rev() {
+        let Some(a) = adj.get(&e.id()).cloned() else {
+            continue;
+        };
+        if a.is_zero() {
+            continue;
+        }
+        for (child, p) in partials(e) {
+            if active.contains(&child.id()) {
+                accumulate(&mut adj, child.id(), &a * &p);
+            }
+        }
+    }
+    adj
+}
+
+fn accumulate(adj: &mut HashMap<u64, Expr>, id: u64, v: Expr) {
+    if v.is_zero() {
+        return;
+    }
+    match adj.get_mut(&id) {
+        Some(x) => *x = &*x + &v,
+        None => {
+            adj.insert(id, v);
+        }
+    }
+}
+
+fn id_set(wrt: &[Expr]) -> HashSet<u64> {
+    wrt.iter().map(Expr::id).collect()
+}
+
+/// `wᵀ ∂y/∂x`: the vector-Jacobian product (one reverse sweep). Missing weights count as zero.
+pub fn vjp(outputs: &[Expr], wrt: &[Expr], w: &[Expr]) -> Vec<Expr> {
+    let order = Expr::topo_order(outputs);
+    let active = active_set(&order, &id_set(wrt));
+    let seeds: Vec<(Expr, Expr)> = outputs.iter().cloned().zip(w.iter().cloned()).collect();
+    let adj = reverse_sweep(&order, &seeds, &active);
+    wrt.iter()
+        .map(|x| {
+            adj.get(&x.id())
+                .cloned()
+                .unwrap_or_else(|| Expr::constant(0.0))
+        })
+        .collect()
+}
+
+/// `∂y/∂x v`: the Jacobian-vector product (one forward sweep). Missing tangents count as zero.
+pub fn jvp(outputs: &[Expr], wrt: &[Expr], v: &[Expr]) -> Vec<Expr> {
+    let order = Expr::topo_order(outputs);
+    let active = active_set(&order, &id_set(wrt));
+    let mut tan: HashMap<u64, Expr> = HashMap::new();
+    for (x, vx) in wrt.iter().zip(v) {
+        let t = tan.remove(&x.id()).map_or(vx.clone(), |t| t + vx);
+        tan.insert(x.id(), t);
+    }
+    for e in &order {
+        if !active.contains(&e.id()) || tan.contains_key(&e.id()) {
+            continue;
+        }
+        let mut t = Expr::constant(0.0);
+        for (child, p) in partials(e) {
+            if let Some(tc) = tan.get(&child.id()) {
+                t += &p * tc;
+            }
+        }
+        tan.insert(e.id(), t);
+    }
+    outputs
+        .iter()
+        .map(|y| {
+            tan.get(&y.id())
+                .cloned()
+                .unwrap_or_else(|| Expr::constant(0.0))
+        })
+        .collect()
+}
+
+/// `∇f` with respect to `wrt` (one reverse sweep, linear in the size of the DAG of `f`).
+pub fn gradient(f: &Expr, wrt: &[Expr]) -> Vec<Expr> {
+    vjp(std::slice::from_ref(f), wrt, &[Expr::constant(1.0)])
+}
+
+/// Rows of `∂y/∂x`, one reverse sweep per output; `keep(row, col)` filters entries.
+fn jacobian_filtered(
+    outputs: &[Expr],
+    wrt: &[Expr],
+    keep: impl Fn(usize, usize) -> bool,
+) -> SparseExpr {
+    let wrt_ids = id_set(wrt);
+    let mut entries = Vec::new();
+    for (i, y) in outputs.iter().enumerate() {
+        let order = Expr::topo_order(std::slice::from_ref(y));
+        let active = active_set(&order, &wrt_ids);
+        if !active.contains(&y.id()) {
+            continue;
+        }
+        let adj = reverse_sweep(&order, &[(y.clone(), Expr::constant(1.0))], &active);
+        for (j, x) in wrt.iter().enumerate() {
+            if !keep(i, j) {
+                continue;
+            }
+            if let Some(d) = adj.get(&x.id()) {
+                if !d.is_zero() {
+                    entries.push((i, j, d.clone()));
+                }
+            }
+        }
+    }
+    entries.sort_by_key(|e| (e.1, e.0));
+    SparseExpr {
+        nrows: outputs.len(),
+        ncols: wrt.len(),
+        entries,
+    }
+}
+
+/// The Jacobian `∂y/∂x` with exact structural sparsity (column-major triplets).
+pub fn jacobian(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
+    jacobian_filtered(outputs, wrt, |_, _| true)
+}
+
+/// The lower triangle (`row >= col`) of the Hessian `∇²f`: the Jacobian of the gradient graph.
+pub fn hessian(f: &Expr, wrt: &[Expr]) -> SparseExpr {
+    let g = gradient(f, wrt);
+    jacobian_filtered(&g, wrt, |i, j| i >= j)
+}
