@@ -277,6 +277,10 @@ macro_rules! dual_impl {
                 let (s, c) = self.re.sin_cos();
                 self.chain(c, -s, -c)
             }
+            fn sin_cos(&self) -> (Self, Self) {
+                let (s, c) = self.re.sin_cos();
+                (self.chain(s, c, -s), self.chain(c, -s, -c))
+            }
             fn tan(&self) -> Self {
                 let t = self.re.tan();
                 let d = 1.0 + t * t;

@@ -44,6 +44,14 @@ enum Code {
     Powi,
     /// `dst <- r[a] > 0 ? r[b] : r[c]`.
     Select,
+    /// `dst <- r[a] * r[b] + r[c]`.
+    MulAdd,
+    /// `dst <- r[a] * r[b] - r[c]`.
+    MulSub,
+    /// `dst <- r[c] - r[a] * r[b]`.
+    SubMul,
+    /// `dst <- sin(r[a])`, `r[c] <- cos(r[a])`.
+    SinCos,
 }
 
 fn code_un(op: UnOp) -> Code {
@@ -240,34 +248,31 @@ impl Function {
             }
         }
         let n_fixed = inputs.len() + consts.len();
-        // Liveness: index of the last instruction reading each node.
-        let ops: Vec<&Expr> = order
+        let mut ops: Vec<&Expr> = order
             .iter()
             .filter(|e| !matches!(e.kind(), Kind::Const(_) | Kind::Symbol(_)))
             .collect();
+        schedule(&mut ops);
+        let pinned: HashSet<u64> = outputs.iter().map(Expr::id).collect();
+        let plan = plan_instructions(&ops, &pinned);
+        // Liveness: index of the last instruction reading each node.
         let mut last_use: HashMap<u64, usize> = HashMap::new();
-        for (t, e) in ops.iter().enumerate() {
-            for c in e.children() {
+        for (t, p) in plan.iter().enumerate() {
+            for c in p.operands.iter().flatten() {
                 last_use.insert(c.id(), t);
             }
         }
-        let pinned: HashSet<u64> = outputs.iter().map(Expr::id).collect();
         let mut free: Vec<u32> = Vec::new();
         let mut n_regs = n_fixed as u32;
-        let mut instrs = Vec::with_capacity(ops.len());
-        for (t, e) in ops.iter().enumerate() {
-            let r = |x: &Expr| reg[&x.id()];
-            let (op, a, b, c) = match e.kind() {
-                Kind::Unary(op, a) => (code_un(*op), r(a), 0, 0),
-                Kind::Binary(op, a, b) => (code_bin(*op), r(a), r(b), 0),
-                Kind::Powi(a, n) => (Code::Powi, r(a), *n as u32, 0),
-                Kind::Select(c, a, b) => (Code::Select, r(c), r(a), r(b)),
-                Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => continue,
-            };
+        let mut instrs = Vec::with_capacity(plan.len());
+        for (t, p) in plan.iter().enumerate() {
+            let r = |x: Option<&Expr>| x.map_or(0, |x| reg[&x.id()]);
+            let [a, b, c] = p.operands;
+            let (a, b, c) = (r(a), p.imm.unwrap_or_else(|| r(b)), r(c));
             // Release operands whose last reader is this instruction (dst may reuse one:
             // operands are read before dst is written).
             let mut released: [u64; 3] = [0; 3];
-            for (k, ch) in e.children().enumerate() {
+            for (k, ch) in p.operands.iter().flatten().enumerate() {
                 let id = ch.id();
                 let reg_c = reg[&id];
                 if reg_c as usize >= n_fixed
@@ -279,14 +284,47 @@ impl Function {
                     released[k] = id;
                 }
             }
-            let dst = free.pop().unwrap_or_else(|| {
-                n_regs += 1;
-                n_regs - 1
+            let mut alloc = || {
+                free.pop().unwrap_or_else(|| {
+                    n_regs += 1;
+                    n_regs - 1
+                })
+            };
+            let dst = alloc();
+            let c = match p.node2 {
+                Some(n2) => {
+                    let d2 = alloc();
+                    reg.insert(n2.id(), d2);
+                    d2
+                }
+                None => c,
+            };
+            reg.insert(p.node.id(), dst);
+            instrs.push(Instr {
+                op: p.code,
+                dst,
+                a,
+                b,
+                c,
             });
-            reg.insert(e.id(), dst);
-            instrs.push(Instr { op, dst, a, b, c });
         }
-        let out_regs = outputs.iter().map(|o| reg[&o.id()]).collect();
+        let out_regs: Vec<u32> = outputs.iter().map(|o| reg[&o.id()]).collect();
+        // The invariant that lets the interpreter skip bounds checks.
+        let in_range = |i: u32| i < n_regs;
+        let valid = instrs.iter().all(|ins| {
+            let reads_b = ins.op != Code::Powi;
+            let reads_c = matches!(
+                ins.op,
+                Code::Select | Code::MulAdd | Code::MulSub | Code::SubMul | Code::SinCos
+            );
+            in_range(ins.dst)
+                && in_range(ins.a)
+                && (!reads_b || in_range(ins.b))
+                && (!reads_c || in_range(ins.c))
+        }) && out_regs.iter().all(|&o| in_range(o));
+        if !valid {
+            return Err(too_large(name, order.len()));
+        }
         Ok(Function {
             name: name.to_string(),
             input_names: inputs
@@ -415,46 +453,225 @@ impl Function {
     }
 }
 
-/// The interpreter loop.
-#[inline]
-fn run<T: Scalar>(instrs: &[Instr], r: &mut [T]) {
-    for ins in instrs {
-        let a = ins.a as usize;
-        let b = ins.b as usize;
-        let v = match ins.op {
-            Code::Add => r[a].clone() + r[b].clone(),
-            Code::Sub => r[a].clone() - r[b].clone(),
-            Code::Mul => r[a].clone() * r[b].clone(),
-            Code::Div => r[a].clone() / r[b].clone(),
-            Code::Neg => -r[a].clone(),
-            Code::Sin => r[a].sin(),
-            Code::Cos => r[a].cos(),
-            Code::Tan => r[a].tan(),
-            Code::Asin => r[a].asin(),
-            Code::Acos => r[a].acos(),
-            Code::Atan => r[a].atan(),
-            Code::Sinh => r[a].sinh(),
-            Code::Cosh => r[a].cosh(),
-            Code::Tanh => r[a].tanh(),
-            Code::Exp => r[a].exp(),
-            Code::Ln => r[a].ln(),
-            Code::Sqrt => r[a].sqrt(),
-            Code::Abs => r[a].abs(),
-            Code::Sign => r[a].sign(),
-            Code::Pow => r[a].pow(&r[b]),
-            Code::Atan2 => r[a].atan2(&r[b]),
-            Code::Min => r[a].min(&r[b]),
-            Code::Max => r[a].max(&r[b]),
-            Code::Powi => {
-                let n = ins.b as i32;
-                if n == 2 {
-                    r[a].square()
+/// One instruction to emit: the node it computes, its operation and operand nodes.
+struct Planned<'a> {
+    node: &'a Expr,
+    /// Second result (the cosine of `SinCos`).
+    node2: Option<&'a Expr>,
+    code: Code,
+    operands: [Option<&'a Expr>; 3],
+    /// Immediate in place of operand b (the exponent of `Powi`).
+    imm: Option<u32>,
+}
+
+/// Choose instructions for the scheduled operation nodes, fusing `p * q ± c` and `c - p * q`
+/// into one instruction when the product has no other use (fewer dispatches, same rounding:
+/// the fused instructions still round the product).
+fn plan_instructions<'a>(ops: &[&'a Expr], pinned: &HashSet<u64>) -> Vec<Planned<'a>> {
+    let mut uses: HashMap<u64, u32> = HashMap::with_capacity(ops.len());
+    for e in ops {
+        for c in e.children() {
+            *uses.entry(c.id()).or_insert(0) += 1;
+        }
+    }
+    let single_mul = |e: &'a Expr| -> Option<(&'a Expr, &'a Expr)> {
+        match e.kind() {
+            Kind::Binary(BinOp::Mul, p, q)
+                if uses.get(&e.id()) == Some(&1) && !pinned.contains(&e.id()) =>
+            {
+                Some((p, q))
+            }
+            _ => None,
+        }
+    };
+    let mut absorbed: HashSet<u64> = HashSet::new();
+    let mut plan = Vec::with_capacity(ops.len());
+    // sin(a) and cos(a) are computed by one instruction.
+    let mut sin_of: HashMap<u64, &'a Expr> = HashMap::new();
+    let mut cos_of: HashMap<u64, &'a Expr> = HashMap::new();
+    for &e in ops {
+        match e.kind() {
+            Kind::Unary(UnOp::Sin, a) => {
+                sin_of.insert(a.id(), e);
+            }
+            Kind::Unary(UnOp::Cos, a) => {
+                cos_of.insert(a.id(), e);
+            }
+            _ => {}
+        }
+    }
+    for &e in ops {
+        if absorbed.contains(&e.id()) {
+            continue;
+        }
+        if let Kind::Unary(op @ (UnOp::Sin | UnOp::Cos), a) = e.kind() {
+            if let (Some(&s), Some(&c)) = (sin_of.get(&a.id()), cos_of.get(&a.id())) {
+                absorbed.insert(if *op == UnOp::Sin { c.id() } else { s.id() });
+                plan.push(Planned {
+                    node: s,
+                    node2: Some(c),
+                    code: Code::SinCos,
+                    operands: [Some(a), None, None],
+                    imm: None,
+                });
+                continue;
+            }
+        }
+        let fused = match e.kind() {
+            Kind::Binary(op @ (BinOp::Add | BinOp::Sub), a, b) => {
+                if let Some((p, q)) = single_mul(a) {
+                    absorbed.insert(a.id());
+                    let code = if *op == BinOp::Add {
+                        Code::MulAdd
+                    } else {
+                        Code::MulSub
+                    };
+                    Some((code, p, q, b))
+                } else if let Some((p, q)) = single_mul(b) {
+                    absorbed.insert(b.id());
+                    let code = if *op == BinOp::Add {
+                        Code::MulAdd
+                    } else {
+                        Code::SubMul
+                    };
+                    Some((code, p, q, a))
                 } else {
-                    r[a].powi(n)
+                    None
                 }
             }
-            Code::Select => T::select(&r[a], &r[b], &r[ins.c as usize]),
+            _ => None,
         };
-        r[ins.dst as usize] = v;
+        let planned = if let Some((code, p, q, c)) = fused {
+            Planned {
+                node: e,
+                node2: None,
+                code,
+                operands: [Some(p), Some(q), Some(c)],
+                imm: None,
+            }
+        } else {
+            match e.kind() {
+                Kind::Unary(op, a) => Planned {
+                    node: e,
+                    node2: None,
+                    code: code_un(*op),
+                    operands: [Some(a), None, None],
+                    imm: None,
+                },
+                Kind::Binary(op, a, b) => Planned {
+                    node: e,
+                    node2: None,
+                    code: code_bin(*op),
+                    operands: [Some(a), Some(b), None],
+                    imm: None,
+                },
+                Kind::Powi(a, n) => Planned {
+                    node: e,
+                    node2: None,
+                    code: Code::Powi,
+                    operands: [Some(a), None, None],
+                    imm: Some(*n as u32),
+                },
+                Kind::Select(c, a, b) => Planned {
+                    node: e,
+                    node2: None,
+                    code: Code::Select,
+                    operands: [Some(c), Some(a), Some(b)],
+                    imm: None,
+                },
+                Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => continue,
+            }
+        };
+        plan.push(planned);
+    }
+    // Products are scheduled before their consumer; drop the absorbed ones (the partner of a
+    // SinCos comes at the same level, after it, and was skipped above).
+    plan.retain(|p| p.code == Code::SinCos || !absorbed.contains(&p.node.id()));
+    plan
+}
+
+/// Reorder a topological order so that runs of the same operation are consecutive, which
+/// makes the interpreter's dispatch branch predictable: sort by (level, operation) where the
+/// level of a node is one more than the highest level of its operands (a valid topological
+/// order, since operands have strictly lower levels).
+fn schedule(ops: &mut [&Expr]) {
+    let mut level: HashMap<u64, u32> = HashMap::with_capacity(ops.len());
+    for e in ops.iter() {
+        let l = e
+            .children()
+            .map(|c| level.get(&c.id()).map_or(0, |l| l + 1))
+            .max()
+            .unwrap_or(0);
+        level.insert(e.id(), l);
+    }
+    let code = |e: &Expr| match e.kind() {
+        Kind::Unary(op, _) => code_un(*op) as u8,
+        Kind::Binary(op, _, _) => code_bin(*op) as u8,
+        Kind::Powi(..) => Code::Powi as u8,
+        _ => Code::Select as u8,
+    };
+    ops.sort_by_key(|e| (level[&e.id()], code(e)));
+}
+
+/// The interpreter loop.
+///
+/// Registers are read without bounds checks: every register index of a tape is below its
+/// `n_regs` by construction (checked once in [`Function::new`]), and [`Function::eval_into`]
+/// checks that the register file has exactly `n_regs` entries.
+#[inline]
+fn run<T: Scalar>(instrs: &[Instr], r: &mut [T]) {
+    macro_rules! g {
+        ($i:expr) => {
+            // SAFETY: see the function documentation.
+            unsafe { r.get_unchecked($i as usize) }
+        };
+    }
+    for ins in instrs {
+        let (a, b, c) = (ins.a, ins.b, ins.c);
+        let v = match ins.op {
+            Code::Add => g!(a).clone() + g!(b).clone(),
+            Code::Sub => g!(a).clone() - g!(b).clone(),
+            Code::Mul => g!(a).clone() * g!(b).clone(),
+            Code::Div => g!(a).clone() / g!(b).clone(),
+            Code::Neg => -g!(a).clone(),
+            Code::Sin => g!(a).sin(),
+            Code::Cos => g!(a).cos(),
+            Code::Tan => g!(a).tan(),
+            Code::Asin => g!(a).asin(),
+            Code::Acos => g!(a).acos(),
+            Code::Atan => g!(a).atan(),
+            Code::Sinh => g!(a).sinh(),
+            Code::Cosh => g!(a).cosh(),
+            Code::Tanh => g!(a).tanh(),
+            Code::Exp => g!(a).exp(),
+            Code::Ln => g!(a).ln(),
+            Code::Sqrt => g!(a).sqrt(),
+            Code::Abs => g!(a).abs(),
+            Code::Sign => g!(a).sign(),
+            Code::Pow => g!(a).pow(g!(b)),
+            Code::Atan2 => g!(a).atan2(g!(b)),
+            Code::Min => g!(a).min(g!(b)),
+            Code::Max => g!(a).max(g!(b)),
+            Code::Powi => {
+                let n = b as i32;
+                if n == 2 {
+                    g!(a).square()
+                } else {
+                    g!(a).powi(n)
+                }
+            }
+            Code::Select => T::select(g!(a), g!(b), g!(c)),
+            Code::MulAdd => g!(a).clone() * g!(b).clone() + g!(c).clone(),
+            Code::MulSub => g!(a).clone() * g!(b).clone() - g!(c).clone(),
+            Code::SubMul => g!(c).clone() - g!(a).clone() * g!(b).clone(),
+            Code::SinCos => {
+                let (s, co) = g!(a).sin_cos();
+                // SAFETY: as above.
+                unsafe { *r.get_unchecked_mut(c as usize) = co };
+                s
+            }
+        };
+        // SAFETY: as above.
+        unsafe { *r.get_unchecked_mut(ins.dst as usize) = v };
     }
 }

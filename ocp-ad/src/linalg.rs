@@ -8,7 +8,7 @@ use std::ops::{Add, Index, IndexMut, Mul, Neg, Sub};
 use crate::{AdError, Scalar};
 
 /// A 3-vector.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Vec3<T> {
     /// First component.
     pub x: T,
@@ -146,7 +146,7 @@ impl<T: Scalar> Neg for &Vec3<T> {
 }
 
 /// A 3x3 matrix, row-major: `m[i][j]` is row i, column j.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mat3<T> {
     /// Rows.
     pub m: [[T; 3]; 3],
@@ -226,7 +226,7 @@ impl<T: Scalar> Mat3<T> {
         }
         let u = Vec3::new(axis.x / n, axis.y / n, axis.z / n);
         let k = Mat3::<f64>::skew(&u);
-        let k2 = &k * &k;
+        let k2 = k * k;
         let (s, c) = (angle.borrow().sin(), angle.borrow().cos());
         let one_c = T::one() - c;
         Mat3::from_fn(|i, j| {

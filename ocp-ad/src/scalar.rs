@@ -41,6 +41,10 @@ pub trait Scalar:
     fn sin(&self) -> Self;
     /// Cosine.
     fn cos(&self) -> Self;
+    /// `(sin, cos)` together (one call where the implementation can share the work).
+    fn sin_cos(&self) -> (Self, Self) {
+        (self.sin(), self.cos())
+    }
     /// Tangent.
     fn tan(&self) -> Self;
     /// Arc sine.
@@ -126,6 +130,9 @@ impl Scalar for f64 {
     }
     fn cos(&self) -> Self {
         f64::cos(*self)
+    }
+    fn sin_cos(&self) -> (Self, Self) {
+        f64::sin_cos(*self)
     }
     fn tan(&self) -> Self {
         f64::tan(*self)

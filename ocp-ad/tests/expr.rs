@@ -99,7 +99,7 @@ fn fk<T: Scalar>(q: &[T]) -> Vec3<T> {
 fn linalg_is_generic_and_rotations_are_orthogonal() {
     let q = [0.3, -0.7, 1.1];
     let r = Mat3::rot_z(q[0]) * Mat3::rot_y(q[1]) * Mat3::<f64>::rot_x(q[2]);
-    let rtr = r.transpose() * &r;
+    let rtr = r.transpose() * r;
     for i in 0..3 {
         for j in 0..3 {
             let id = if i == j { 1.0 } else { 0.0 };
@@ -117,7 +117,7 @@ fn linalg_is_generic_and_rotations_are_orthogonal() {
     // skew(v) w = v x w
     let v = Vec3::new(1.0, 2.0, 3.0);
     let w = Vec3::new(-0.5, 0.25, 4.0);
-    let d = Mat3::skew(&v) * &w - v.cross(&w);
+    let d = Mat3::skew(&v) * w - v.cross(&w);
     assert!(d.norm() < 1e-15);
     // Same kinematics on Expr gives the same numbers.
     let qs = Expr::symbols("q", 3);
