@@ -7,7 +7,7 @@
 //! expressions built with the folding constructors, so derivatives of any order follow and
 //! structural zeros vanish.
 
-use std::collections::{HashMap, HashSet};
+use crate::fx::{FxMap as HashMap, FxSet as HashSet};
 
 use crate::expr::{BinOp, Kind, UnOp};
 use crate::function::Sparsity;
@@ -126,7 +126,7 @@ fn partials(e: &Expr) -> Vec<(Expr, Expr)> {
 
 /// Nodes of `order` (topological) that depend on some node of `wrt`.
 fn active_set(order: &[Expr], wrt: &HashSet<u64>) -> HashSet<u64> {
-    let mut active = HashSet::new();
+    let mut active = HashSet::default();
     for e in order {
         if wrt.contains(&e.id()) || e.children().any(|c| active.contains(&c.id())) {
             active.insert(e.id());
@@ -141,7 +141,7 @@ fn reverse_sweep(
     seeds: &[(Expr, Expr)],
     active: &HashSet<u64>,
 ) -> HashMap<u64, Expr> {
-    let mut adj: HashMap<u64, Expr> = HashMap::new();
+    let mut adj: HashMap<u64, Expr> = HashMap::default();
     for (node, s) in seeds {
         if active.contains(&node.id()) {
             accumulate(&mut adj, node.id(), s.clone());
@@ -198,7 +198,7 @@ pub fn vjp(outputs: &[Expr], wrt: &[Expr], w: &[Expr]) -> Vec<Expr> {
 pub fn jvp(outputs: &[Expr], wrt: &[Expr], v: &[Expr]) -> Vec<Expr> {
     let order = Expr::topo_order(outputs);
     let active = active_set(&order, &id_set(wrt));
-    let mut tan: HashMap<u64, Expr> = HashMap::new();
+    let mut tan: HashMap<u64, Expr> = HashMap::default();
     for (x, vx) in wrt.iter().zip(v) {
         let t = tan.remove(&x.id()).map_or(vx.clone(), |t| t + vx);
         tan.insert(x.id(), t);
@@ -237,6 +237,11 @@ fn jacobian_filtered(
     keep: impl Fn(usize, usize) -> bool,
 ) -> SparseExpr {
     let wrt_ids = id_set(wrt);
+    let mut cols_of: HashMap<u64, Vec<usize>> =
+        HashMap::with_capacity_and_hasher(wrt.len(), Default::default());
+    for (j, x) in wrt.iter().enumerate() {
+        cols_of.entry(x.id()).or_default().push(j);
+    }
     let mut entries = Vec::new();
     for (i, y) in outputs.iter().enumerate() {
         let order = Expr::topo_order(std::slice::from_ref(y));
@@ -245,12 +250,19 @@ fn jacobian_filtered(
             continue;
         }
         let adj = reverse_sweep(&order, &[(y.clone(), Expr::constant(1.0))], &active);
-        for (j, x) in wrt.iter().enumerate() {
-            if !keep(i, j) {
+        // Only the variables this row depends on (no pass over all of `wrt` per row).
+        for e in &order {
+            let Some(cols) = cols_of.get(&e.id()) else {
+                continue;
+            };
+            let Some(d) = adj.get(&e.id()) else {
+                continue;
+            };
+            if d.is_zero() {
                 continue;
             }
-            if let Some(d) = adj.get(&x.id()) {
-                if !d.is_zero() {
+            for &j in cols {
+                if keep(i, j) {
                     entries.push((i, j, d.clone()));
                 }
             }

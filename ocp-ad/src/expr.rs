@@ -7,8 +7,8 @@
 //! `--a = a`, ...), which is what makes derivative sparsity exact. As in every symbolic AD tool,
 //! `0 * a` folds to `0` even where `a` would evaluate to infinity or NaN.
 
+use crate::fx::FxMap as HashMap;
 use std::cell::{Cell, RefCell};
-use std::collections::HashMap;
 use std::fmt;
 use std::hash::{Hash, Hasher};
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -129,6 +129,8 @@ pub(crate) enum Kind {
 pub(crate) struct Node {
     pub(crate) id: u64,
     pub(crate) kind: Kind,
+    /// Traversal stamp of the last `topo_order` that visited this node (saves a hash set).
+    mark: Cell<u64>,
 }
 
 /// A handle to a node of a hash-consed expression DAG. Cloning is cheap (reference count).
@@ -174,7 +176,7 @@ struct Interner {
 }
 
 thread_local! {
-    static INTERNER: RefCell<Interner> = RefCell::new(Interner { map: HashMap::new(), purge_at: 1 << 12 });
+    static INTERNER: RefCell<Interner> = RefCell::new(Interner { map: HashMap::default(), purge_at: 1 << 12 });
     static NEXT_ID: Cell<u64> = const { Cell::new(1) };
 }
 
@@ -184,18 +186,6 @@ fn next_id() -> u64 {
         c.set(id + 1);
         id
     })
-}
-
-fn forget(node: &Node) {
-    if let Some(key) = key_of(&node.kind) {
-        let _ = INTERNER.try_with(|i| {
-            if let Ok(mut i) = i.try_borrow_mut() {
-                if i.map.get(&key).is_some_and(|w| w.strong_count() == 0) {
-                    i.map.remove(&key);
-                }
-            }
-        });
-    }
 }
 
 fn take_children(kind: &mut Kind, stack: &mut Vec<Expr>) {
@@ -215,14 +205,17 @@ fn take_children(kind: &mut Kind, stack: &mut Vec<Expr>) {
 }
 
 impl Drop for Node {
-    // Iterative, so that dropping a long chain does not overflow the stack.
+    // Iterative, so that dropping a long chain does not overflow the stack. The interner entry
+    // (a dead `Weak`) is left behind and purged in bulk by `intern`, which is much cheaper
+    // than a hash-table removal per dropped node.
     fn drop(&mut self) {
-        forget(self);
+        if matches!(self.kind, Kind::Const(_) | Kind::Symbol(_) | Kind::Dead) {
+            return;
+        }
         let mut stack = Vec::new();
         take_children(&mut self.kind, &mut stack);
         while let Some(e) = stack.pop() {
             if let Ok(mut node) = Rc::try_unwrap(e.0) {
-                forget(&node);
                 take_children(&mut node.kind, &mut stack);
             }
         }
@@ -234,25 +227,29 @@ fn intern(kind: Kind) -> Expr {
         return Expr(Rc::new(Node {
             id: next_id(),
             kind,
+            mark: Cell::new(0),
         }));
     };
-    let found = INTERNER.with(|i| i.borrow().map.get(&key).and_then(Weak::upgrade));
-    if let Some(node) = found {
-        return Expr(node);
-    }
-    let node = Rc::new(Node {
-        id: next_id(),
-        kind,
-    });
-    INTERNER.with(|i| {
+    let found = INTERNER.with(|i| {
         let mut i = i.borrow_mut();
+        if let Some(node) = i.map.get(&key).and_then(Weak::upgrade) {
+            return Err(node);
+        }
+        let node = Rc::new(Node {
+            id: next_id(),
+            kind,
+            mark: Cell::new(0),
+        });
         i.map.insert(key, Rc::downgrade(&node));
         if i.map.len() > i.purge_at {
             i.map.retain(|_, w| w.strong_count() > 0);
             i.purge_at = (2 * i.map.len()).max(1 << 12);
         }
+        Ok(node)
     });
-    Expr(node)
+    match found {
+        Ok(node) | Err(node) => Expr(node),
+    }
 }
 
 impl Expr {
@@ -328,7 +325,9 @@ impl Expr {
 
     /// All nodes reachable from `roots`, children before parents (iterative post-order).
     pub(crate) fn topo_order(roots: &[Expr]) -> Vec<Expr> {
-        let mut seen: std::collections::HashSet<u64> = std::collections::HashSet::new();
+        // Ids are never reused, so a fresh id is a stamp no node carries yet.
+        let stamp = next_id();
+        let seen = |e: &Expr| e.0.mark.get() == stamp;
         let mut order = Vec::new();
         let mut stack: Vec<(Expr, bool)> = Vec::new();
         for r in roots.iter().rev() {
@@ -339,14 +338,18 @@ impl Expr {
                 order.push(e);
                 continue;
             }
-            if !seen.insert(e.id()) {
+            if seen(&e) {
                 continue;
             }
-            stack.push((e.clone(), true));
-            let ch: Vec<&Expr> = e.children().collect();
-            for c in ch.into_iter().rev() {
-                if !seen.contains(&c.id()) {
-                    stack.push((c.clone(), false));
+            e.0.mark.set(stamp);
+            let ch: [Option<Expr>; 3] = {
+                let mut it = e.children();
+                [it.next().cloned(), it.next().cloned(), it.next().cloned()]
+            };
+            stack.push((e, true));
+            for c in ch.into_iter().rev().flatten() {
+                if !seen(&c) {
+                    stack.push((c, false));
                 }
             }
         }
@@ -468,8 +471,12 @@ impl Expr {
                 if b.is_const(-1.0) {
                     return Expr::unary(UnOp::Neg, a);
                 }
-                if let (Some(x), Some(y)) = (neg_of(a), neg_of(b)) {
-                    return Expr::binary(BinOp::Mul, &x, &y);
+                match (neg_of(a), neg_of(b)) {
+                    (Some(x), Some(y)) => return Expr::binary(BinOp::Mul, &x, &y),
+                    // Pull negations up, where `c + -(p q)` becomes `c - p q`.
+                    (Some(x), None) => return -Expr::binary(BinOp::Mul, &x, b),
+                    (None, Some(y)) => return -Expr::binary(BinOp::Mul, a, &y),
+                    (None, None) => {}
                 }
             }
             BinOp::Div => {

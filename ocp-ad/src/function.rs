@@ -5,8 +5,8 @@
 //! (liveness from the last use of each node), so the register file stays small. Evaluation is
 //! one `match` per instruction over a caller-owned `Vec<T>`, generic over [`Scalar`].
 
+use crate::fx::{FxMap as HashMap, FxSet as HashSet};
 use std::borrow::Borrow;
-use std::collections::{HashMap, HashSet};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
@@ -52,6 +52,10 @@ enum Code {
     SubMul,
     /// `dst <- sin(r[a])`, `r[c] <- cos(r[a])`.
     SinCos,
+    /// `dst <- r[a] * r[b] + r[c] * r[d]`.
+    Dot2,
+    /// `dst <- r[a] * r[b] - r[c] * r[d]`.
+    Dot2Sub,
 }
 
 fn code_un(op: UnOp) -> Code {
@@ -94,6 +98,7 @@ struct Instr {
     a: u32,
     b: u32,
     c: u32,
+    d: u32,
 }
 
 #[derive(Debug)]
@@ -202,7 +207,7 @@ impl Function {
     ) -> Result<Function, AdError> {
         let inputs: Vec<&Expr> = inputs.iter().map(Borrow::borrow).collect();
         let outputs: Vec<Expr> = outputs.iter().map(|o| o.borrow().clone()).collect();
-        let mut reg: HashMap<u64, u32> = HashMap::new();
+        let mut reg: HashMap<u64, u32> = HashMap::default();
         for (i, x) in inputs.iter().enumerate() {
             if !x.is_symbol() {
                 return Err(AdError::NotASymbol {
@@ -256,7 +261,7 @@ impl Function {
         let pinned: HashSet<u64> = outputs.iter().map(Expr::id).collect();
         let plan = plan_instructions(&ops, &pinned);
         // Liveness: index of the last instruction reading each node.
-        let mut last_use: HashMap<u64, usize> = HashMap::new();
+        let mut last_use: HashMap<u64, usize> = HashMap::default();
         for (t, p) in plan.iter().enumerate() {
             for c in p.operands.iter().flatten() {
                 last_use.insert(c.id(), t);
@@ -267,11 +272,11 @@ impl Function {
         let mut instrs = Vec::with_capacity(plan.len());
         for (t, p) in plan.iter().enumerate() {
             let r = |x: Option<&Expr>| x.map_or(0, |x| reg[&x.id()]);
-            let [a, b, c] = p.operands;
-            let (a, b, c) = (r(a), p.imm.unwrap_or_else(|| r(b)), r(c));
+            let [a, b, c, d] = p.operands;
+            let (a, b, c, d) = (r(a), p.imm.unwrap_or_else(|| r(b)), r(c), r(d));
             // Release operands whose last reader is this instruction (dst may reuse one:
             // operands are read before dst is written).
-            let mut released: [u64; 3] = [0; 3];
+            let mut released: [u64; 4] = [0; 4];
             for (k, ch) in p.operands.iter().flatten().enumerate() {
                 let id = ch.id();
                 let reg_c = reg[&id];
@@ -306,6 +311,7 @@ impl Function {
                 a,
                 b,
                 c,
+                d,
             });
         }
         let out_regs: Vec<u32> = outputs.iter().map(|o| reg[&o.id()]).collect();
@@ -315,9 +321,17 @@ impl Function {
             let reads_b = ins.op != Code::Powi;
             let reads_c = matches!(
                 ins.op,
-                Code::Select | Code::MulAdd | Code::MulSub | Code::SubMul | Code::SinCos
+                Code::Select
+                    | Code::MulAdd
+                    | Code::MulSub
+                    | Code::SubMul
+                    | Code::SinCos
+                    | Code::Dot2
+                    | Code::Dot2Sub
             );
+            let reads_d = matches!(ins.op, Code::Dot2 | Code::Dot2Sub);
             in_range(ins.dst)
+                && (!reads_d || in_range(ins.d))
                 && in_range(ins.a)
                 && (!reads_b || in_range(ins.b))
                 && (!reads_c || in_range(ins.c))
@@ -459,7 +473,7 @@ struct Planned<'a> {
     /// Second result (the cosine of `SinCos`).
     node2: Option<&'a Expr>,
     code: Code,
-    operands: [Option<&'a Expr>; 3],
+    operands: [Option<&'a Expr>; 4],
     /// Immediate in place of operand b (the exponent of `Powi`).
     imm: Option<u32>,
 }
@@ -468,7 +482,8 @@ struct Planned<'a> {
 /// into one instruction when the product has no other use (fewer dispatches, same rounding:
 /// the fused instructions still round the product).
 fn plan_instructions<'a>(ops: &[&'a Expr], pinned: &HashSet<u64>) -> Vec<Planned<'a>> {
-    let mut uses: HashMap<u64, u32> = HashMap::with_capacity(ops.len());
+    let mut uses: HashMap<u64, u32> =
+        HashMap::with_capacity_and_hasher(ops.len(), Default::default());
     for e in ops {
         for c in e.children() {
             *uses.entry(c.id()).or_insert(0) += 1;
@@ -484,11 +499,11 @@ fn plan_instructions<'a>(ops: &[&'a Expr], pinned: &HashSet<u64>) -> Vec<Planned
             _ => None,
         }
     };
-    let mut absorbed: HashSet<u64> = HashSet::new();
+    let mut absorbed: HashSet<u64> = HashSet::default();
     let mut plan = Vec::with_capacity(ops.len());
     // sin(a) and cos(a) are computed by one instruction.
-    let mut sin_of: HashMap<u64, &'a Expr> = HashMap::new();
-    let mut cos_of: HashMap<u64, &'a Expr> = HashMap::new();
+    let mut sin_of: HashMap<u64, &'a Expr> = HashMap::default();
+    let mut cos_of: HashMap<u64, &'a Expr> = HashMap::default();
     for &e in ops {
         match e.kind() {
             Kind::Unary(UnOp::Sin, a) => {
@@ -511,7 +526,7 @@ fn plan_instructions<'a>(ops: &[&'a Expr], pinned: &HashSet<u64>) -> Vec<Planned
                     node: s,
                     node2: Some(c),
                     code: Code::SinCos,
-                    operands: [Some(a), None, None],
+                    operands: [Some(a), None, None, None],
                     imm: None,
                 });
                 continue;
@@ -519,6 +534,23 @@ fn plan_instructions<'a>(ops: &[&'a Expr], pinned: &HashSet<u64>) -> Vec<Planned
         }
         let fused = match e.kind() {
             Kind::Binary(op @ (BinOp::Add | BinOp::Sub), a, b) => {
+                if let (Some((p, q)), Some((r, t))) = (single_mul(a), single_mul(b)) {
+                    absorbed.insert(a.id());
+                    absorbed.insert(b.id());
+                    let code = if *op == BinOp::Add {
+                        Code::Dot2
+                    } else {
+                        Code::Dot2Sub
+                    };
+                    plan.push(Planned {
+                        node: e,
+                        node2: None,
+                        code,
+                        operands: [Some(p), Some(q), Some(r), Some(t)],
+                        imm: None,
+                    });
+                    continue;
+                }
                 if let Some((p, q)) = single_mul(a) {
                     absorbed.insert(a.id());
                     let code = if *op == BinOp::Add {
@@ -546,7 +578,7 @@ fn plan_instructions<'a>(ops: &[&'a Expr], pinned: &HashSet<u64>) -> Vec<Planned
                 node: e,
                 node2: None,
                 code,
-                operands: [Some(p), Some(q), Some(c)],
+                operands: [Some(p), Some(q), Some(c), None],
                 imm: None,
             }
         } else {
@@ -555,28 +587,28 @@ fn plan_instructions<'a>(ops: &[&'a Expr], pinned: &HashSet<u64>) -> Vec<Planned
                     node: e,
                     node2: None,
                     code: code_un(*op),
-                    operands: [Some(a), None, None],
+                    operands: [Some(a), None, None, None],
                     imm: None,
                 },
                 Kind::Binary(op, a, b) => Planned {
                     node: e,
                     node2: None,
                     code: code_bin(*op),
-                    operands: [Some(a), Some(b), None],
+                    operands: [Some(a), Some(b), None, None],
                     imm: None,
                 },
                 Kind::Powi(a, n) => Planned {
                     node: e,
                     node2: None,
                     code: Code::Powi,
-                    operands: [Some(a), None, None],
+                    operands: [Some(a), None, None, None],
                     imm: Some(*n as u32),
                 },
                 Kind::Select(c, a, b) => Planned {
                     node: e,
                     node2: None,
                     code: Code::Select,
-                    operands: [Some(c), Some(a), Some(b)],
+                    operands: [Some(c), Some(a), Some(b), None],
                     imm: None,
                 },
                 Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => continue,
@@ -595,7 +627,8 @@ fn plan_instructions<'a>(ops: &[&'a Expr], pinned: &HashSet<u64>) -> Vec<Planned
 /// level of a node is one more than the highest level of its operands (a valid topological
 /// order, since operands have strictly lower levels).
 fn schedule(ops: &mut [&Expr]) {
-    let mut level: HashMap<u64, u32> = HashMap::with_capacity(ops.len());
+    let mut level: HashMap<u64, u32> =
+        HashMap::with_capacity_and_hasher(ops.len(), Default::default());
     for e in ops.iter() {
         let l = e
             .children()
@@ -627,7 +660,7 @@ fn run<T: Scalar>(instrs: &[Instr], r: &mut [T]) {
         };
     }
     for ins in instrs {
-        let (a, b, c) = (ins.a, ins.b, ins.c);
+        let (a, b, c, d) = (ins.a, ins.b, ins.c, ins.d);
         let v = match ins.op {
             Code::Add => g!(a).clone() + g!(b).clone(),
             Code::Sub => g!(a).clone() - g!(b).clone(),
@@ -664,6 +697,8 @@ fn run<T: Scalar>(instrs: &[Instr], r: &mut [T]) {
             Code::MulAdd => g!(a).clone() * g!(b).clone() + g!(c).clone(),
             Code::MulSub => g!(a).clone() * g!(b).clone() - g!(c).clone(),
             Code::SubMul => g!(c).clone() - g!(a).clone() * g!(b).clone(),
+            Code::Dot2 => g!(a).clone() * g!(b).clone() + g!(c).clone() * g!(d).clone(),
+            Code::Dot2Sub => g!(a).clone() * g!(b).clone() - g!(c).clone() * g!(d).clone(),
             Code::SinCos => {
                 let (s, co) = g!(a).sin_cos();
                 // SAFETY: as above.

@@ -48,6 +48,7 @@ mod dual;
 mod error;
 mod expr;
 mod function;
+mod fx;
 pub mod linalg;
 mod scalar;
 
