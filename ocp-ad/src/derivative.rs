@@ -286,3 +286,42 @@ pub fn hessian(f: &Expr, wrt: &[Expr]) -> SparseExpr {
     let g = gradient(f, wrt);
     jacobian_filtered(&g, wrt, |i, j| i >= j)
 }
+
+/// Replace the nodes `from[i]` (usually symbols) by `to[i]` in `exprs`, rebuilding the graph
+/// with the folding constructors (so `x * y` with `y -> 0` becomes `0`). Sharing is kept: each
+/// node is rebuilt once. Errors if `from` and `to` differ in length.
+pub fn substitute(exprs: &[Expr], from: &[Expr], to: &[Expr]) -> Result<Vec<Expr>, crate::AdError> {
+    if from.len() != to.len() {
+        return Err(crate::AdError::DimensionMismatch {
+            op: "substitute",
+            lhs: (from.len(), 1),
+            rhs: (to.len(), 1),
+        });
+    }
+    let mut new: HashMap<u64, Expr> = HashMap::default();
+    for (f, t) in from.iter().zip(to) {
+        new.insert(f.id(), t.clone());
+    }
+    for e in Expr::topo_order(exprs) {
+        if new.contains_key(&e.id()) {
+            continue;
+        }
+        let m = |c: &Expr| new.get(&c.id()).cloned().unwrap_or_else(|| c.clone());
+        let changed = e.children().any(|c| new.contains_key(&c.id()));
+        if !changed {
+            continue;
+        }
+        let r = match e.kind() {
+            Kind::Unary(op, a) => Expr::unary(*op, &m(a)),
+            Kind::Binary(op, a, b) => Expr::binary(*op, &m(a), &m(b)),
+            Kind::Powi(a, n) => m(a).powi(*n),
+            Kind::Select(c, a, b) => Expr::select(&m(c), &m(a), &m(b)),
+            Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => continue,
+        };
+        new.insert(e.id(), r);
+    }
+    Ok(exprs
+        .iter()
+        .map(|e| new.get(&e.id()).cloned().unwrap_or_else(|| e.clone()))
+        .collect())
+}

@@ -1,9 +1,14 @@
 //! Compilation of expression graphs to flat tapes, and their evaluation.
 //!
-//! The tape is a list of instructions `dst <- op(a, b, c)` over a register file
-//! `[inputs | constants | temporaries]`. Temporaries are reused once their value is dead
-//! (liveness from the last use of each node), so the register file stays small. Evaluation is
-//! one `match` per instruction over a caller-owned `Vec<T>`, generic over [`Scalar`].
+//! The tape is a list of instructions `dst <- op(a, b, c, d)` over a register file
+//! `[inputs | constants | temporaries]`, one per operation node of the DAG, except that a few
+//! common patterns are fused into one instruction when the intermediate has no other use:
+//! `p q ± c`, `c - p q`, `p q ± r s` and the pair `sin a, cos a`. Fusion changes neither the
+//! operations nor their rounding (no FMA): the tape computes exactly what the graph says.
+//! Instructions are ordered by level (longest path from the inputs) and opcode, so that the
+//! interpreter's dispatch branch is predictable. Temporaries are reused once their value is
+//! dead (liveness from the last reader), so the register file stays small. Evaluation is one
+//! `match` per instruction over a caller-owned register file, generic over [`Scalar`].
 
 use crate::fx::{FxMap as HashMap, FxSet as HashSet};
 use std::borrow::Borrow;
@@ -434,6 +439,12 @@ impl Function {
             *o = r[k as usize].clone();
         }
         Ok(())
+    }
+
+    /// Call the function symbolically: its outputs as expressions of `args` (the tape run on
+    /// `Expr`), e.g. to use a compiled model inside a larger expression.
+    pub fn call(&self, args: &[Expr]) -> Result<Vec<Expr>, AdError> {
+        self.eval(args)
     }
 
     /// The symbolic image of the tape on fresh symbols named like the inputs.

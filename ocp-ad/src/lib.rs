@@ -19,11 +19,16 @@
 //!   [`Function::jacobian`] and [`Function::hessian_of_weighted_sum`] give compiled
 //!   [`SparseFunction`]s whose [`Sparsity`] is known without evaluation; the latter is
 //!   `∇²_x Σ_k w_k F_k(x)` with the weights `w` as extra inputs (an NLP passes multipliers).
+//!   [`substitute`] replaces symbols by expressions; [`Function::call`] applies a compiled
+//!   function to expressions.
 //! * **Dual numbers.** [`Dual`] (`a + b ε`, `ε² = 0`) gives directional derivatives, and
 //!   [`HyperDual`] (`a + b ε₁ + c ε₂ + d ε₁ε₂`, `ε₁² = ε₂² = 0`) gives exact second derivatives
 //!   `∂²f/∂x_i∂x_j` in the `ε₁ε₂` part.
 //! * **Linear algebra.** [`linalg`] has `Vec3`, `Mat3` with rotations, and dynamic
 //!   `Vector`/`Matrix`, all generic over `Scalar`.
+//!
+//! Evaluation cost: the tape interpreter runs a 6-joint forward kinematics about 1.7 times
+//! slower than the same code compiled natively (`benches/kinematics.rs`).
 //!
 //! ```
 //! use ocp_ad::{Expr, Function};
@@ -52,7 +57,7 @@ mod fx;
 pub mod linalg;
 mod scalar;
 
-pub use derivative::{gradient, hessian, jacobian, jvp, vjp, SparseExpr};
+pub use derivative::{gradient, hessian, jacobian, jvp, substitute, vjp, SparseExpr};
 pub use dual::{Dual, HyperDual};
 pub use error::AdError;
 pub use expr::Expr;

@@ -252,3 +252,19 @@ fn jvp_and_vjp_agree_with_jacobian() {
         assert!((wj[i].eval_tree(&x, &pt).unwrap() - s_wj).abs() < 1e-13);
     }
 }
+
+#[test]
+fn substitute_and_symbolic_call() {
+    let x = Expr::symbol("x");
+    let y = Expr::symbol("y");
+    let e = x.sin() * &y + &x;
+    let s = ocp_ad::substitute(&[e.clone()], &[y.clone()], &[Expr::constant(0.0)]).unwrap();
+    assert_eq!(s[0], x); // sin(x) * 0 + x folds to x
+    let t = Expr::symbol("t");
+    let s = ocp_ad::substitute(&[e.clone()], &[x.clone()], &[t.square()]).unwrap();
+    assert_eq!(s[0], t.square().sin() * &y + t.square());
+    assert!(ocp_ad::substitute(&[e.clone()], &[x.clone()], &[]).is_err());
+    let f = Function::new("f", &[&x, &y], &[&e]).unwrap();
+    let c = f.call(&[t.clone(), Expr::constant(2.0)]).unwrap();
+    assert_eq!(c[0], t.sin() * 2.0 + &t);
+}

@@ -280,9 +280,18 @@ fn heavy_sharing_compiles_to_linear_tapes() {
         jac.function.n_instructions(),
         hess.function.n_instructions(),
     );
-    // Linear bounds: a fixed number of instructions per step (measured 8 and 25 here).
-    assert!(nj <= 10 * steps, "jacobian tape {nj}");
-    assert!(nh <= 30 * steps, "hessian tape {nh}");
+    // Linear bounds: a fixed number of instructions per step (measured 4 and 11 here).
+    assert!(nj <= 6 * steps, "jacobian tape {nj}");
+    assert!(nh <= 15 * steps, "hessian tape {nh}");
+    // The derivative graphs themselves are linear too (measured 7 and 22 nodes per step, the chain itself included).
+    let g = gradient(&e, std::slice::from_ref(&x));
+    let h = ocp_ad::hessian(&e, std::slice::from_ref(&x));
+    let (sg, sh) = (Expr::dag_size(&g), Expr::dag_size(&h.values()));
+    eprintln!("derivative DAGs: gradient {sg} hessian {sh} nodes");
+    assert!(
+        sg <= 8 * steps && sh <= 25 * steps,
+        "gradient {sg}, hessian {sh} nodes"
+    );
     // And the derivatives are right: dual numbers through the same chain.
     let mut d = Dual::var(2.0);
     let mut hd = HyperDual::new(2.0, 1.0, 1.0, 0.0);
