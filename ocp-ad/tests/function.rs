@@ -258,12 +258,22 @@ fn substitute_and_symbolic_call() {
     let x = Expr::symbol("x");
     let y = Expr::symbol("y");
     let e = x.sin() * &y + &x;
-    let s = ocp_ad::substitute(&[e.clone()], &[y.clone()], &[Expr::constant(0.0)]).unwrap();
+    let s = ocp_ad::substitute(
+        std::slice::from_ref(&e),
+        std::slice::from_ref(&y),
+        &[Expr::constant(0.0)],
+    )
+    .unwrap();
     assert_eq!(s[0], x); // sin(x) * 0 + x folds to x
     let t = Expr::symbol("t");
-    let s = ocp_ad::substitute(&[e.clone()], &[x.clone()], &[t.square()]).unwrap();
+    let s = ocp_ad::substitute(
+        std::slice::from_ref(&e),
+        std::slice::from_ref(&x),
+        &[t.square()],
+    )
+    .unwrap();
     assert_eq!(s[0], t.square().sin() * &y + t.square());
-    assert!(ocp_ad::substitute(&[e.clone()], &[x.clone()], &[]).is_err());
+    assert!(ocp_ad::substitute(std::slice::from_ref(&e), std::slice::from_ref(&x), &[]).is_err());
     let f = Function::new("f", &[&x, &y], &[&e]).unwrap();
     let c = f.call(&[t.clone(), Expr::constant(2.0)]).unwrap();
     assert_eq!(c[0], t.sin() * 2.0 + &t);
