@@ -277,8 +277,83 @@ fn jacobian_filtered(
 }
 
 /// The Jacobian `∂y/∂x` with exact structural sparsity (column-major triplets).
+///
+/// Reverse mode (one sweep per row) when there are at least as many columns as rows, forward
+/// mode (one sweep per column) otherwise; both give the same structural pattern.
 pub fn jacobian(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
-    jacobian_filtered(outputs, wrt, |_, _| true)
+    if wrt.len() < outputs.len() {
+        jacobian_forward(outputs, wrt)
+    } else {
+        jacobian_filtered(outputs, wrt, |_, _| true)
+    }
+}
+
+/// Columns of `∂y/∂x`, one forward sweep per variable over the nodes that depend on it (its
+/// forward cone, found through parent links, so the cost is the size of the cone).
+fn jacobian_forward(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
+    let order = Expr::topo_order(outputs);
+    let pos: HashMap<u64, usize> = order.iter().enumerate().map(|(k, e)| (e.id(), k)).collect();
+    let mut parents: Vec<Vec<usize>> = vec![Vec::new(); order.len()];
+    for (k, e) in order.iter().enumerate() {
+        for c in e.children() {
+            let pc = pos[&c.id()];
+            if parents[pc].last() != Some(&k) {
+                parents[pc].push(k);
+            }
+        }
+    }
+    let mut rows_of: HashMap<u64, Vec<usize>> = HashMap::default();
+    for (i, y) in outputs.iter().enumerate() {
+        rows_of.entry(y.id()).or_default().push(i);
+    }
+    let mut entries = Vec::new();
+    let mut in_cone = vec![false; order.len()];
+    for (j, x) in wrt.iter().enumerate() {
+        let Some(&start) = pos.get(&x.id()) else {
+            continue;
+        };
+        let mut cone = vec![start];
+        in_cone[start] = true;
+        let mut k = 0;
+        while k < cone.len() {
+            for &p in &parents[cone[k]] {
+                if !in_cone[p] {
+                    in_cone[p] = true;
+                    cone.push(p);
+                }
+            }
+            k += 1;
+        }
+        cone.sort_unstable();
+        let mut tan: HashMap<u64, Expr> = HashMap::default();
+        tan.insert(x.id(), Expr::constant(1.0));
+        for &k in &cone {
+            in_cone[k] = false;
+            let e = &order[k];
+            if k != start {
+                let mut t = Expr::constant(0.0);
+                for (child, p) in partials(e) {
+                    if let Some(tc) = tan.get(&child.id()) {
+                        t += &p * tc;
+                    }
+                }
+                if !t.is_zero() {
+                    tan.insert(e.id(), t);
+                }
+            }
+            if let (Some(rows), Some(t)) = (rows_of.get(&e.id()), tan.get(&e.id())) {
+                for &i in rows {
+                    entries.push((i, j, t.clone()));
+                }
+            }
+        }
+    }
+    entries.sort_by_key(|e| (e.1, e.0));
+    SparseExpr {
+        nrows: outputs.len(),
+        ncols: wrt.len(),
+        entries,
+    }
 }
 
 /// The lower triangle (`row >= col`) of the Hessian `∇²f`: the Jacobian of the gradient graph.

@@ -205,6 +205,24 @@ proptest! {
             }
         }
 
+        // jvp (forward) columns and vjp (reverse) rows agree with the Jacobian.
+        for j in 0..n {
+            let v: Vec<Expr> = (0..n).map(|i| Expr::constant(f64::from(u8::from(i == j)))).collect();
+            let col = ocp_ad::jvp(&y, &syms, &v);
+            for k in 0..m {
+                let c = col[k].eval_tree(&syms, &x).unwrap();
+                prop_assert!(close(c, jd[k][j], 1e-10), "jvp ({k},{j}) {} vs {}", c, jd[k][j]);
+            }
+        }
+        for k in 0..m {
+            let w: Vec<Expr> = (0..m).map(|i| Expr::constant(f64::from(u8::from(i == k)))).collect();
+            let row = ocp_ad::vjp(&y, &syms, &w);
+            for j in 0..n {
+                let c = row[j].eval_tree(&syms, &x).unwrap();
+                prop_assert!(close(c, jd[k][j], 1e-10), "vjp ({k},{j}) {} vs {}", c, jd[k][j]);
+            }
+        }
+
         // Hessian of sum_k w_k y_k: symbolic (lower) = hyper-duals = FD of the gradient;
         // the full symbolic Hessian is symmetric.
         let w: Vec<f64> = (0..m).map(|k| 0.5 + 0.7 * k as f64).collect();
