@@ -61,13 +61,18 @@ impl SparseExpr {
     }
 }
 
-/// Local partial derivatives `∂e/∂child` of one node (children may repeat, e.g. `a * a`).
-fn partials(e: &Expr) -> Vec<(Expr, Expr)> {
+/// Local partial derivatives `∂e/∂child` of one node, for the children where `need` holds
+/// (children may repeat, e.g. `a * a`). Skipping the others avoids building expressions that
+/// would be thrown away.
+fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Vec<(Expr, Expr)> {
     let one = || Expr::constant(1.0);
     let zero = || Expr::constant(0.0);
     match e.kind() {
         Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => vec![],
         Kind::Unary(op, a) => {
+            if !need(a) {
+                return vec![];
+            }
             let d = match op {
                 UnOp::Neg => Expr::constant(-1.0),
                 UnOp::Sin => a.cos(),
@@ -88,39 +93,86 @@ fn partials(e: &Expr) -> Vec<(Expr, Expr)> {
             vec![(a.clone(), d)]
         }
         Kind::Powi(a, n) => {
+            if !need(a) {
+                return vec![];
+            }
             let d = f64::from(*n) * a.powi(n - 1);
             vec![(a.clone(), d)]
         }
-        Kind::Binary(op, a, b) => match op {
-            BinOp::Add => vec![(a.clone(), one()), (b.clone(), one())],
-            BinOp::Sub => vec![(a.clone(), one()), (b.clone(), Expr::constant(-1.0))],
-            BinOp::Mul => vec![(a.clone(), b.clone()), (b.clone(), a.clone())],
-            BinOp::Div => vec![(a.clone(), 1.0 / b), (b.clone(), -(e / b))],
-            BinOp::Pow => {
-                let mut v = vec![(a.clone(), b * a.pow(&(b - 1.0)))];
-                if b.as_constant().is_none() {
-                    v.push((b.clone(), e * a.ln()));
+        Kind::Binary(op, a, b) => {
+            let (na, nb) = (need(a), need(b));
+            let mut v = Vec::with_capacity(2);
+            match op {
+                BinOp::Add | BinOp::Sub => {
+                    if na {
+                        v.push((a.clone(), one()));
+                    }
+                    if nb {
+                        let s = if *op == BinOp::Add { 1.0 } else { -1.0 };
+                        v.push((b.clone(), Expr::constant(s)));
+                    }
                 }
-                v
+                BinOp::Mul => {
+                    if na {
+                        v.push((a.clone(), b.clone()));
+                    }
+                    if nb {
+                        v.push((b.clone(), a.clone()));
+                    }
+                }
+                BinOp::Div => {
+                    if na {
+                        v.push((a.clone(), 1.0 / b));
+                    }
+                    if nb {
+                        v.push((b.clone(), -(e / b)));
+                    }
+                }
+                BinOp::Pow => {
+                    if na {
+                        v.push((a.clone(), b * a.pow(&(b - 1.0))));
+                    }
+                    if nb && b.as_constant().is_none() {
+                        v.push((b.clone(), e * a.ln()));
+                    }
+                }
+                BinOp::Atan2 => {
+                    // e = atan2(a = y, b = x)
+                    if na || nb {
+                        let r2 = a.square() + b.square();
+                        if na {
+                            v.push((a.clone(), b / &r2));
+                        }
+                        if nb {
+                            v.push((b.clone(), -(a / &r2)));
+                        }
+                    }
+                }
+                BinOp::Min | BinOp::Max => {
+                    // min: a if a < b, i.e. b - a > 0; max: a if a - b > 0.
+                    if na || nb {
+                        let c = if *op == BinOp::Min { b - a } else { a - b };
+                        if na {
+                            v.push((a.clone(), Expr::select(&c, &one(), &zero())));
+                        }
+                        if nb {
+                            v.push((b.clone(), Expr::select(&c, &zero(), &one())));
+                        }
+                    }
+                }
             }
-            BinOp::Atan2 => {
-                // e = atan2(a = y, b = x)
-                let r2 = a.square() + b.square();
-                vec![(a.clone(), b / &r2), (b.clone(), -(a / &r2))]
+            v
+        }
+        Kind::Select(c, a, b) => {
+            let mut v = Vec::with_capacity(2);
+            if need(a) {
+                v.push((a.clone(), Expr::select(c, &one(), &zero())));
             }
-            BinOp::Min | BinOp::Max => {
-                // min: a if a < b, i.e. b - a > 0; max: a if a - b > 0.
-                let c = if *op == BinOp::Min { b - a } else { a - b };
-                vec![
-                    (a.clone(), Expr::select(&c, &one(), &zero())),
-                    (b.clone(), Expr::select(&c, &zero(), &one())),
-                ]
+            if need(b) {
+                v.push((b.clone(), Expr::select(c, &zero(), &one())));
             }
-        },
-        Kind::Select(c, a, b) => vec![
-            (a.clone(), Expr::select(c, &one(), &zero())),
-            (b.clone(), Expr::select(c, &zero(), &one())),
-        ],
+            v
+        }
     }
 }
 
@@ -154,7 +206,7 @@ fn reverse_sweep(
         if a.is_zero() {
             continue;
         }
-        for (child, p) in partials(e) {
+        for (child, p) in partials(e, |c| active.contains(&c.id())) {
             if active.contains(&child.id()) {
                 accumulate(&mut adj, child.id(), &a * &p);
             }
@@ -208,7 +260,7 @@ pub fn jvp(outputs: &[Expr], wrt: &[Expr], v: &[Expr]) -> Vec<Expr> {
             continue;
         }
         let mut t = Expr::constant(0.0);
-        for (child, p) in partials(e) {
+        for (child, p) in partials(e, |c| tan.contains_key(&c.id())) {
             if let Some(tc) = tan.get(&child.id()) {
                 t += &p * tc;
             }
@@ -332,7 +384,7 @@ fn jacobian_forward(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
             let e = &order[k];
             if k != start {
                 let mut t = Expr::constant(0.0);
-                for (child, p) in partials(e) {
+                for (child, p) in partials(e, |c| tan.contains_key(&c.id())) {
                     if let Some(tc) = tan.get(&child.id()) {
                         t += &p * tc;
                     }

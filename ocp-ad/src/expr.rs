@@ -176,7 +176,9 @@ struct Interner {
 }
 
 thread_local! {
-    static INTERNER: RefCell<Interner> = RefCell::new(Interner { map: HashMap::default(), purge_at: 1 << 12 });
+    static INTERNER: RefCell<Interner> = const {
+        RefCell::new(Interner { map: HashMap::with_hasher(crate::fx::FxBuild::new()), purge_at: 1 << 12 })
+    };
     static NEXT_ID: Cell<u64> = const { Cell::new(1) };
 }
 

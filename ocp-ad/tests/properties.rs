@@ -8,6 +8,8 @@
 //! case is finite; points near a kink (abs, sign, min, max, select, the atan2 cut) are skipped
 //! for finite differences.
 
+#![allow(clippy::needless_range_loop)] // index loops mirror the matrix notation
+
 use ocp_ad::{gradient, jacobian, Dual, Expr, Function, HyperDual, Scalar};
 use proptest::prelude::*;
 
