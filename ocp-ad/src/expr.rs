@@ -789,15 +789,47 @@ fn write_expr(e: &Expr, f: &mut fmt::Formatter<'_>) -> fmt::Result {
 }
 
 impl fmt::Display for Expr {
-    /// Infix text such as `sin(x) * y + 2`; shared sub-expressions are printed in full.
+    /// Infix text such as `sin(x) * y + 2`; shared sub-expressions are printed in full, so the
+    /// text of a DAG with heavy sharing can be exponentially long (`Debug` is truncated).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write_expr(self, f)
     }
 }
 
+/// A writer that accepts at most `room` bytes, then fails (which stops the printing).
+struct Limited {
+    s: String,
+    room: usize,
+}
+
+impl fmt::Write for Limited {
+    fn write_str(&mut self, x: &str) -> fmt::Result {
+        if x.len() > self.room {
+            let mut cut = self.room;
+            while !x.is_char_boundary(cut) {
+                cut -= 1;
+            }
+            self.s.push_str(&x[..cut]);
+            self.room = 0;
+            return Err(fmt::Error);
+        }
+        self.s.push_str(x);
+        self.room -= x.len();
+        Ok(())
+    }
+}
+
 impl fmt::Debug for Expr {
+    /// The infix text, cut after 400 bytes (printing a DAG with heavy sharing as a tree can be
+    /// exponentially long, and `Debug` ends up in assertion messages).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "Expr({self})")
+        use fmt::Write;
+        let mut w = Limited {
+            s: String::new(),
+            room: 400,
+        };
+        let complete = write!(w, "{self}").is_ok();
+        write!(f, "Expr({}{})", w.s, if complete { "" } else { " ..." })
     }
 }
 

@@ -144,3 +144,15 @@ fn dynamic_matrices_check_shapes() {
     assert!(a.to_scalar().is_err());
     assert_eq!(a.get(5, 0), None);
 }
+
+#[test]
+fn debug_of_a_huge_shared_dag_is_truncated() {
+    let x = Expr::symbol("x");
+    let mut e = x.clone();
+    for _ in 0..200 {
+        e = e.sin() * &e; // as a tree: 2^200 nodes
+    }
+    let s = format!("{e:?}");
+    assert!(s.len() < 500 && s.ends_with(" ...)"), "{s}");
+    assert_eq!(format!("{:?}", x.sin()), "Expr(sin(x))");
+}

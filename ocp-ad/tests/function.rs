@@ -278,3 +278,26 @@ fn substitute_and_symbolic_call() {
     let c = f.call(&[t.clone(), Expr::constant(2.0)]).unwrap();
     assert_eq!(c[0], t.sin() * 2.0 + &t);
 }
+
+#[test]
+fn sparsity_positions_and_column_pointers() {
+    let p = ocp_ad::Sparsity {
+        nrows: 3,
+        ncols: 3,
+        rows: vec![0, 2, 1, 0, 2],
+        cols: vec![0, 0, 1, 2, 2],
+    };
+    assert_eq!(p.col_ptrs(), vec![0, 2, 3, 5]);
+    assert_eq!(p.position(2, 0), Some(1));
+    assert_eq!(p.position(1, 1), Some(2));
+    assert_eq!(p.position(2, 2), Some(4));
+    assert_eq!(p.position(1, 0), None);
+    let unsorted = ocp_ad::Sparsity {
+        nrows: 2,
+        ncols: 2,
+        rows: vec![1, 0],
+        cols: vec![1, 0],
+    };
+    assert_eq!(unsorted.position(0, 0), Some(1));
+    assert_eq!(unsorted.position(0, 1), None);
+}
