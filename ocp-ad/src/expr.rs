@@ -456,6 +456,10 @@ impl Expr {
                 if let Some(y) = neg_of(b) {
                     return Expr::binary(BinOp::Add, a, &y);
                 }
+                if let Some(x) = neg_of(a) {
+                    // Pull the negation up, where an enclosing sum absorbs it.
+                    return -Expr::binary(BinOp::Add, &x, b);
+                }
             }
             BinOp::Mul => {
                 if a.is_zero() || b.is_zero() {
@@ -493,6 +497,12 @@ impl Expr {
                 }
                 if a == b {
                     return Expr::constant(1.0);
+                }
+                match (neg_of(a), neg_of(b)) {
+                    (Some(x), Some(y)) => return Expr::binary(BinOp::Div, &x, &y),
+                    (Some(x), None) => return -Expr::binary(BinOp::Div, &x, b),
+                    (None, Some(y)) => return -Expr::binary(BinOp::Div, a, &y),
+                    (None, None) => {}
                 }
             }
             BinOp::Pow => {

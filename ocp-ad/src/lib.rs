@@ -27,7 +27,7 @@
 //! * **Linear algebra.** [`linalg`] has `Vec3`, `Mat3` with rotations, and dynamic
 //!   `Vector`/`Matrix`, all generic over `Scalar`.
 //!
-//! Evaluation cost: the tape interpreter runs a 6-joint forward kinematics about 1.7 times
+//! Evaluation cost: the tape interpreter runs a 6-joint forward kinematics about 1.6 times
 //! slower than the same code compiled natively (`benches/kinematics.rs`).
 //!
 //! ```
