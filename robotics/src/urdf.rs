@@ -1,0 +1,208 @@
+//! Serial chains from URDF text (parsed with the `urdf-rs` crate).
+//!
+//! The chain runs from the URDF's root link to a chosen tip link. Links attached by fixed
+//! joints (flange, tool frames, payloads) are lumped into the moving link they hang from, and
+//! each becomes a named [`Frame`]. A moving joint that branches off the chain is an error:
+//! silently dropping its mass would give wrong dynamics.
+
+use std::collections::HashMap;
+
+use crate::error::RoboticsError;
+use crate::model::{Chain, Frame, Inertial, Joint, JointKind, JointLimits, Link, GRAVITY};
+use crate::spatial::Transform;
+
+fn pose(p: &urdf_rs::Pose) -> Transform<f64> {
+    Transform::from_xyz_rpy(p.xyz.0, p.rpy.0)
+}
+
+fn inertial(l: &urdf_rs::Link) -> Inertial {
+    let i = &l.inertial.inertia;
+    let local = Inertial {
+        mass: l.inertial.mass.value,
+        com: [0.0; 3],
+        inertia: [
+            [i.ixx, i.ixy, i.ixz],
+            [i.ixy, i.iyy, i.iyz],
+            [i.ixz, i.iyz, i.izz],
+        ],
+    };
+    local.transformed(&pose(&l.inertial.origin))
+}
+
+fn finite_or(v: f64, default: f64) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        default
+    }
+}
+
+struct Builder<'a> {
+    robot: &'a urdf_rs::Robot,
+    children: HashMap<&'a str, Vec<&'a urdf_rs::Joint>>,
+    links: HashMap<&'a str, &'a urdf_rs::Link>,
+    chain: Chain,
+}
+
+impl<'a> Builder<'a> {
+    /// Lumps the link `name` (pose `acc` in moving link `at`) and its fixed subtree, skipping
+    /// `on_path` (the next link of the chain, handled by the caller).
+    fn lump(
+        &mut self,
+        name: &str,
+        at: Option<usize>,
+        acc: &Transform<f64>,
+        on_path: Option<&str>,
+    ) -> Result<(), RoboticsError> {
+        let link = self.links.get(name).copied();
+        if let (Some(i), Some(l)) = (at, link) {
+            let body = inertial(l).transformed(acc);
+            self.chain.links[i].inertial = self.chain.links[i].inertial.combined(&body);
+        }
+        self.chain.frames.push(Frame {
+            name: name.to_string(),
+            link: at,
+            transform: acc.clone(),
+        });
+        let kids: Vec<&urdf_rs::Joint> = self.children.get(name).cloned().unwrap_or_default();
+        for j in kids {
+            if Some(j.child.link.as_str()) == on_path {
+                continue;
+            }
+            if j.joint_type != urdf_rs::JointType::Fixed {
+                return Err(RoboticsError::InvalidModel(format!(
+                    "moving joint `{}` branches off the serial chain at link `{name}`",
+                    j.name
+                )));
+            }
+            let t = acc.compose(&pose(&j.origin));
+            self.lump(&j.child.link, at, &t, None)?;
+        }
+        Ok(())
+    }
+}
+
+impl Chain {
+    /// A serial chain from URDF text, from the root link to the link `tip`.
+    pub fn from_urdf_str(xml: &str, tip: &str) -> Result<Chain, RoboticsError> {
+        let robot =
+            urdf_rs::read_from_string(xml).map_err(|e| RoboticsError::Urdf(e.to_string()))?;
+        Self::from_urdf(&robot, tip)
+    }
+
+    /// A serial chain from a parsed URDF, from the root link to the link `tip`.
+    pub fn from_urdf(robot: &urdf_rs::Robot, tip: &str) -> Result<Chain, RoboticsError> {
+        let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
+        let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
+        for j in &robot.joints {
+            if parent_joint.insert(j.child.link.as_str(), j).is_some() {
+                return Err(RoboticsError::InvalidModel(format!(
+                    "link `{}` has two parent joints",
+                    j.child.link
+                )));
+            }
+            children.entry(j.parent.link.as_str()).or_default().push(j);
+        }
+        let links: HashMap<&str, &urdf_rs::Link> =
+            robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
+        if !links.contains_key(tip) {
+            return Err(RoboticsError::UnknownLink(tip.to_string()));
+        }
+        // Path from the tip up to the root.
+        let mut path: Vec<&urdf_rs::Joint> = Vec::new();
+        let mut cur = tip;
+        while let Some(j) = parent_joint.get(cur) {
+            if path.len() > robot.joints.len() {
+                return Err(RoboticsError::InvalidModel(
+                    "the joint graph has a cycle".into(),
+                ));
+            }
+            path.push(j);
+            cur = j.parent.link.as_str();
+        }
+        path.reverse();
+        let root = cur;
+        let mut b = Builder {
+            robot,
+            children,
+            links,
+            chain: Chain {
+                name: robot.name.clone(),
+                base_name: root.to_string(),
+                base: Transform::identity(),
+                joints: Vec::new(),
+                links: Vec::new(),
+                frames: Vec::new(),
+                gravity: GRAVITY,
+            },
+        };
+        let _ = b.robot;
+        // Walk down: `at` is the current moving link, `acc` the pose of the current URDF link
+        // in it.
+        let mut at: Option<usize> = None;
+        let mut acc = Transform::identity();
+        let mut link_name = root;
+        for (k, j) in path.iter().enumerate() {
+            let next = Some(j.child.link.as_str());
+            // Lump the current link's fixed side branches (not the next link on the path).
+            b.lump(link_name, at, &acc, next)?;
+            let origin = acc.compose(&pose(&j.origin));
+            let kind = match j.joint_type {
+                urdf_rs::JointType::Fixed => None,
+                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                    Some(JointKind::Revolute)
+                }
+                urdf_rs::JointType::Prismatic => Some(JointKind::Prismatic),
+                ref other => {
+                    return Err(RoboticsError::UnsupportedJoint {
+                        name: j.name.clone(),
+                        kind: format!("{other:?}"),
+                    })
+                }
+            };
+            match kind {
+                None => acc = origin,
+                Some(kind) => {
+                    let a = j.axis.xyz.0;
+                    let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+                    if !(n > 0.0) {
+                        return Err(RoboticsError::InvalidModel(format!(
+                            "joint `{}` has a zero axis",
+                            j.name
+                        )));
+                    }
+                    let continuous = j.joint_type == urdf_rs::JointType::Continuous;
+                    let l = &j.limit;
+                    let limits = JointLimits {
+                        lower: if continuous {
+                            f64::NEG_INFINITY
+                        } else {
+                            l.lower
+                        },
+                        upper: if continuous { f64::INFINITY } else { l.upper },
+                        velocity: finite_or(l.velocity, f64::INFINITY),
+                        effort: finite_or(l.effort, f64::INFINITY),
+                    };
+                    b.chain.joints.push(Joint {
+                        name: j.name.clone(),
+                        kind,
+                        origin,
+                        axis: [a[0] / n, a[1] / n, a[2] / n],
+                        limits,
+                    });
+                    b.chain.links.push(Link {
+                        name: j.child.link.clone(),
+                        inertial: Inertial::zero(),
+                    });
+                    at = Some(b.chain.links.len() - 1);
+                    acc = Transform::identity();
+                }
+            }
+            link_name = j.child.link.as_str();
+            let _ = k;
+        }
+        // The tip link and everything fixed below it.
+        b.lump(link_name, at, &acc, None)?;
+        Ok(b.chain)
+    }
+}
