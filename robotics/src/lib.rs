@@ -20,6 +20,7 @@ pub mod error;
 pub mod kinematics;
 pub mod model;
 pub mod models;
+pub mod pvd;
 pub mod scalar;
 pub mod spatial;
 pub mod urdf;
