@@ -1,2 +1,4 @@
 //! ocp-transcribe: direct transcription of optimal control problems into sparse NLPs.
 #![warn(missing_docs)]
+
+pub mod chebyshev;
