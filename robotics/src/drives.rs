@@ -9,6 +9,7 @@
 //! i.e. the motor torque referred to the joint side; its time derivative is
 //! `R τ̇_m = R J_m R q⃛ + τ̇` (5.42b).
 
+use ocp_ad::Dual;
 use serde::Deserialize;
 
 use crate::dynamics::{bias_torques, inverse_dynamics, mass_matrix, solve_spd};
@@ -194,5 +195,28 @@ impl Drives {
             .map(|(t, h)| t.clone() - h)
             .collect();
         solve_spd(&m, &rhs)
+    }
+
+    /// Scaled motor torque rate `R τ̇_m = R J_m R q⃛ + τ̇` (5.42b) along a motion passing
+    /// through `(q, q̇, q̈, q⃛)`: the exact time derivative of [`Self::scaled_motor_torque`],
+    /// by forward-mode dual numbers through the inverse dynamics (`q + q̇ ε`, `q̇ + q̈ ε`,
+    /// `q̈ + q⃛ ε`).
+    pub fn scaled_torque_rate(
+        &self,
+        chain: &Chain,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        qddd: &[f64],
+    ) -> Result<Vec<f64>, RoboticsError> {
+        chain.check_len("qddd", qddd.len())?;
+        chain.check_len("qdd", qdd.len())?;
+        chain.check_len("qd", qd.len())?;
+        chain.check_len("q", q.len())?;
+        let dual = |a: &[f64], b: &[f64]| -> Vec<Dual> {
+            a.iter().zip(b).map(|(&x, &y)| Dual::new(x, y)).collect()
+        };
+        let t = self.scaled_motor_torque(chain, &dual(q, qd), &dual(qd, qdd), &dual(qdd, qddd))?;
+        Ok(t.into_iter().map(|d| d.du).collect())
     }
 }
