@@ -3,6 +3,7 @@
 //! evaluation time), with ratios against RNEA on f64 in the same process.
 //!
 //! Run: `cargo bench -p robotics --bench dynamics`.
+#![allow(clippy::needless_range_loop)]
 
 use std::hint::black_box;
 use std::time::Instant;

@@ -155,7 +155,7 @@ impl SphereModel {
                     chain.dof()
                 )));
             }
-            if !(s.radius >= 0.0) {
+            if s.radius.is_nan() || s.radius < 0.0 {
                 return Err(RoboticsError::InvalidModel(format!(
                     "sphere `{}` has a negative radius",
                     s.name
@@ -169,7 +169,7 @@ impl SphereModel {
                 )));
             }
         }
-        if !(self.epsilon >= 0.0) {
+        if self.epsilon.is_nan() || self.epsilon < 0.0 {
             return Err(RoboticsError::InvalidModel("epsilon must be >= 0".into()));
         }
         Ok(())

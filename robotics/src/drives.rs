@@ -52,13 +52,17 @@ impl Drives {
     pub fn from_toml_str(text: &str) -> Result<Drives, RoboticsError> {
         let d: Drives = toml::from_str(text).map_err(|e| RoboticsError::Drives(e.to_string()))?;
         for (i, dr) in d.drive.iter().enumerate() {
-            if !(dr.gear_ratio > 0.0) || !(dr.rotor_inertia >= 0.0) {
+            if dr.gear_ratio.is_nan()
+                || dr.gear_ratio <= 0.0
+                || dr.rotor_inertia.is_nan()
+                || dr.rotor_inertia < 0.0
+            {
                 return Err(RoboticsError::Drives(format!(
                     "drive {i} (`{}`): gear ratio must be > 0 and rotor inertia >= 0",
                     dr.joint
                 )));
             }
-            if !(dr.position_min_deg < dr.position_max_deg) {
+            if dr.position_min_deg.is_nan() || dr.position_min_deg >= dr.position_max_deg {
                 return Err(RoboticsError::Drives(format!(
                     "drive {i} (`{}`): position_min_deg must be below position_max_deg",
                     dr.joint

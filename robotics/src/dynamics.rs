@@ -363,7 +363,7 @@ pub fn solve_spd<T: Scalar>(a: &[Vec<T>], b: &[T]) -> Result<Vec<T>, RoboticsErr
             dj -= l[j][k].clone() * l[j][k].clone() * d[k].clone();
         }
         if let Some(v) = dj.to_f64() {
-            if !(v > 0.0) {
+            if v.is_nan() || v <= 0.0 {
                 return Err(RoboticsError::NotPositiveDefinite { index: j, value: v });
             }
         }

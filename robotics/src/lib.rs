@@ -12,6 +12,8 @@
 //! Everything that describes the robot is generic over [`Scalar`], so one code path gives `f64`
 //! numbers for simulation and symbolic graphs for the optimiser.
 #![warn(missing_docs)]
+// Index loops mirror the matrix formulas (i, j, k as in the equations).
+#![allow(clippy::needless_range_loop)]
 
 pub mod collision;
 pub mod drives;

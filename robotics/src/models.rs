@@ -6,6 +6,8 @@
 //! robot geometry are **estimates** (no official figures exist); the limits are the thesis's
 //! Tables 5.1 and 5.2.
 
+use std::f64::consts::FRAC_PI_3;
+
 use crate::collision::{LinkSphere, Sphere, SphereModel, WorkspaceBox};
 use crate::drives::Drives;
 use crate::error::RoboticsError;
@@ -167,10 +169,12 @@ pub const WAFER_LIMITS: WaferLimits = WaferLimits {
 
 /// Loading port on the lower wall: wafer centre (0, -0.25), heading -90°, arm folded.
 pub const WAFER_PORT_LOWER: [f64; 3] = [-3.0582, 2.9747, -1.4874];
-/// Right port: wafer centre (0.50, 0), heading 0° (test case 1's target).
-pub const WAFER_PORT_RIGHT: [f64; 3] = [-1.0472, 2.0944, -1.0472];
-/// Left port: wafer centre (-0.50, 0), heading 180° (test case 2's target).
-pub const WAFER_PORT_LEFT: [f64; 3] = [-4.1888, 2.0944, -1.0472];
+/// Right port: wafer centre (0.50, 0), heading 0° (test case 1's target):
+/// (-π/3, 2π/3, -π/3), which the issue prints as (-1.0472, 2.0944, -1.0472).
+pub const WAFER_PORT_RIGHT: [f64; 3] = [-FRAC_PI_3, 2.0 * FRAC_PI_3, -FRAC_PI_3];
+/// Left port: wafer centre (-0.50, 0), heading 180° (test case 2's target):
+/// (-4π/3, 2π/3, -π/3), printed as (-4.1888, 2.0944, -1.0472).
+pub const WAFER_PORT_LEFT: [f64; 3] = [-4.0 * FRAC_PI_3, 2.0 * FRAC_PI_3, -FRAC_PI_3];
 
 /// The planar wafer-handling robot: three revolute joints about z at the base, elbow and wrist;
 /// frame `wafer` at the wafer centre on link 3. Massless (the thesis plans it kinematically).

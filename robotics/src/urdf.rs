@@ -165,7 +165,7 @@ impl Chain {
                 Some(kind) => {
                     let a = j.axis.xyz.0;
                     let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-                    if !(n > 0.0) {
+                    if n.is_nan() || n <= 0.0 {
                         return Err(RoboticsError::InvalidModel(format!(
                             "joint `{}` has a zero axis",
                             j.name

@@ -1,6 +1,7 @@
 //! Sphere models: the ports are collision-free, the straight joint-space lines between them run
 //! into the corner spheres / the obstacle (as the thesis's initial guesses do), and the
 //! constraint rows agree with the clearances.
+#![allow(clippy::needless_range_loop)]
 
 use robotics::collision::SphereModel;
 use robotics::model::Chain;

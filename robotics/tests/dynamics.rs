@@ -2,6 +2,7 @@
 //! inverse dynamics are inverse to each other, Ṁ - 2C is skew-symmetric, energy is conserved in
 //! a free simulation, gravity is the gradient of the potential, the URDF and DH models have the
 //! same dynamics, and RNEA and CRBA match Pinocchio's reference values.
+#![allow(clippy::needless_range_loop)]
 
 use robotics::drives::Drives;
 use robotics::dynamics::*;

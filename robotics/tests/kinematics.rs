@@ -1,6 +1,7 @@
 //! Kinematics: the URDF and DH models of the M-16iB agree, the flange is where robot-models.md
 //! says, the wafer ports map to their wafer centres, and the analytic Jacobians and point
 //! accelerations equal finite differences.
+#![allow(clippy::needless_range_loop)]
 
 use robotics::kinematics::{
     angular_velocity_local, frame_pose, jacobian, link_motions, link_poses, point_acceleration,

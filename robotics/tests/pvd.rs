@@ -1,6 +1,7 @@
 //! The path-velocity-decomposition baseline of the wafer robot: collision-free, within every
 //! limit of Table 5.1 on a dense sampling, rest to rest, and no faster than the jerk-only
 //! lower bound.
+#![allow(clippy::needless_range_loop)]
 
 use robotics::models::*;
 use robotics::pvd::{wafer_baseline, SCurve};

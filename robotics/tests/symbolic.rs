@@ -1,5 +1,6 @@
 //! The same generic robot code on `Expr` (compiled with ocp-ad) and on dual numbers gives the
 //! `f64` numbers and their exact derivatives.
+#![allow(clippy::needless_range_loop)]
 
 use ocp_ad::{Dual, Expr, Function};
 use robotics::dynamics::{inverse_dynamics, mass_matrix};
