@@ -3,6 +3,7 @@
 //!
 //! - [`model`], [`urdf`]: serial chains from URDF or standard DH tables;
 //! - [`kinematics`]: link poses, point velocities and accelerations, geometric Jacobians;
+//!   [`ik`]: numerical inverse kinematics;
 //! - [`dynamics`]: inverse dynamics (RNEA), mass matrix (CRBA), gravity and Coriolis terms,
 //!   forward dynamics; [`drives`]: gear ratios and rotor inertias (5.38), (6.2);
 //! - [`collision`]: sphere models and the collision constraints (5.10), (5.36e)-(5.36f),
@@ -19,6 +20,7 @@ pub mod collision;
 pub mod drives;
 pub mod dynamics;
 pub mod error;
+pub mod ik;
 pub mod kinematics;
 pub mod model;
 pub mod models;

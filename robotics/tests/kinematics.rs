@@ -226,3 +226,69 @@ fn bad_input_is_an_error_not_a_panic() {
     assert!(robotics::model::Chain::from_urdf_str("<robot", "tool0").is_err());
     assert!(robotics::model::Chain::from_urdf_str(M16IB20_URDF, "nowhere").is_err());
 }
+
+#[test]
+fn inverse_kinematics_recovers_chapter_6_reference_poses() {
+    use robotics::ik::{inverse_kinematics, IkTarget};
+    let chain = m16ib20().unwrap();
+    // Tool pointing down (flange normal, link 6's +x, along -z), tool X (link 6's +y) along +x.
+    let down = [[0.0, 1.0, 0.0], [0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]];
+    let q_init: Vec<f64> = [0.0, 20.0, -20.0, 0.0, -50.0, -90.0]
+        .iter()
+        .map(|d: &f64| d.to_radians())
+        .collect();
+    for (x, expect) in [
+        (0.75, [0.0, 2.98, -46.13, 0.0, -40.89, -90.0]),
+        (1.45, [0.0, 49.71, 24.64, 0.0, -64.93, -90.0]),
+    ] {
+        let target = IkTarget {
+            link: 5,
+            point: [0.10, 0.0, 0.0],
+            position: [x, 0.0, 0.60],
+            rotation: Some(down),
+        };
+        let q = inverse_kinematics(&chain, &target, &q_init, 1e-10, 200).unwrap();
+        for (a, b) in q.iter().zip(expect) {
+            // Issue 7 prints the angles to 0.01 deg.
+            assert!(
+                (a.to_degrees() - b).abs() < 0.01,
+                "{:?} vs {expect:?}",
+                q.iter().map(|v| v.to_degrees()).collect::<Vec<_>>()
+            );
+        }
+        let p = point_position(&chain, &q, 5, [0.10, 0.0, 0.0]).unwrap();
+        assert!(close(p.x, x, 1e-9) && close(p.y, 0.0, 1e-9) && close(p.z, 0.60, 1e-9));
+    }
+    // Out of reach: an error, not a panic.
+    let far = IkTarget {
+        link: 5,
+        point: [0.0; 3],
+        position: [5.0, 0.0, 0.0],
+        rotation: None,
+    };
+    assert!(inverse_kinematics(&chain, &far, &q_init, 1e-10, 100).is_err());
+}
+
+#[test]
+fn rotation_vector_inverts_rodrigues() {
+    use robotics::ik::rotation_vector;
+    use robotics::spatial::Mat3;
+    for (axis, angle) in [
+        ([0.0, 0.0, 1.0], 0.3),
+        ([0.6, 0.0, 0.8], 2.0),
+        ([0.0, 1.0, 0.0], 3.14159),
+        ([1.0, 0.0, 0.0], 1e-12),
+        ([0.0, 0.0, -1.0], 4e-9),
+        ([0.48, 0.6, 0.64], 2.5),
+        ([0.0, 0.6, -0.8], 3.0),
+    ] {
+        let r = Mat3::rot_axis(axis, &angle);
+        let v = rotation_vector(&r.m);
+        for k in 0..3 {
+            assert!(
+                close(v[k], axis[k] * angle, 1e-6),
+                "{v:?} vs {axis:?} * {angle}"
+            );
+        }
+    }
+}
