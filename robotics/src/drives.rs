@@ -9,7 +9,7 @@
 //! i.e. the motor torque referred to the joint side; its time derivative is
 //! `R τ̇_m = R J_m R q⃛ + τ̇` (5.42b).
 
-use ocp_ad::Dual;
+use ocp_ad::{Dual, Expr};
 use serde::Deserialize;
 
 use crate::dynamics::{bias_torques, inverse_dynamics, mass_matrix, solve_spd};
@@ -222,5 +222,28 @@ impl Drives {
         };
         let t = self.scaled_motor_torque(chain, &dual(q, qd), &dual(qd, qdd), &dual(qdd, qddd))?;
         Ok(t.into_iter().map(|d| d.du).collect())
+    }
+
+    /// The symbolic scaled torque rate `R τ̇_m = R J_m R q⃛ + τ̇` (5.42b), with
+    /// `τ̇ = ∂τ/∂q q̇ + ∂τ/∂q̇ q̈ + ∂τ/∂q̈ q⃛` by a symbolic Jacobian-vector product. `q`, `qd`,
+    /// `qdd` must be symbols (the state); `qddd` any expressions.
+    pub fn scaled_torque_rate_expr(
+        &self,
+        chain: &Chain,
+        q: &[Expr],
+        qd: &[Expr],
+        qdd: &[Expr],
+        qddd: &[Expr],
+    ) -> Result<Vec<Expr>, RoboticsError> {
+        chain.check_len("qddd", qddd.len())?;
+        if let Some(x) = q.iter().chain(qd).chain(qdd).find(|x| !x.is_symbol()) {
+            return Err(RoboticsError::InvalidModel(format!(
+                "scaled_torque_rate_expr needs symbols for q, qd, qdd, got `{x}`"
+            )));
+        }
+        let tau = self.scaled_motor_torque(chain, q, qd, qdd)?;
+        let wrt: Vec<Expr> = q.iter().chain(qd).chain(qdd).cloned().collect();
+        let dir: Vec<Expr> = qd.iter().chain(qdd).chain(qddd).cloned().collect();
+        Ok(ocp_ad::jvp(&tau, &wrt, &dir))
     }
 }

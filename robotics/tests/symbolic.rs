@@ -129,3 +129,38 @@ fn dual_torque_rate_equals_finite_differences_of_the_motor_torque() {
         }
     }
 }
+
+#[test]
+fn symbolic_torque_rate_equals_the_dual_one() {
+    let chain = m16ib20().unwrap();
+    let drives = m16ib20_drives().unwrap();
+    let q = Expr::symbols("q", 6);
+    let qd = Expr::symbols("qd", 6);
+    let qdd = Expr::symbols("qdd", 6);
+    let qddd = Expr::symbols("qddd", 6);
+    let rate = drives
+        .scaled_torque_rate_expr(&chain, &q, &qd, &qdd, &qddd)
+        .unwrap();
+    let inputs: Vec<Expr> = q
+        .iter()
+        .chain(&qd)
+        .chain(&qdd)
+        .chain(&qddd)
+        .cloned()
+        .collect();
+    let f = Function::new("rate", &inputs, &rate).unwrap();
+    let c = configs(4, 6, 1.5, 30);
+    let x: Vec<f64> = c.iter().flatten().copied().collect();
+    let sym = f.eval(&x).unwrap();
+    let num = drives
+        .scaled_torque_rate(&chain, &c[0], &c[1], &c[2], &c[3])
+        .unwrap();
+    for (s, n) in sym.iter().zip(&num) {
+        assert!((s - n).abs() < 1e-9 * (1.0 + n.abs()), "{s} vs {n}");
+    }
+    // Non-symbol states are rejected.
+    let q2: Vec<Expr> = q.iter().map(|x| x.clone() * 2.0).collect();
+    assert!(drives
+        .scaled_torque_rate_expr(&chain, &q2, &qd, &qdd, &qddd)
+        .is_err());
+}
