@@ -38,7 +38,6 @@ fn finite_or(v: f64, default: f64) -> f64 {
 }
 
 struct Builder<'a> {
-    robot: &'a urdf_rs::Robot,
     children: HashMap<&'a str, Vec<&'a urdf_rs::Joint>>,
     links: HashMap<&'a str, &'a urdf_rs::Link>,
     chain: Chain,
@@ -123,7 +122,6 @@ impl Chain {
         path.reverse();
         let root = cur;
         let mut b = Builder {
-            robot,
             children,
             links,
             chain: Chain {
@@ -136,13 +134,12 @@ impl Chain {
                 gravity: GRAVITY,
             },
         };
-        let _ = b.robot;
         // Walk down: `at` is the current moving link, `acc` the pose of the current URDF link
         // in it.
         let mut at: Option<usize> = None;
         let mut acc = Transform::identity();
         let mut link_name = root;
-        for (k, j) in path.iter().enumerate() {
+        for j in &path {
             let next = Some(j.child.link.as_str());
             // Lump the current link's fixed side branches (not the next link on the path).
             b.lump(link_name, at, &acc, next)?;
@@ -199,7 +196,6 @@ impl Chain {
                 }
             }
             link_name = j.child.link.as_str();
-            let _ = k;
         }
         // The tip link and everything fixed below it.
         b.lump(link_name, at, &acc, None)?;
