@@ -6,10 +6,137 @@
 //!
 //! with sparse derivatives: an interior-point method with a filter line search in the manner of
 //! Wächter & Biegler (2006), and a line-search SQP whose QP subproblems are solved by clarabel.
+//!
+//! ```no_run
+//! # fn demo(problem: &mut impl ocp_nlp::NlpProblem) -> Result<(), ocp_nlp::NlpError> {
+//! let opts = ocp_nlp::Options::default();
+//! let sol = ocp_nlp::solve(problem, &opts)?;
+//! println!("{:?} f = {}", sol.status, sol.objective);
+//! # Ok(()) }
+//! ```
 #![warn(missing_docs)]
+// Numerical loops index several vectors at once; iterator chains would obscure the maths.
+#![allow(clippy::needless_range_loop)]
 
+mod ipm;
+pub mod linalg;
+pub mod options;
 pub mod problem;
 pub mod result;
 
-pub use problem::{EvalError, EvalResult, NlpProblem};
+pub use options::{Algorithm, LinearSolverChoice, MuStrategy, Options, Output, ScalingMethod};
+pub use problem::{EvalError, EvalResult, IterationInfo, NlpProblem};
 pub use result::{Solution, Statistics, Status};
+
+use thiserror::Error;
+
+/// Setup errors: invalid options or inconsistent problem data. Solver failures are not errors;
+/// they are reported in [`Solution::status`].
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum NlpError {
+    /// An option has an invalid value.
+    #[error("invalid option {name} = {value}: {reason}")]
+    InvalidOption {
+        /// Option name.
+        name: &'static str,
+        /// The offending value.
+        value: String,
+        /// What is required.
+        reason: &'static str,
+    },
+    /// A vector or pattern has the wrong length or size.
+    #[error("{what}: expected length {expected}, got {got}")]
+    DimensionMismatch {
+        /// Which data.
+        what: &'static str,
+        /// Expected length.
+        expected: usize,
+        /// Given length.
+        got: usize,
+    },
+    /// A lower bound exceeds its upper bound, or a bound is NaN.
+    #[error("{kind} bounds {index}: lower {lower} > upper {upper} (or NaN)")]
+    InconsistentBounds {
+        /// "variable" or "constraint".
+        kind: &'static str,
+        /// Index of the offending bound.
+        index: usize,
+        /// Lower bound.
+        lower: f64,
+        /// Upper bound.
+        upper: f64,
+    },
+    /// A sparsity pattern entry is out of range (or above the diagonal for the Hessian).
+    #[error("{what} pattern entry {index} = ({row}, {col}) is invalid")]
+    BadPattern {
+        /// "jacobian" or "hessian".
+        what: &'static str,
+        /// Entry number.
+        index: usize,
+        /// Row.
+        row: usize,
+        /// Column.
+        col: usize,
+    },
+    /// A starting value is not finite.
+    #[error("{what}[{index}] of the starting point is not finite")]
+    NonFiniteStart {
+        /// "x", "lambda", "z_l" or "z_u".
+        what: &'static str,
+        /// Offending index.
+        index: usize,
+    },
+    /// The requested algorithm is not available in this build.
+    #[error("algorithm {0} is not available")]
+    AlgorithmUnavailable(&'static str),
+}
+
+/// A primal-dual starting point for [`solve_warm`], in the problem's own (unscaled) terms.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct WarmStart {
+    /// Primal start, length `n`.
+    pub x: Vec<f64>,
+    /// Constraint multipliers, length `m` (Lagrangian `f + lambda' g`).
+    pub lambda: Vec<f64>,
+    /// Lower bound multipliers, length `n`.
+    pub z_l: Vec<f64>,
+    /// Upper bound multipliers, length `n`.
+    pub z_u: Vec<f64>,
+}
+
+/// Solves the NLP from the problem's initial point.
+///
+/// Returns `Err` only for invalid options or inconsistent problem data; every solver outcome
+/// (including failures) is a [`Solution`] with a [`Status`].
+pub fn solve<P: NlpProblem + ?Sized>(
+    problem: &mut P,
+    opts: &Options,
+) -> Result<Solution, NlpError> {
+    opts.validate()?;
+    match opts.algorithm {
+        Algorithm::InteriorPoint => ipm::solve(problem, opts, None),
+        // SQP dispatch: replaced by helper "sqp" when the SQP solver is linked in.
+        Algorithm::Sqp => Err(NlpError::AlgorithmUnavailable(
+            "sqp (the SQP solver is not linked in yet)",
+        )),
+    }
+}
+
+/// Solves the NLP from a given primal-dual point (e.g. the solution of a nearby problem).
+///
+/// The interior-point solver pushes the start into the interior by `warm_start_bound_push`
+/// and the bound multipliers above `warm_start_mult_bound_push`.
+pub fn solve_warm<P: NlpProblem + ?Sized>(
+    problem: &mut P,
+    opts: &Options,
+    warm: &WarmStart,
+) -> Result<Solution, NlpError> {
+    opts.validate()?;
+    match opts.algorithm {
+        Algorithm::InteriorPoint => ipm::solve(problem, opts, Some(warm)),
+        // SQP dispatch: replaced by helper "sqp" when the SQP solver is linked in.
+        Algorithm::Sqp => Err(NlpError::AlgorithmUnavailable(
+            "sqp (the SQP solver is not linked in yet)",
+        )),
+    }
+}

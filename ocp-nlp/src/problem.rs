@@ -56,4 +56,37 @@ pub trait NlpProblem {
         lambda: &[f64],
         vals: &mut [f64],
     ) -> EvalResult;
+    /// Called after every iteration with its summary; return `false` to stop the solve
+    /// (status `UserStop`). The default continues.
+    fn intermediate(&mut self, info: &IterationInfo) -> bool {
+        let _ = info;
+        true
+    }
+}
+
+/// What the solver reports to [`NlpProblem::intermediate`] after each iteration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IterationInfo {
+    /// Iteration number (restoration iterations included).
+    pub iter: usize,
+    /// True during the feasibility restoration phase.
+    pub restoration: bool,
+    /// Objective at the current iterate (unscaled; in restoration, the restoration objective).
+    pub objective: f64,
+    /// Constraint violation (max norm, unscaled).
+    pub inf_pr: f64,
+    /// Dual infeasibility (max norm, scaled).
+    pub inf_du: f64,
+    /// Barrier parameter.
+    pub mu: f64,
+    /// Max norm of the primal step.
+    pub d_norm: f64,
+    /// Hessian regularisation delta_w used for the step (0 if none).
+    pub regularization: f64,
+    /// Step size for the bound multipliers.
+    pub alpha_du: f64,
+    /// Primal step size.
+    pub alpha_pr: f64,
+    /// Number of line-search trial points.
+    pub ls_trials: usize,
 }

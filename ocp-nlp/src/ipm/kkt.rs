@@ -1,0 +1,263 @@
+//! The primal-dual KKT system of the barrier problem,
+//!
+//! ```text
+//! [ W + Sigma + delta_w I    J'        ] [dw]   [r_w]
+//! [ J                        -delta_c I] [dy] = [r_c]
+//! ```
+//!
+//! assembled sparse on a fixed pattern (symbolic analysis once), factorised per iteration with
+//! the inertia correction of Wächter & Biegler (2006, Sec. 3.1): the inertia must be
+//! `(n, m, 0)`; otherwise `delta_w` (and for singular Jacobians `delta_c`) grow.
+
+use std::time::Instant;
+
+use crate::linalg::{new_solver, FactorError, Inertia, LowerPattern, SymmetricSolver};
+use crate::options::{LinearSolverChoice, Options};
+
+/// The KKT matrix, its factorisation and the perturbation state.
+pub(crate) struct Kkt {
+    n: usize,
+    m: usize,
+    pattern: LowerPattern,
+    hess_slot: Vec<usize>,
+    jac_slot: Vec<usize>,
+    diag_slot: Vec<usize>,
+    values: Vec<f64>,
+    solver: Box<dyn SymmetricSolver>,
+    max_entry: f64,
+    /// Last nonzero delta_w that gave the right inertia.
+    pub delta_w_last: f64,
+    /// The perturbations of the current factorisation.
+    pub delta_w: f64,
+    pub delta_c: f64,
+    /// Seconds spent in assembly, factorisation and solves.
+    pub time: f64,
+    /// Number of numeric factorisations.
+    pub n_factor: usize,
+    /// Residual ratio of the last solve.
+    pub last_residual: f64,
+    res: Vec<f64>,
+    corr: Vec<f64>,
+}
+
+/// Why no step could be computed.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum KktFailure {
+    /// delta_w exceeded its maximum.
+    PerturbationTooLarge,
+    /// The factorisation failed for another reason.
+    Linalg(FactorError),
+}
+
+impl Kkt {
+    /// Analyses the pattern of the KKT matrix of an NLP with `n` variables, `m` constraints.
+    pub fn new(
+        n: usize,
+        m: usize,
+        hess: &[(usize, usize)],
+        jac: &[(usize, usize)],
+        opts: &Options,
+    ) -> Result<Kkt, KktFailure> {
+        let t = Instant::now();
+        let dim = n + m;
+        let mut pairs = Vec::with_capacity(dim + hess.len() + jac.len());
+        pairs.extend((0..dim).map(|i| (i, i)));
+        pairs.extend(hess.iter().copied());
+        pairs.extend(jac.iter().map(|&(r, c)| (n + r, c)));
+        let (pattern, slot) = LowerPattern::from_pairs(dim, &pairs);
+        let diag_slot = slot[..dim].to_vec();
+        let hess_slot = slot[dim..dim + hess.len()].to_vec();
+        let jac_slot = slot[dim + hess.len()..].to_vec();
+        let dense = match opts.linear_solver {
+            LinearSolverChoice::Auto => dim <= opts.dense_max_dim,
+            LinearSolverChoice::SparseLdlt => false,
+            LinearSolverChoice::DenseBunchKaufman => true,
+        };
+        let mut solver = new_solver(dense);
+        solver.analyze(&pattern).map_err(KktFailure::Linalg)?;
+        let nnz = pattern.nnz();
+        Ok(Kkt {
+            n,
+            m,
+            pattern,
+            hess_slot,
+            jac_slot,
+            diag_slot,
+            values: vec![0.0; nnz],
+            solver,
+            max_entry: 0.0,
+            delta_w_last: 0.0,
+            delta_w: 0.0,
+            delta_c: 0.0,
+            time: t.elapsed().as_secs_f64(),
+            n_factor: 0,
+            last_residual: 0.0,
+            res: vec![0.0; dim],
+            corr: vec![0.0; dim],
+        })
+    }
+
+    fn assemble(&mut self, hess: Option<&[f64]>, jac: &[f64], sigma: &[f64], dw: f64, dc: f64) {
+        self.values.iter_mut().for_each(|v| *v = 0.0);
+        if let Some(h) = hess {
+            for (k, &s) in self.hess_slot.iter().enumerate() {
+                self.values[s] += h[k];
+            }
+        }
+        for (k, &s) in self.jac_slot.iter().enumerate() {
+            self.values[s] += jac[k];
+        }
+        for i in 0..self.n {
+            self.values[self.diag_slot[i]] += sigma[i] + dw;
+        }
+        for i in 0..self.m {
+            self.values[self.diag_slot[self.n + i]] -= dc;
+        }
+        self.max_entry = self.values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    }
+
+    fn factor_once(&mut self) -> Result<Inertia, FactorError> {
+        self.n_factor += 1;
+        self.solver.factor(&self.values).map(|i| i.inertia)
+    }
+
+    /// Factorises with inertia correction and solves `K d = rhs` (with iterative refinement).
+    /// `hess = None` stands for a zero Hessian (used with `sigma = 1` for the least-squares
+    /// multiplier estimate, where no correction is attempted).
+    #[allow(clippy::too_many_arguments)]
+    pub fn factor_and_solve(
+        &mut self,
+        hess: Option<&[f64]>,
+        jac: &[f64],
+        sigma: &[f64],
+        mu: f64,
+        opts: &Options,
+        rhs: &[f64],
+        sol: &mut [f64],
+    ) -> Result<(), KktFailure> {
+        let t = Instant::now();
+        let r = self.factor_and_solve_inner(hess, jac, sigma, mu, opts, rhs, sol);
+        self.time += t.elapsed().as_secs_f64();
+        r
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn factor_and_solve_inner(
+        &mut self,
+        hess: Option<&[f64]>,
+        jac: &[f64],
+        sigma: &[f64],
+        mu: f64,
+        opts: &Options,
+        rhs: &[f64],
+        sol: &mut [f64],
+    ) -> Result<(), KktFailure> {
+        let mut dw = 0.0;
+        let mut dc = 0.0;
+        loop {
+            self.assemble(hess, jac, sigma, dw, dc);
+            let fact = self.factor_once();
+            // Classify: Ok(true) = good, Ok(false) = too many negative eigenvalues (non-convex),
+            // Err(()) = singular (zero eigenvalues or too few negative ones: rank-deficient J).
+            let class = match fact {
+                Ok(inertia) => {
+                    if inertia.zero > 0 || inertia.negative < self.m {
+                        Err(())
+                    } else if inertia.negative > self.m {
+                        Ok(false)
+                    } else {
+                        // Right inertia: the solve must also be accurate.
+                        let ratio = self.solve_refined_inner(rhs, sol, opts);
+                        if ratio.is_finite() && ratio <= 1e-5 {
+                            Ok(true)
+                        } else {
+                            Err(())
+                        }
+                    }
+                }
+                Err(FactorError::Singular { .. }) => Err(()),
+                Err(e) => return Err(KktFailure::Linalg(e)),
+            };
+            match class {
+                Ok(true) => {
+                    self.delta_w = dw;
+                    self.delta_c = dc;
+                    if dw > 0.0 {
+                        self.delta_w_last = dw;
+                    }
+                    return Ok(());
+                }
+                Err(()) if dc == 0.0 && self.m > 0 => {
+                    dc = opts.jacobian_regularization_value
+                        * mu.powf(opts.jacobian_regularization_exponent);
+                    continue;
+                }
+                _ => {}
+            }
+            if hess.is_none() && dw == 0.0 && dc > 0.0 {
+                // The least-squares system has no Hessian to correct.
+                return Err(KktFailure::PerturbationTooLarge);
+            }
+            dw = if dw == 0.0 {
+                if self.delta_w_last == 0.0 {
+                    opts.first_hessian_perturbation
+                } else {
+                    (opts.perturb_dec_fact * self.delta_w_last).max(opts.min_hessian_perturbation)
+                }
+            } else if self.delta_w_last == 0.0 {
+                opts.perturb_inc_fact_first * dw
+            } else {
+                opts.perturb_inc_fact * dw
+            };
+            if dw > opts.max_hessian_perturbation {
+                return Err(KktFailure::PerturbationTooLarge);
+            }
+        }
+    }
+
+    /// Solves with the current factorisation (e.g. for second-order corrections).
+    pub fn solve(&mut self, rhs: &[f64], sol: &mut [f64], opts: &Options) -> f64 {
+        let t = Instant::now();
+        let r = self.solve_refined_inner(rhs, sol, opts);
+        self.time += t.elapsed().as_secs_f64();
+        r
+    }
+
+    /// Solve plus iterative refinement; returns the final residual ratio
+    /// `|rhs - K sol| / (|K| |sol| + |rhs|)` (max norms).
+    fn solve_refined_inner(&mut self, rhs: &[f64], sol: &mut [f64], opts: &Options) -> f64 {
+        sol.copy_from_slice(rhs);
+        if self.solver.solve(sol).is_err() {
+            return f64::INFINITY;
+        }
+        let rhs_norm = rhs.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let mut best = f64::INFINITY;
+        for step in 0..=opts.max_refinement_steps {
+            self.pattern.sym_matvec(&self.values, sol, &mut self.res);
+            for (r, b) in self.res.iter_mut().zip(rhs) {
+                *r = b - *r;
+            }
+            let res_norm = self.res.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let sol_norm = sol.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let denom = self.max_entry * sol_norm + rhs_norm;
+            let ratio = if denom > 0.0 { res_norm / denom } else { 0.0 };
+            if !ratio.is_finite() {
+                self.last_residual = ratio;
+                return f64::INFINITY;
+            }
+            best = ratio;
+            if ratio <= opts.residual_ratio_max || step == opts.max_refinement_steps {
+                break;
+            }
+            self.corr.copy_from_slice(&self.res);
+            if self.solver.solve(&mut self.corr).is_err() {
+                break;
+            }
+            for (s, c) in sol.iter_mut().zip(&self.corr) {
+                *s += c;
+            }
+        }
+        self.last_residual = best;
+        best
+    }
+}

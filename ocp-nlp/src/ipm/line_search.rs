@@ -1,0 +1,318 @@
+//! The filter line search (paper Sec. 2.3–2.4 and 3.2): backtracking from the
+//! fraction-to-the-boundary step, acceptance by the filter with the switching condition and
+//! Armijo (f-type) or sufficient decrease (h-type), second-order corrections, rejection of
+//! points where the evaluation fails, and the minimal step below which restoration starts.
+
+use super::iterate::fraction_to_boundary;
+use super::{Ipm, Outcome};
+
+/// The filter: pairs `(theta, phi)` (margins already applied) that block trial points.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Filter {
+    entries: Vec<(f64, f64)>,
+}
+
+impl Filter {
+    /// True if `(theta, phi)` is not dominated by an entry.
+    pub fn acceptable(&self, theta: f64, phi: f64) -> bool {
+        self.entries.iter().all(|&(t, p)| theta < t || phi < p)
+    }
+    /// Adds an entry and drops those it dominates.
+    pub fn add(&mut self, theta: f64, phi: f64) {
+        self.entries.retain(|&(t, p)| !(t >= theta && p >= phi));
+        self.entries.push((theta, phi));
+    }
+    /// Empties the filter (when mu changes).
+    pub fn reset(&mut self) {
+        self.entries.clear();
+    }
+}
+
+/// How a trial point fared.
+enum Trial {
+    Accepted { h_type: bool },
+    Rejected,
+}
+
+impl Ipm<'_> {
+    /// Decides on a trial point `(theta_t, phi_t)` reached with step `alpha`.
+    #[allow(clippy::too_many_arguments)]
+    fn check_trial(
+        &self,
+        theta: f64,
+        phi: f64,
+        gphi_d: f64,
+        theta_t: f64,
+        phi_t: f64,
+        alpha: f64,
+    ) -> Trial {
+        let o = self.opts;
+        if !phi_t.is_finite() || theta_t > self.theta_max {
+            return Trial::Rejected;
+        }
+        if phi_t > phi {
+            let base = if phi.abs() > 10.0 {
+                phi.abs().log10()
+            } else {
+                1.0
+            };
+            if (phi_t - phi).log10() > o.obj_max_inc + base {
+                return Trial::Rejected;
+            }
+        }
+        if !self.filter.acceptable(theta_t, phi_t) {
+            return Trial::Rejected;
+        }
+        let switching =
+            gphi_d < 0.0 && alpha * (-gphi_d).powf(o.s_phi) > o.delta * theta.powf(o.s_theta);
+        if theta <= self.theta_min && switching {
+            // f-type iterate: Armijo on the barrier function.
+            if phi_t <= phi + o.eta_phi * alpha * gphi_d {
+                return Trial::Accepted { h_type: false };
+            }
+            return Trial::Rejected;
+        }
+        if theta_t <= (1.0 - o.gamma_theta) * theta || phi_t <= phi - o.gamma_phi * theta {
+            return Trial::Accepted { h_type: true };
+        }
+        Trial::Rejected
+    }
+
+    /// Evaluates f and c at `w_trial`; returns `(theta, phi)` or None on failure.
+    fn eval_trial(&mut self) -> Option<(f64, f64)> {
+        let f = self.prob.f(&self.w_trial).ok()?;
+        let phi = self.barrier_value(f, &self.w_trial)?;
+        self.prob.c(&self.w_trial, &mut self.c_trial).ok()?;
+        self.f_trial = f;
+        Some((self.c_trial.iter().map(|v| v.abs()).sum(), phi))
+    }
+
+    /// The backtracking filter line search; on success the iterate is updated.
+    /// `Err(Outcome::Failed)` asks for the restoration phase.
+    pub(crate) fn line_search(&mut self) -> Result<(), Outcome> {
+        let o = self.opts;
+        let n = self.n;
+        let tau = self.tau;
+        let alpha_max = fraction_to_boundary(&self.sl, &self.sol[..n], &self.b.has_l, tau).min(
+            fraction_to_boundary(
+                &self.su,
+                &self.sol[..n].iter().map(|v| -v).collect::<Vec<_>>(),
+                &self.b.has_u,
+                tau,
+            ),
+        );
+        let alpha_z = fraction_to_boundary(&self.it.zl, &self.dzl, &self.b.has_l, tau).min(
+            fraction_to_boundary(&self.it.zu, &self.dzu, &self.b.has_u, tau),
+        );
+        let theta = self.theta();
+        let phi = self
+            .barrier_value(self.f, &self.it.w)
+            .unwrap_or(f64::INFINITY);
+        let mut gphi = vec![0.0; n];
+        self.barrier_gradient(&mut gphi);
+        let gphi_d: f64 = gphi.iter().zip(&self.sol[..n]).map(|(a, b)| a * b).sum();
+        let d_norm = super::nlp::max_abs(&self.sol[..n]);
+
+        // Tiny step: the direction is at the level of rounding; take it without a search.
+        let tiny =
+            (0..n).all(|i| self.sol[i].abs() / (1.0 + self.it.w[i].abs()) < 10.0 * f64::EPSILON);
+        if tiny && self.errors(0.0).dual < 1e-2 {
+            self.w_trial.copy_from_slice(&self.it.w);
+            for i in 0..n {
+                self.w_trial[i] += alpha_max * self.sol[i];
+            }
+            if self.eval_trial().is_some() && self.accept(alpha_max, alpha_z).is_ok() {
+                self.tiny_step = true;
+                self.last = super::StepInfo {
+                    alpha_pr: alpha_max,
+                    alpha_du: alpha_z,
+                    d_norm,
+                    ls: 1,
+                    tag: 't',
+                    reg: self.kkt.delta_w,
+                };
+                return Ok(());
+            }
+        }
+
+        let alpha_min = o.alpha_min_frac
+            * if gphi_d < 0.0 {
+                let a = o.gamma_theta.min(o.gamma_phi * theta / (-gphi_d));
+                if theta <= self.theta_min {
+                    a.min(o.delta * theta.powf(o.s_theta) / (-gphi_d).powf(o.s_phi))
+                } else {
+                    a
+                }
+            } else {
+                o.gamma_theta
+            };
+        let mut alpha = alpha_max;
+        let mut trials = 0;
+        loop {
+            trials += 1;
+            for i in 0..n {
+                self.w_trial[i] = self.it.w[i] + alpha * self.sol[i];
+            }
+            match self.eval_trial() {
+                None => {
+                    // Evaluation failed (or left the domain): cut the step.
+                    alpha *= 0.5;
+                    if alpha < alpha_min {
+                        return Err(Outcome::Failed);
+                    }
+                    continue;
+                }
+                Some((theta_t, phi_t)) => {
+                    if let Trial::Accepted { h_type } =
+                        self.check_trial(theta, phi, gphi_d, theta_t, phi_t, alpha)
+                    {
+                        if self.accept(alpha, alpha_z).is_ok() {
+                            if h_type {
+                                self.filter
+                                    .add((1.0 - o.gamma_theta) * theta, phi - o.gamma_phi * theta);
+                            }
+                            self.last = super::StepInfo {
+                                alpha_pr: alpha,
+                                alpha_du: alpha_z,
+                                d_norm,
+                                ls: trials,
+                                tag: if h_type { 'h' } else { 'f' },
+                                reg: self.kkt.delta_w,
+                            };
+                            return Ok(());
+                        }
+                    } else if trials == 1 && theta_t >= theta && o.max_soc > 0 {
+                        if let Some((a_soc, h_type)) =
+                            self.second_order_correction(theta, phi, gphi_d, alpha, theta_t)
+                        {
+                            if h_type {
+                                self.filter
+                                    .add((1.0 - o.gamma_theta) * theta, phi - o.gamma_phi * theta);
+                            }
+                            self.last = super::StepInfo {
+                                alpha_pr: a_soc,
+                                alpha_du: alpha_z,
+                                d_norm,
+                                ls: trials,
+                                tag: if h_type { 'H' } else { 'F' },
+                                reg: self.kkt.delta_w,
+                            };
+                            return Ok(());
+                        }
+                    }
+                }
+            }
+            alpha *= 0.5;
+            if alpha < alpha_min {
+                return Err(Outcome::Failed);
+            }
+        }
+    }
+
+    /// Second-order corrections (paper Sec. 2.4): solve with the constraint right-hand side
+    /// `c_soc = alpha c(w) + c(w + alpha d)`, repeatedly while theta decreases by kappa_soc.
+    fn second_order_correction(
+        &mut self,
+        theta: f64,
+        phi: f64,
+        gphi_d: f64,
+        alpha: f64,
+        theta_trial: f64,
+    ) -> Option<(f64, bool)> {
+        let o = self.opts;
+        let n = self.n;
+        let mut c_soc: Vec<f64> = (0..self.m)
+            .map(|i| alpha * self.c[i] + self.c_trial[i])
+            .collect();
+        let mut theta_old = theta_trial;
+        let mut rhs = self.rhs.clone();
+        let mut sol = vec![0.0; n + self.m];
+        for _ in 0..o.max_soc {
+            for i in 0..self.m {
+                rhs[n + i] = -c_soc[i];
+            }
+            let ratio = self.kkt.solve(&rhs, &mut sol, o);
+            if ratio.is_nan() || ratio > 1e-5 {
+                return None;
+            }
+            let neg: Vec<f64> = sol[..n].iter().map(|v| -v).collect();
+            let a = fraction_to_boundary(&self.sl, &sol[..n], &self.b.has_l, self.tau).min(
+                fraction_to_boundary(&self.su, &neg, &self.b.has_u, self.tau),
+            );
+            for i in 0..n {
+                self.w_trial[i] = self.it.w[i] + a * sol[i];
+            }
+            let (theta_t, phi_t) = self.eval_trial()?;
+            // Acceptance is judged with the original step size alpha (Ipopt's convention).
+            if let Trial::Accepted { h_type } =
+                self.check_trial(theta, phi, gphi_d, theta_t, phi_t, alpha)
+            {
+                let saved = std::mem::replace(&mut self.sol, sol);
+                self.bound_multiplier_steps();
+                let neg: Vec<f64> = self.dzl.clone();
+                let alpha_z = fraction_to_boundary(&self.it.zl, &neg, &self.b.has_l, self.tau).min(
+                    fraction_to_boundary(&self.it.zu, &self.dzu, &self.b.has_u, self.tau),
+                );
+                let ok = self.accept(a, alpha_z).is_ok();
+                if !ok {
+                    self.sol = saved;
+                    self.bound_multiplier_steps();
+                    return None;
+                }
+                return Some((a, h_type));
+            }
+            if theta_t > o.kappa_soc * theta_old {
+                return None;
+            }
+            theta_old = theta_t;
+            for i in 0..self.m {
+                c_soc[i] = a * c_soc[i] + self.c_trial[i];
+            }
+        }
+        None
+    }
+
+    /// Moves to `w_trial` with primal step `alpha` (for y) and `alpha_z` for the bound
+    /// multipliers, applies the kappa_Sigma safeguard and evaluates the derivatives there.
+    /// On failure (derivatives cannot be evaluated) the iterate is left unchanged.
+    pub(crate) fn accept(&mut self, alpha: f64, alpha_z: f64) -> crate::EvalResult {
+        let n = self.n;
+        let old = (
+            self.it.clone(),
+            self.f,
+            self.grad.clone(),
+            self.c.clone(),
+            self.jac.clone(),
+        );
+        self.it.w.copy_from_slice(&self.w_trial);
+        for i in 0..self.m {
+            self.it.y[i] += alpha * self.sol[n + i];
+        }
+        for i in 0..n {
+            self.it.zl[i] += alpha_z * self.dzl[i];
+            self.it.zu[i] += alpha_z * self.dzu[i];
+        }
+        self.b.move_if_too_close(&self.it.w);
+        self.f = self.f_trial;
+        self.c.copy_from_slice(&self.c_trial);
+        if let Err(e) = self.evaluate_derivatives() {
+            (self.it, self.f, self.grad, self.c, self.jac) = old;
+            self.b.slacks(&self.it.w, &mut self.sl, &mut self.su);
+            return Err(e);
+        }
+        // kappa_Sigma: keep z within [mu / (kappa s), kappa mu / s].
+        let k = self.opts.kappa_sigma;
+        let mu = self.mu;
+        for i in 0..n {
+            if self.b.has_l[i] {
+                let s = self.sl[i];
+                self.it.zl[i] = self.it.zl[i].min(k * mu / s).max(mu / (k * s));
+            }
+            if self.b.has_u[i] {
+                let s = self.su[i];
+                self.it.zu[i] = self.it.zu[i].min(k * mu / s).max(mu / (k * s));
+            }
+        }
+        Ok(())
+    }
+}

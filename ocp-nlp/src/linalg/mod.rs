@@ -1,0 +1,228 @@
+//! The KKT linear solver: a symmetric indefinite factorisation that reports its inertia.
+//!
+//! All calls into faer live in this module, behind the [`SymmetricSolver`] trait: symbolic
+//! analysis once per pattern ([`SymmetricSolver::analyze`]), numeric factorisation per
+//! iteration ([`SymmetricSolver::factor`], returning the inertia read from the block-diagonal
+//! factor by Sylvester's law of inertia), and solves with the current factor.
+
+mod dense;
+mod sparse;
+
+pub use dense::DenseBunchKaufman;
+pub use sparse::SparseLdlt;
+
+use thiserror::Error;
+
+/// A symmetric sparsity pattern: the lower triangle (`row >= col`) in compressed columns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LowerPattern {
+    /// Matrix dimension.
+    pub dim: usize,
+    /// Column pointers, length `dim + 1`.
+    pub col_ptr: Vec<usize>,
+    /// Row indices, sorted within each column, `row >= col`.
+    pub row_idx: Vec<usize>,
+}
+
+impl LowerPattern {
+    /// Builds a pattern from `(row, col)` pairs (either triangle; mirrored into the lower one,
+    /// duplicates merged). Returns the pattern and, for every input pair, its slot in the
+    /// value array, so that values given in input order can be scattered (and summed).
+    pub fn from_pairs(dim: usize, pairs: &[(usize, usize)]) -> (LowerPattern, Vec<usize>) {
+        let mut order: Vec<(usize, usize, usize)> = pairs
+            .iter()
+            .enumerate()
+            .map(|(k, &(r, c))| if r >= c { (c, r, k) } else { (r, c, k) })
+            .collect();
+        order.sort_unstable();
+        let mut col_ptr = vec![0usize; dim + 1];
+        let mut row_idx = Vec::with_capacity(order.len());
+        let mut slot = vec![0usize; pairs.len()];
+        let mut last: Option<(usize, usize)> = None;
+        for &(c, r, k) in &order {
+            if last != Some((c, r)) {
+                row_idx.push(r);
+                col_ptr[c + 1] += 1;
+                last = Some((c, r));
+            }
+            slot[k] = row_idx.len() - 1;
+        }
+        for j in 0..dim {
+            col_ptr[j + 1] += col_ptr[j];
+        }
+        (
+            LowerPattern {
+                dim,
+                col_ptr,
+                row_idx,
+            },
+            slot,
+        )
+    }
+
+    /// Number of stored entries.
+    pub fn nnz(&self) -> usize {
+        self.row_idx.len()
+    }
+
+    /// `y = A x` for the symmetric matrix with this lower pattern and `values`.
+    pub fn sym_matvec(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
+        y.iter_mut().for_each(|v| *v = 0.0);
+        for j in 0..self.dim {
+            for k in self.col_ptr[j]..self.col_ptr[j + 1] {
+                let i = self.row_idx[k];
+                let a = values[k];
+                y[i] += a * x[j];
+                if i != j {
+                    y[j] += a * x[i];
+                }
+            }
+        }
+    }
+}
+
+/// Inertia of a symmetric matrix: the numbers of positive, negative and zero eigenvalues.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Inertia {
+    /// Positive eigenvalues.
+    pub positive: usize,
+    /// Negative eigenvalues.
+    pub negative: usize,
+    /// Zero (numerically singular) eigenvalues.
+    pub zero: usize,
+}
+
+/// What a numeric factorisation found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FactorInfo {
+    /// The inertia read from the block-diagonal factor.
+    pub inertia: Inertia,
+    /// Nonzeros in the factor `L` (a measure of fill-in).
+    pub nnz_factor: usize,
+}
+
+/// A failed analysis or factorisation.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum FactorError {
+    /// The symbolic analysis failed (e.g. out of memory, index overflow).
+    #[error("symbolic analysis failed: {0}")]
+    Analysis(String),
+    /// A pivot was exactly zero or not finite: the matrix is (numerically) singular.
+    #[error("singular matrix (pivot {index})")]
+    Singular {
+        /// The failing pivot, informative only.
+        index: usize,
+    },
+    /// The values do not match the analysed pattern.
+    #[error("expected {expected} values, got {got}")]
+    WrongLength {
+        /// Expected length.
+        expected: usize,
+        /// Given length.
+        got: usize,
+    },
+    /// `factor` was not called (successfully) before `solve`.
+    #[error("no factorisation available")]
+    NotFactored,
+}
+
+/// A direct solver for symmetric indefinite systems that reports inertia.
+pub trait SymmetricSolver {
+    /// Symbolic analysis of the pattern (ordering, elimination tree); once per pattern.
+    fn analyze(&mut self, pattern: &LowerPattern) -> Result<(), FactorError>;
+    /// Numeric factorisation of the matrix with the analysed pattern and these values.
+    fn factor(&mut self, values: &[f64]) -> Result<FactorInfo, FactorError>;
+    /// Overwrites `rhs` with the solution of `A x = rhs` for the last factorised matrix.
+    fn solve(&mut self, rhs: &mut [f64]) -> Result<(), FactorError>;
+}
+
+/// Counts the inertia of the block-diagonal `B` of `P A P' = L B L'` given as 1x1 pivots
+/// `diag[i]` (with `subdiag[i] == 0`) and 2x2 blocks `[diag[i] sub[i]; sub[i] diag[i+1]]`.
+/// A pivot below `tiny` times the largest is counted as zero.
+fn block_inertia(diag: &[f64], subdiag: Option<&[f64]>) -> Inertia {
+    let scale = diag.iter().fold(0.0f64, |a, d| a.max(d.abs())).max(1e-300);
+    let tiny = 1e-14 * scale;
+    let mut inertia = Inertia::default();
+    let count = |d: f64, inertia: &mut Inertia| {
+        if !d.is_finite() || d.abs() <= tiny {
+            inertia.zero += 1;
+        } else if d > 0.0 {
+            inertia.positive += 1;
+        } else {
+            inertia.negative += 1;
+        }
+    };
+    let n = diag.len();
+    let mut i = 0;
+    while i < n {
+        let s = subdiag.map_or(0.0, |s| s[i]);
+        if s != 0.0 && i + 1 < n {
+            let (a, c) = (diag[i], diag[i + 1]);
+            let det = a * c - s * s;
+            if det < 0.0 {
+                inertia.positive += 1;
+                inertia.negative += 1;
+            } else {
+                // Both eigenvalues share the sign of the trace.
+                let tr = a + c;
+                count(tr, &mut inertia);
+                count(tr, &mut inertia);
+            }
+            i += 2;
+        } else {
+            count(diag[i], &mut inertia);
+            i += 1;
+        }
+    }
+    inertia
+}
+
+/// Which factorisation the interior-point solver uses (see `Options::linear_solver`).
+pub fn new_solver(dense: bool) -> Box<dyn SymmetricSolver> {
+    if dense {
+        Box::new(DenseBunchKaufman::default())
+    } else {
+        Box::new(SparseLdlt::default())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small indefinite KKT matrix [[2, 0, 1], [0, -1, 1], [1, 1, 0]] via both backends.
+    fn check(solver: &mut dyn SymmetricSolver) {
+        let pairs = [(0, 0), (1, 1), (2, 0), (2, 1), (2, 2)];
+        let vals = [2.0, -1.0, 1.0, 1.0, 0.0];
+        let (pat, slot) = LowerPattern::from_pairs(3, &pairs);
+        let mut v = vec![0.0; pat.nnz()];
+        for (k, &s) in slot.iter().enumerate() {
+            v[s] += vals[k];
+        }
+        solver.analyze(&pat).unwrap();
+        let info = solver.factor(&v).unwrap();
+        let mut x = vec![1.0, 2.0, 3.0];
+        let b = x.clone();
+        solver.solve(&mut x).unwrap();
+        let mut ax = vec![0.0; 3];
+        pat.sym_matvec(&v, &x, &mut ax);
+        for i in 0..3 {
+            assert!((ax[i] - b[i]).abs() < 1e-12);
+        }
+        // H = diag(2, -1) is positive on the null space (1, -1) of J = [1 1]: inertia (2, 1, 0).
+        assert_eq!(
+            info.inertia,
+            Inertia {
+                positive: 2,
+                negative: 1,
+                zero: 0
+            }
+        );
+    }
+
+    #[test]
+    fn sparse_and_dense_agree_on_inertia_and_solution() {
+        check(&mut SparseLdlt::default());
+        check(&mut DenseBunchKaufman::default());
+    }
+}
