@@ -116,9 +116,21 @@ impl Kkt {
         self.max_entry = self.values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     }
 
-    fn factor_once(&mut self) -> Result<Inertia, FactorError> {
+    /// Zero pivots: at the level of rounding relative to the matrix, unless the
+    /// perturbations make the matrix quasi-definite, where every pivot is of the order of
+    /// delta_w (primal) or delta_c (dual) at least and only much smaller ones are singular.
+    fn factor_once(&mut self, dw: f64, dc: f64) -> Result<Inertia, FactorError> {
         self.n_factor += 1;
-        self.solver.factor(&self.values).map(|i| i.inertia)
+        let mut tol = 1e-14 * self.max_entry;
+        if dc > 0.0 || self.m == 0 {
+            if dc > 0.0 {
+                tol = tol.min(0.01 * dc);
+            }
+            if dw > 0.0 {
+                tol = tol.min(0.01 * dw);
+            }
+        }
+        self.solver.factor(&self.values, tol).map(|i| i.inertia)
     }
 
     /// Factorises with inertia correction and solves `K d = rhs` (with iterative refinement).
@@ -156,7 +168,7 @@ impl Kkt {
         let mut dc = 0.0;
         loop {
             self.assemble(hess, jac, sigma, dw, dc);
-            let fact = self.factor_once();
+            let fact = self.factor_once(dw, dc);
             // Classify: Ok(true) = good, Ok(false) = too many negative eigenvalues (non-convex),
             // Err(()) = singular (zero eigenvalues or too few negative ones: rank-deficient J).
             let class = match fact {

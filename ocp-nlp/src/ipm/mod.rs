@@ -243,7 +243,11 @@ impl<'a> Ipm<'a> {
             self.iter += 1;
             if let Some(exit) = exit.as_deref_mut() {
                 match self.restoration_exit_check(exit) {
-                    Ok(true) => return Outcome::RestoSuccess,
+                    Ok(true) => {
+                        let e = self.errors(0.0);
+                        self.print_iteration(&e);
+                        return Outcome::RestoSuccess;
+                    }
                     Ok(false) => {}
                     Err(_) => {}
                 }
@@ -284,7 +288,11 @@ impl<'a> Ipm<'a> {
             &mut self.sol,
         );
         self.hess = hess;
-        if r.is_err() {
+        if let Err(e) = r {
+            self.log.message(&format!(
+                "  (no search direction: {e:?}, last residual ratio {:e})",
+                self.kkt.last_residual
+            ));
             return Err(Outcome::Failed);
         }
         let _ = (n, m);

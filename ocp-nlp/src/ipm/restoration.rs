@@ -160,6 +160,11 @@ pub(crate) struct RestoExit {
     b: Bounds,
     theta_max: f64,
     kappa: f64,
+    /// Set when restoration is needed again right after the last one: then only a feasible
+    /// point (|c|_inf <= feas_tol) ends it early, otherwise it runs to convergence (and a
+    /// converged infeasible point means local infeasibility).
+    strict: bool,
+    feas_tol: f64,
 }
 
 impl Ipm<'_> {
@@ -170,6 +175,9 @@ impl Ipm<'_> {
         };
         let (f, c) = r?;
         let theta: f64 = c.iter().map(|v| v.abs()).sum();
+        if exit.strict {
+            return Ok(max_abs(&c) <= exit.feas_tol);
+        }
         let n0 = exit.b.lower.len();
         let Some(phi) = barrier(&exit.b, exit.mu, f, &self.it.w[..n0]) else {
             return Ok(false);
@@ -182,9 +190,10 @@ impl Ipm<'_> {
     /// Runs the restoration phase from the current iterate. `Ok` means the main loop can go on
     /// from the restored point; `Err` carries the final outcome.
     pub(crate) fn restoration(&mut self) -> Result<(), Outcome> {
-        if self.resto || self.last_resto_end == Some(self.iter) {
+        if self.resto {
             return Err(Outcome::Failed);
         }
+        let strict = self.last_resto_end == Some(self.iter);
         let o = self.opts;
         let theta_r = self.theta();
         if let Some(phi) = self.barrier_value(self.f, &self.it.w) {
@@ -222,6 +231,8 @@ impl Ipm<'_> {
             b: self.b.clone(),
             theta_max: self.theta_max,
             kappa: o.required_infeasibility_reduction,
+            strict,
+            feas_tol: o.constr_viol_tol,
         };
         let b_orig = self.b.clone();
         let opts = self.opts;

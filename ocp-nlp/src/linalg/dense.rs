@@ -21,7 +21,7 @@ impl SymmetricSolver for DenseBunchKaufman {
         Ok(())
     }
 
-    fn factor(&mut self, values: &[f64]) -> Result<FactorInfo, FactorError> {
+    fn factor(&mut self, values: &[f64], zero_tol: f64) -> Result<FactorInfo, FactorError> {
         self.lblt = None;
         let (Some(pattern), Some(a)) = (&self.pattern, &mut self.a) else {
             return Err(FactorError::NotFactored);
@@ -47,7 +47,7 @@ impl SymmetricSolver for DenseBunchKaufman {
         let sub: Vec<f64> = (0..n)
             .map(|i| if i + 1 < n { lblt.B_subdiag()[i] } else { 0.0 })
             .collect();
-        let inertia = block_inertia(&diag, Some(&sub));
+        let inertia = block_inertia(&diag, Some(&sub), zero_tol);
         self.lblt = Some(lblt);
         Ok(FactorInfo {
             inertia,

@@ -131,17 +131,17 @@ pub trait SymmetricSolver {
     /// Symbolic analysis of the pattern (ordering, elimination tree); once per pattern.
     fn analyze(&mut self, pattern: &LowerPattern) -> Result<(), FactorError>;
     /// Numeric factorisation of the matrix with the analysed pattern and these values.
-    fn factor(&mut self, values: &[f64]) -> Result<FactorInfo, FactorError>;
+    /// Pivots (or 2x2 block eigenvalues) of magnitude at most `zero_tol` count as zero
+    /// eigenvalues in the reported inertia.
+    fn factor(&mut self, values: &[f64], zero_tol: f64) -> Result<FactorInfo, FactorError>;
     /// Overwrites `rhs` with the solution of `A x = rhs` for the last factorised matrix.
     fn solve(&mut self, rhs: &mut [f64]) -> Result<(), FactorError>;
 }
 
 /// Counts the inertia of the block-diagonal `B` of `P A P' = L B L'` given as 1x1 pivots
 /// `diag[i]` (with `subdiag[i] == 0`) and 2x2 blocks `[diag[i] sub[i]; sub[i] diag[i+1]]`.
-/// A pivot below `tiny` times the largest is counted as zero.
-fn block_inertia(diag: &[f64], subdiag: Option<&[f64]>) -> Inertia {
-    let scale = diag.iter().fold(0.0f64, |a, d| a.max(d.abs())).max(1e-300);
-    let tiny = 1e-14 * scale;
+/// A pivot of magnitude at most `tiny` is counted as zero.
+fn block_inertia(diag: &[f64], subdiag: Option<&[f64]>, tiny: f64) -> Inertia {
     let mut inertia = Inertia::default();
     let count = |d: f64, inertia: &mut Inertia| {
         if !d.is_finite() || d.abs() <= tiny {
@@ -159,15 +159,18 @@ fn block_inertia(diag: &[f64], subdiag: Option<&[f64]>) -> Inertia {
         if s != 0.0 && i + 1 < n {
             let (a, c) = (diag[i], diag[i + 1]);
             let det = a * c - s * s;
-            if det < 0.0 {
-                inertia.positive += 1;
-                inertia.negative += 1;
+            // Eigenvalues of the 2x2 block.
+            let h = 0.5 * (a + c);
+            let r = (0.25 * (a - c) * (a - c) + s * s).sqrt();
+            let (l1, l2) = if det < 0.0 {
+                (h + r, h - r)
             } else {
-                // Both eigenvalues share the sign of the trace.
-                let tr = a + c;
-                count(tr, &mut inertia);
-                count(tr, &mut inertia);
-            }
+                // Same sign: the smaller one from the determinant, without cancellation.
+                let big = if h >= 0.0 { h + r } else { h - r };
+                (big, if big != 0.0 { det / big } else { 0.0 })
+            };
+            count(l1, &mut inertia);
+            count(l2, &mut inertia);
             i += 2;
         } else {
             count(diag[i], &mut inertia);
@@ -200,7 +203,7 @@ mod tests {
             v[s] += vals[k];
         }
         solver.analyze(&pat).unwrap();
-        let info = solver.factor(&v).unwrap();
+        let info = solver.factor(&v, 1e-14).unwrap();
         let mut x = vec![1.0, 2.0, 3.0];
         let b = x.clone();
         solver.solve(&mut x).unwrap();

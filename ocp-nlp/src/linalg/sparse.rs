@@ -53,7 +53,7 @@ impl SymmetricSolver for SparseLdlt {
         Ok(())
     }
 
-    fn factor(&mut self, values: &[f64]) -> Result<FactorInfo, FactorError> {
+    fn factor(&mut self, values: &[f64], zero_tol: f64) -> Result<FactorInfo, FactorError> {
         self.factored = false;
         let (Some(pattern), Some(symbolic), Some(work)) =
             (&self.pattern, &self.symbolic, &mut self.work)
@@ -109,7 +109,7 @@ impl SymmetricSolver for SparseLdlt {
         }
         self.factored = true;
         Ok(FactorInfo {
-            inertia: block_inertia(&self.diag, None),
+            inertia: block_inertia(&self.diag, None, zero_tol),
             nnz_factor: self.l_values.len(),
         })
     }
