@@ -1,0 +1,649 @@
+//! Solving a model: transcription, NLP solve, extraction, verification, and the refinement loop.
+
+use std::time::Instant;
+
+use ocp_ad::{Expr, Function};
+use ocp_core::{At, Model, Ocp};
+use ocp_nlp::{NlpProblem, Status, WarmStart};
+use serde::{Deserialize, Serialize};
+
+use crate::error::TranscribeError;
+use crate::grid::{Grid, Method};
+use crate::nlp::{point_symbols, CheckPoint, RowKind, TranscribedNlp};
+use crate::solution::{
+    rk45, Multipliers, NlpData, OcpSolution, Round, Timings, Trajectory, Verification, Worst,
+};
+
+/// A transcription: method and number of knots.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Transcription {
+    /// The method.
+    pub method: Method,
+    /// Pseudospectral: `N + 1` points; local methods: mesh points (segments + 1).
+    pub knots: usize,
+}
+
+impl Transcription {
+    /// Chebyshev–Gauss–Lobatto pseudospectral with `N + 1 = n_points`.
+    pub fn chebyshev_lobatto(n_points: usize) -> Self {
+        Transcription {
+            method: Method::ChebyshevLobatto,
+            knots: n_points,
+        }
+    }
+
+    /// Trapezoidal collocation with `knots` mesh points.
+    pub fn trapezoidal(knots: usize) -> Self {
+        Transcription {
+            method: Method::Trapezoidal,
+            knots,
+        }
+    }
+
+    /// Hermite–Simpson collocation with `knots` mesh points (`2 knots - 1` grid points).
+    pub fn hermite_simpson(knots: usize) -> Self {
+        Transcription {
+            method: Method::HermiteSimpson,
+            knots,
+        }
+    }
+
+    fn grid(&self) -> Result<Grid, TranscribeError> {
+        Grid::new(self.method, self.knots).ok_or(TranscribeError::TooFewKnots {
+            method: self.method.name(),
+            min: 2,
+            got: self.knots,
+        })
+    }
+}
+
+/// Options of [`solve`].
+#[derive(Debug, Clone)]
+pub struct SolverOptions {
+    /// Options of the NLP solver.
+    pub nlp: ocp_nlp::Options,
+    /// Check points imposed from the start on every path constraint, equally spaced.
+    pub check_points: usize,
+    /// Run the refinement loop (check points at the worst dense samples, then more knots).
+    pub refine: bool,
+    /// Tolerance of the dense verification (absolute, in the constraint's units).
+    pub tolerance: f64,
+    /// Most refinement rounds (solves after the first).
+    pub max_rounds: usize,
+    /// Most check points added per violated constraint per round.
+    pub points_per_round: usize,
+    /// Raise the number of knots when check points stop helping.
+    pub mesh_refinement: bool,
+    /// Upper limit of knots for mesh refinement.
+    pub max_knots: usize,
+    /// Dense samples per grid point in the verification.
+    pub dense_factor: usize,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions {
+            nlp: ocp_nlp::Options::default(),
+            check_points: 0,
+            refine: false,
+            tolerance: 1e-6,
+            max_rounds: 8,
+            points_per_round: 2,
+            mesh_refinement: true,
+            max_knots: 200,
+            dense_factor: 20,
+        }
+    }
+}
+
+/// `ocp.solve(&Transcription::chebyshev_lobatto(20), &SolverOptions::default())`.
+pub trait Solve {
+    /// Validates, transcribes, solves and verifies.
+    fn solve(&self, tr: &Transcription, opts: &SolverOptions) -> Result<OcpSolution, TranscribeError>;
+}
+
+impl Solve for Ocp {
+    fn solve(&self, tr: &Transcription, opts: &SolverOptions) -> Result<OcpSolution, TranscribeError> {
+        let t = Instant::now();
+        let model = self.build()?;
+        let build = t.elapsed().as_secs_f64();
+        let mut sol = solve(&model, tr, opts)?;
+        sol.timings.build_s += build;
+        sol.timings.total_s += build;
+        Ok(sol)
+    }
+}
+
+/// Equally spaced check points on every whole-interval path constraint.
+fn uniform_check_points(model: &Model, k: usize) -> Vec<CheckPoint> {
+    let mut out = Vec::new();
+    for (c, pc) in model.path.iter().enumerate() {
+        if pc.at != At::Path {
+            continue;
+        }
+        for i in 0..k {
+            out.push(CheckPoint {
+                s: (i as f64 + 0.5) / k as f64,
+                c,
+                bound: false,
+            });
+        }
+    }
+    out
+}
+
+/// Solves `model` with transcription `tr`: the refinement loop if asked, verification always.
+pub fn solve(model: &Model, tr: &Transcription, opts: &SolverOptions) -> Result<OcpSolution, TranscribeError> {
+    solve_from(model, tr, opts, None)
+}
+
+/// [`solve`] warm-started from a previous solution (same transcription: its NLP iterate and
+/// multipliers; otherwise its interpolated trajectories).
+pub fn solve_warm(
+    model: &Model,
+    tr: &Transcription,
+    opts: &SolverOptions,
+    previous: &OcpSolution,
+) -> Result<OcpSolution, TranscribeError> {
+    solve_from(model, tr, opts, Some(previous))
+}
+
+fn solve_from(
+    model: &Model,
+    tr: &Transcription,
+    opts: &SolverOptions,
+    previous: Option<&OcpSolution>,
+) -> Result<OcpSolution, TranscribeError> {
+    let t_total = Instant::now();
+    let mut timings = Timings::default();
+    let mut tr = *tr;
+    let mut check_points = uniform_check_points(model, opts.check_points);
+    if let Some(p) = previous {
+        if p.method == tr.method && p.s.len() == tr.grid()?.len() {
+            check_points.extend(p.check_points.iter().copied());
+            dedup_check_points(&mut check_points);
+        }
+    }
+    let mut rounds = Vec::new();
+    let mut iterations = 0;
+    let mut prev_owned: Option<OcpSolution> = previous.cloned();
+    let mut best_violation = f64::INFINITY;
+    let mut stalled = 0;
+    let sim = Simulator::new(model)?;
+    loop {
+        let grid = tr.grid()?;
+        let start = prev_owned.as_ref().map(|p| start_from(model, &grid, p));
+        let mut nlp = TranscribedNlp::new(model, grid, &check_points, start.as_deref())?;
+        timings.build_s += nlp.times.build_s;
+        timings.derivatives_s += nlp.times.derivatives_s;
+        let t_solve = Instant::now();
+        let warm = prev_owned.as_ref().and_then(|p| warm_start(&nlp, p));
+        let res = match &warm {
+            Some(w) => ocp_nlp::solve_warm(&mut nlp, &opts.nlp, w),
+            None => ocp_nlp::solve(&mut nlp, &opts.nlp),
+        }
+        .map_err(|e| TranscribeError::Nlp(e.to_string()))?;
+        timings.solve_s += t_solve.elapsed().as_secs_f64();
+        iterations += res.stats.iterations;
+        let mut sol = extract(model, &mut nlp, &res, tr.method)?;
+        sol.verification = verify(model, &sol, &nlp, &res.x, &sim, opts.dense_factor);
+        rounds.push(Round {
+            knots: tr.knots,
+            check_points: check_points.len(),
+            status: res.status,
+            iterations: res.stats.iterations,
+            objective: res.objective,
+            max_violation_dense: sol.verification.max_violation_dense,
+        });
+        let v = sol.verification.max_violation_dense;
+        let done = !opts.refine
+            || v <= opts.tolerance
+            || rounds.len() > opts.max_rounds
+            || !res.status.is_success() && rounds.len() > 1;
+        if done {
+            sol.rounds = rounds;
+            sol.iterations = iterations;
+            timings.total_s = t_total.elapsed().as_secs_f64();
+            sol.timings = timings;
+            return Ok(sol);
+        }
+        // Refine: check points at the worst dense samples of each violated constraint; if the
+        // violation stops falling, more knots (keeping the check points' times).
+        if v < 0.7 * best_violation {
+            best_violation = v;
+            stalled = 0;
+        } else {
+            stalled += 1;
+        }
+        let new = worst_samples(model, &sol, &nlp, &res.x, &sim, opts);
+        let before = check_points.len();
+        check_points.extend(new);
+        dedup_check_points(&mut check_points);
+        let added = check_points.len() > before;
+        if (!added || stalled >= 2) && opts.mesh_refinement && tr.knots < opts.max_knots {
+            tr.knots = match tr.method {
+                Method::ChebyshevLobatto => ((tr.knots as f64 * 1.5).round() as usize).min(opts.max_knots),
+                _ => (2 * tr.knots - 1).min(opts.max_knots),
+            };
+            stalled = 0;
+            best_violation = v;
+        } else if !added {
+            sol.rounds = rounds;
+            sol.iterations = iterations;
+            timings.total_s = t_total.elapsed().as_secs_f64();
+            sol.timings = timings;
+            return Ok(sol);
+        }
+        prev_owned = Some(sol);
+    }
+}
+
+fn dedup_check_points(cps: &mut Vec<CheckPoint>) {
+    let mut out: Vec<CheckPoint> = Vec::new();
+    for cp in cps.iter() {
+        if !out
+            .iter()
+            .any(|o| o.c == cp.c && o.bound == cp.bound && (o.s - cp.s).abs() < 1e-9)
+        {
+            out.push(*cp);
+        }
+    }
+    *cps = out;
+}
+
+/// Physical start values on `grid` from a previous solution (interpolated).
+fn start_from(model: &Model, grid: &Grid, p: &OcpSolution) -> Vec<f64> {
+    let old = p.grid();
+    let ns = model.states.len();
+    let nc = model.controls.len();
+    let nd = model.der_vars.len();
+    let nz = ns + nc + 2 * nd;
+    let np = model.parameters.len();
+    let n = grid.len() * nz + np + usize::from(model.t0_kind.is_free()) + usize::from(model.tf_kind.is_free());
+    let mut x = vec![0.0; n];
+    let names: Vec<&str> = model.grid().map(|v| v.name.as_str()).collect();
+    for (j, &s) in grid.s.iter().enumerate() {
+        let t = p.t0 + (p.tf - p.t0) * s;
+        for (v, name) in names.iter().enumerate() {
+            x[j * nz + v] = p.value_on(&old, name, t).unwrap_or(0.0);
+        }
+        // Pseudo-states w: left 0, the solver's first iterations fix them (they are linear).
+        let _ = nd;
+    }
+    for (i, (_, v)) in p.parameters.iter().enumerate().take(np) {
+        x[grid.len() * nz + i] = *v;
+    }
+    let mut c = grid.len() * nz + np;
+    if model.t0_kind.is_free() {
+        x[c] = p.t0;
+        c += 1;
+    }
+    if model.tf_kind.is_free() {
+        x[c] = p.tf;
+    }
+    // Exact NLP iterate when the layout is the same (keeps the pseudo-states too).
+    if p.nlp.x.len() == n && p.s.len() == grid.len() && p.method == grid.method {
+        return p.nlp.x.clone();
+    }
+    x
+}
+
+/// Multipliers carried over row by row (new rows start at 0) when the grid is unchanged.
+fn warm_start(nlp: &TranscribedNlp, p: &OcpSolution) -> Option<WarmStart> {
+    if p.nlp.x.len() != nlp.n() || p.s.len() != nlp.grid.len() {
+        return None;
+    }
+    // Scaled x: the solution stores physical values in `x`; convert.
+    let x: Vec<f64> = p.nlp.x.iter().zip(&nlp.scale).map(|(v, s)| v / s).collect();
+    let mut lambda = vec![0.0; nlp.m()];
+    let old_rows = &p.nlp.rows;
+    for (i, kind) in nlp.rows.iter().enumerate() {
+        if let Some(k) = old_rows.iter().position(|r| r == kind) {
+            if let Some(&l) = p.nlp.lambda.get(k) {
+                lambda[i] = l;
+            }
+        }
+    }
+    Some(WarmStart {
+        x,
+        lambda,
+        z_l: p.nlp.z_l.clone(),
+        z_u: p.nlp.z_u.clone(),
+    })
+}
+
+/// Builds the solution from the NLP result.
+fn extract(
+    model: &Model,
+    nlp: &mut TranscribedNlp,
+    res: &ocp_nlp::Solution,
+    method: Method,
+) -> Result<OcpSolution, TranscribeError> {
+    let l = nlp.layout;
+    let x = &res.x;
+    let t0 = match (l.t0_col, model.t0_kind) {
+        (Some(c), _) => x[c],
+        (None, k) => k.guess(),
+    };
+    let tf = match (l.tf_col, model.tf_kind) {
+        (Some(c), _) => x[c],
+        (None, k) => k.guess(),
+    };
+    let g = nlp.scaled_dynamics(x).unwrap_or_default();
+    let col = |j: usize, v: usize| nlp.physical(x, l.col(j, v));
+    let traj = |v: usize, name: &str, rates: bool| Trajectory {
+        name: name.to_string(),
+        values: (0..l.n_points).map(|j| col(j, v)).collect(),
+        rates: if rates && g.len() == l.n_points {
+            (0..l.n_points).map(|j| g[j][v] / (tf - t0)).collect()
+        } else {
+            Vec::new()
+        },
+    };
+    let states = model.states.iter().enumerate().map(|(i, v)| traj(i, &v.name, true)).collect();
+    let controls = model
+        .controls
+        .iter()
+        .enumerate()
+        .map(|(i, v)| traj(l.ns + i, &v.name, false))
+        .collect();
+    let derivatives = model
+        .der_vars
+        .iter()
+        .enumerate()
+        .map(|(i, v)| traj(l.ns + l.nc + i, &v.name, false))
+        .collect();
+    let parameters = model
+        .parameters
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (p.name.clone(), nlp.physical(x, l.p_col(i))))
+        .collect();
+    let mut mult = Multipliers {
+        defects: vec![Vec::new(); l.ns],
+        path: vec![Vec::new(); model.path.len()],
+        boundary: vec![0.0; model.boundary.len()],
+    };
+    for (r, kind) in nlp.rows.iter().enumerate() {
+        let lam = res.lambda.get(r).copied().unwrap_or(0.0);
+        match *kind {
+            RowKind::Defect { state, .. } => mult.defects[state].push(lam),
+            RowKind::Path { c, .. } => mult.path[c].push(lam),
+            RowKind::Boundary { c } => mult.boundary[c] = lam,
+            _ => {}
+        }
+    }
+    let nnz_jacobian = nlp.jacobian_structure().len();
+    let nnz_hessian = nlp.hessian_structure().len();
+    // Physical iterate for warm starts (independent of the scaling of the next NLP).
+    let xp: Vec<f64> = (0..x.len()).map(|c| nlp.physical(x, c)).collect();
+    Ok(OcpSolution {
+        problem: model.name.clone(),
+        status: res.status,
+        objective: res.objective,
+        method,
+        mesh: nlp.grid.mesh.clone(),
+        s: nlp.grid.s.clone(),
+        t0,
+        tf,
+        times: nlp.grid.s.iter().map(|s| t0 + (tf - t0) * s).collect(),
+        states,
+        controls,
+        derivatives,
+        parameters,
+        multipliers: mult,
+        check_points: nlp.check_points.clone(),
+        stats: res.stats.clone(),
+        iterations: res.stats.iterations,
+        timings: Timings::default(),
+        verification: Verification::default(),
+        rounds: Vec::new(),
+        nlp: NlpData {
+            x: xp,
+            lambda: res.lambda.clone(),
+            z_l: res.z_l.clone(),
+            z_u: res.z_u.clone(),
+            n: nlp.n(),
+            m: nlp.m(),
+            nnz_jacobian,
+            nnz_hessian,
+            rows: nlp.rows.clone(),
+            g: res.g.clone(),
+        },
+    })
+}
+
+/// Compiled plain functions for verification: path constraints and dynamics.
+pub struct Simulator {
+    path: Option<Function>,
+    dynamics: Option<Function>,
+    path_index: Vec<usize>,
+    n_sym: usize,
+}
+
+impl Simulator {
+    /// Compiles the model's path constraints and dynamics (values only).
+    pub fn new(model: &Model) -> Result<Simulator, TranscribeError> {
+        let syms = point_symbols(model);
+        let path_index: Vec<usize> = (0..model.path.len())
+            .filter(|&c| model.path[c].at == At::Path)
+            .collect();
+        let outs: Vec<Expr> = path_index.iter().map(|&c| model.path[c].expr.clone()).collect();
+        let err = |e: ocp_ad::AdError| TranscribeError::Ad(e.to_string());
+        let path = if outs.is_empty() {
+            None
+        } else {
+            Some(Function::new("path_check", &syms, &outs).map_err(err)?)
+        };
+        let dynamics = if model.dynamics.is_empty() {
+            None
+        } else {
+            Some(Function::new("dynamics_sim", &syms, &model.dynamics).map_err(err)?)
+        };
+        Ok(Simulator {
+            path,
+            dynamics,
+            path_index,
+            n_sym: syms.len(),
+        })
+    }
+}
+
+/// The point-symbol inputs `[x, u, d, w, p, t, t0, tf]` at time `t` from the interpolants
+/// (`x` replaced by `state` when given).
+fn point_input(model: &Model, sol: &OcpSolution, grid: &Grid, t: f64, state: Option<&[f64]>, n_sym: usize) -> Vec<f64> {
+    let mut v = Vec::with_capacity(n_sym);
+    for (i, var) in model.grid().enumerate() {
+        match state {
+            Some(x) if i < x.len() => v.push(x[i]),
+            _ => v.push(sol.value_on(grid, &var.name, t).unwrap_or(f64::NAN)),
+        }
+    }
+    v.extend(std::iter::repeat_n(0.0, model.der_vars.len()));
+    v.extend(sol.parameters.iter().map(|p| p.1));
+    v.extend([t, sol.t0, sol.tf]);
+    v
+}
+
+/// Dense verification and re-simulation.
+pub fn verify(
+    model: &Model,
+    sol: &OcpSolution,
+    nlp: &TranscribedNlp,
+    x: &[f64],
+    sim: &Simulator,
+    dense_factor: usize,
+) -> Verification {
+    let grid = sol.grid();
+    // At the knots: bounds of the NLP rows that are constraints in the user's sense, and
+    // variable bounds.
+    let mut knots = 0.0f64;
+    let mut g = vec![0.0; nlp.m()];
+    let (mut xl, mut xu, mut gl, mut gu) = (vec![0.0; nlp.n()], vec![0.0; nlp.n()], vec![0.0; nlp.m()], vec![0.0; nlp.m()]);
+    nlp.bounds(&mut xl, &mut xu, &mut gl, &mut gu);
+    if sol.nlp.g.len() == nlp.m() {
+        // g at the solution as returned by the solver.
+        g.clone_from(&sol.nlp.g);
+    }
+    for (r, kind) in nlp.rows.iter().enumerate() {
+        if matches!(kind, RowKind::Path { .. } | RowKind::Boundary { .. } | RowKind::Check { .. } | RowKind::CheckBound { .. }) {
+            knots = knots.max((gl[r] - g[r]).max(g[r] - gu[r]).max(0.0));
+        }
+    }
+    for c in 0..nlp.n() {
+        let v = x[c];
+        knots = knots.max(((xl[c] - v).max(v - xu[c]).max(0.0)) * nlp.scale[c]);
+    }
+
+    // Dense samples.
+    let n_samples = (dense_factor.max(1) * sol.s.len()).max(2);
+    let mut worst: Vec<Worst> = Vec::new();
+    let path_names: Vec<String> = sim.path_index.iter().map(|&c| model.path[c].name.clone()).collect();
+    let bounded: Vec<(usize, &ocp_core::Variable)> = model
+        .grid()
+        .enumerate()
+        .filter(|(_, v)| v.bounds.lo.is_finite() || v.bounds.hi.is_finite())
+        .collect();
+    for n in path_names.iter().chain(bounded.iter().map(|(_, v)| &v.name)) {
+        worst.push(Worst {
+            name: n.clone(),
+            violation: 0.0,
+            t: sol.t0,
+        });
+    }
+    let mut dense = 0.0f64;
+    let mut out = vec![0.0; sim.path_index.len()];
+    for k in 0..n_samples {
+        let t = sol.t0 + (sol.tf - sol.t0) * k as f64 / (n_samples - 1) as f64;
+        let input = point_input(model, sol, &grid, t, None, sim.n_sym);
+        if let Some(f) = &sim.path {
+            if let Ok(vals) = f.eval(&input) {
+                out.copy_from_slice(&vals);
+            } else {
+                out.fill(f64::NAN);
+            }
+            for (i, &c) in sim.path_index.iter().enumerate() {
+                let v = model.path[c].bounds.violation(out[i]);
+                if v > worst[i].violation {
+                    worst[i].violation = v;
+                    worst[i].t = t;
+                }
+                dense = dense.max(v);
+            }
+        }
+        for (b, (vi, var)) in bounded.iter().enumerate() {
+            let v = var.bounds.violation(input[*vi]);
+            let w = &mut worst[sim.path_index.len() + b];
+            if v > w.violation {
+                w.violation = v;
+                w.t = t;
+            }
+            dense = dense.max(v);
+        }
+    }
+
+    // Re-simulation under the interpolated controls.
+    let ns = model.states.len();
+    let x0: Vec<f64> = sol.states.iter().map(|s| s.values[0]).collect();
+    let xf: Vec<f64> = sol.states.iter().map(|s| *s.values.last().unwrap_or(&0.0)).collect();
+    let (defect, per_state) = match &sim.dynamics {
+        Some(f) if ns > 0 => {
+            let sim_res = rk45(
+                |t, x, dx| {
+                    let input = point_input(model, sol, &grid, t, Some(x), sim.n_sym);
+                    match f.eval(&input) {
+                        Ok(v) => dx.copy_from_slice(&v),
+                        Err(_) => dx.fill(f64::NAN),
+                    }
+                },
+                sol.t0,
+                sol.tf,
+                &x0,
+                1e-10,
+                1e-10,
+            );
+            match sim_res {
+                Some((x_end, _)) => {
+                    let d: Vec<f64> = x_end.iter().zip(&xf).map(|(a, b)| a - b).collect();
+                    (d.iter().fold(0.0f64, |m, v| m.max(v.abs())), d)
+                }
+                None => (f64::INFINITY, vec![f64::NAN; ns]),
+            }
+        }
+        _ => (0.0, Vec::new()),
+    };
+    Verification {
+        max_violation_knots: knots,
+        max_violation_dense: dense,
+        samples: n_samples,
+        worst,
+        defect_resimulated: defect,
+        defect_per_state: per_state,
+    }
+}
+
+/// Check points at the worst dense samples (local maxima of the violation) of each violated
+/// path constraint and variable bound.
+fn worst_samples(
+    model: &Model,
+    sol: &OcpSolution,
+    _nlp: &TranscribedNlp,
+    _x: &[f64],
+    sim: &Simulator,
+    opts: &SolverOptions,
+) -> Vec<CheckPoint> {
+    let grid = sol.grid();
+    let n_samples = (opts.dense_factor.max(1) * sol.s.len()).max(3);
+    let bounded: Vec<(usize, &ocp_core::Variable)> = model
+        .grid()
+        .enumerate()
+        .filter(|(_, v)| v.bounds.lo.is_finite() || v.bounds.hi.is_finite())
+        .collect();
+    let nc = sim.path_index.len();
+    let mut viol = vec![vec![0.0; n_samples]; nc + bounded.len()];
+    let mut ss = vec![0.0; n_samples];
+    for k in 0..n_samples {
+        let s = k as f64 / (n_samples - 1) as f64;
+        ss[k] = s;
+        let t = sol.t0 + (sol.tf - sol.t0) * s;
+        let input = point_input(model, sol, &grid, t, None, sim.n_sym);
+        if let Some(f) = &sim.path {
+            let vals = f.eval(&input).unwrap_or_else(|_| vec![f64::NAN; nc]);
+            for (i, &c) in sim.path_index.iter().enumerate() {
+                viol[i][k] = model.path[c].bounds.violation(vals[i]);
+            }
+        }
+        for (b, (vi, var)) in bounded.iter().enumerate() {
+            viol[nc + b][k] = var.bounds.violation(input[*vi]);
+        }
+    }
+    let mut out = Vec::new();
+    for (i, v) in viol.iter().enumerate() {
+        // Local maxima above tolerance, strictly inside (the ends are knots), worst first.
+        let mut peaks: Vec<(f64, usize)> = (1..n_samples - 1)
+            .filter(|&k| v[k] > opts.tolerance && v[k] >= v[k - 1] && v[k] >= v[k + 1])
+            .map(|k| (v[k], k))
+            .collect();
+        peaks.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for &(_, k) in peaks.iter().take(opts.points_per_round) {
+            let s = ss[k];
+            if grid.s.iter().any(|&g| (g - s).abs() < 1e-12) {
+                continue;
+            }
+            out.push(if i < nc {
+                CheckPoint {
+                    s,
+                    c: sim.path_index[i],
+                    bound: false,
+                }
+            } else {
+                CheckPoint {
+                    s,
+                    c: bounded[i - nc].0,
+                    bound: true,
+                }
+            });
+        }
+    }
+    out
+}
