@@ -320,11 +320,7 @@ pub fn load_str(text: &str, file: &str) -> Result<ProblemFile, FileError> {
     };
 
     let mut declared = Vec::new();
-    for (list, kind) in [
-        (&raw.states, 0),
-        (&raw.controls, 1),
-        (&raw.parameters, 2),
-    ] {
+    for (list, kind) in [(&raw.states, 0), (&raw.controls, 1), (&raw.parameters, 2)] {
         for v in list {
             let name = v.name.get_ref();
             if names.iter().any(|(n, _)| n == name) {
@@ -434,10 +430,9 @@ pub fn load_str(text: &str, file: &str) -> Result<ProblemFile, FileError> {
                     "give either `equal` or `lower`/`upper`, not both",
                 ))
             }
-            (None, lo, hi) => Bounds::new(
-                lo.unwrap_or(f64::NEG_INFINITY),
-                hi.unwrap_or(f64::INFINITY),
-            ),
+            (None, lo, hi) => {
+                Bounds::new(lo.unwrap_or(f64::NEG_INFINITY), hi.unwrap_or(f64::INFINITY))
+            }
         };
         if b.lo > b.hi {
             return Err(l.err_at(
@@ -449,7 +444,11 @@ pub fn load_str(text: &str, file: &str) -> Result<ProblemFile, FileError> {
     };
 
     for c in &raw.constraints {
-        let at = match c.at.as_ref().map(|s| (s.get_ref().as_str(), s.span().start)) {
+        let at = match c
+            .at
+            .as_ref()
+            .map(|s| (s.get_ref().as_str(), s.span().start))
+        {
             None | Some(("path", _)) => At::Path,
             Some(("start", _)) => At::Start,
             Some(("end", _)) => At::End,
@@ -597,11 +596,11 @@ mayer = "tf"
     #[test]
     fn expression_errors_point_into_the_file() {
         let e = err(&DI.replace("v = \"u\"", "v = \"u + w\""));
-        assert_eq!(e.line, 22, "{e}");
+        assert_eq!(e.line, 23, "{e}");
         assert_eq!(e.column, 10, "{e}");
         assert!(e.message.contains("unknown name `w`"), "{e}");
         let e = err(&DI.replace("mayer = \"tf\"", "mayer = \"tf +\""));
-        assert_eq!((e.line, e.column), (25, 14), "{e}");
+        assert_eq!((e.line, e.column), (26, 14), "{e}");
     }
 
     #[test]
@@ -617,7 +616,7 @@ mayer = "tf"
     fn semantic_errors_are_typed() {
         let e = err(&DI.replace("lower = -1.0", "lower = 2.0"));
         assert!(e.message.contains("lower = 2 > upper = 1"), "{e}");
-        assert_eq!(e.line, 16);
+        assert_eq!(e.line, 17);
         let e = err(&DI.replace("v = \"u\"\n", ""));
         assert!(e.message.contains("no entry in [dynamics]"), "{e}");
         let e = err(&DI.replace("x = \"v\"", "x = \"v\"\ny = \"v\""));

@@ -193,7 +193,8 @@ impl Ocp {
 
     fn add_var(&mut self, name: &str, kind: Kind) -> Expr {
         if self.vars.iter().any(|v| v.name == name) || ["t", "t0", "tf"].contains(&name) {
-            self.errors.push(ModelError::DuplicateName(name.to_string()));
+            self.errors
+                .push(ModelError::DuplicateName(name.to_string()));
         }
         let symbol = Expr::symbol(name);
         self.by_symbol.insert(symbol.clone(), self.vars.len());
@@ -400,7 +401,11 @@ impl Ocp {
     }
 
     fn endpoint(&mut self, var: &Expr, at_final: bool) -> Expr {
-        let context = if at_final { "final_value" } else { "initial_value" };
+        let context = if at_final {
+            "final_value"
+        } else {
+            "initial_value"
+        };
         let Some(i) = self.var_of(var, context) else {
             return Expr::constant(f64::NAN);
         };
@@ -559,11 +564,7 @@ impl Ocp {
         }
 
         let of = |k: Kind| -> Vec<Variable> {
-            self.vars
-                .iter()
-                .filter(|v| v.kind == k)
-                .cloned()
-                .collect()
+            self.vars.iter().filter(|v| v.kind == k).cloned().collect()
         };
         let states = of(Kind::State);
         let controls = of(Kind::Control);
@@ -722,9 +723,7 @@ impl Model {
 
     /// A variable by name.
     pub fn variable(&self, name: &str) -> Option<&Variable> {
-        self.grid()
-            .chain(&self.parameters)
-            .find(|v| v.name == name)
+        self.grid().chain(&self.parameters).find(|v| v.name == name)
     }
 
     fn check_symbols(&self) -> Result<(), ModelError> {
@@ -751,15 +750,17 @@ impl Model {
         check("dynamics", &dyn_in, &self.dynamics)?;
         let path_in = self.path_symbols();
         for c in &self.path {
-            check(&format!("path constraint {}", c.name), &path_in, &[c.expr.clone()])?;
+            check(
+                &format!("path constraint {}", c.name),
+                &path_in,
+                &[c.expr.clone()],
+            )?;
         }
         for (k, d) in self.derivatives.iter().enumerate() {
             // A derivative may use earlier derivatives only.
             let earlier: Vec<Expr> = path_in
                 .iter()
-                .filter(|s| {
-                    !self.der_vars[k..].iter().any(|v| v.symbol == **s)
-                })
+                .filter(|s| !self.der_vars[k..].iter().any(|v| v.symbol == **s))
                 .cloned()
                 .collect();
             check(
@@ -771,7 +772,11 @@ impl Model {
         check("Lagrange cost", &path_in, &[self.lagrange.clone()])?;
         let bnd_in = self.boundary_symbols();
         for c in &self.boundary {
-            check(&format!("boundary constraint {}", c.name), &bnd_in, &[c.expr.clone()])?;
+            check(
+                &format!("boundary constraint {}", c.name),
+                &bnd_in,
+                &[c.expr.clone()],
+            )?;
         }
         check("Mayer cost", &bnd_in, &[self.mayer.clone()])?;
         Ok(())

@@ -175,6 +175,15 @@ fn lex(text: &str) -> Result<Vec<Token>, ParseError> {
     Ok(out)
 }
 
+fn describe(t: &Tok) -> String {
+    match t {
+        Tok::Num(v) => format!("number `{v}`"),
+        Tok::Name(n) => format!("name `{n}`"),
+        Tok::Op(c) => format!("`{c}`"),
+        Tok::End => "end of input".to_string(),
+    }
+}
+
 struct Parser<'a> {
     tokens: Vec<Token>,
     pos: usize,
@@ -204,13 +213,7 @@ impl Parser<'_> {
 
     fn error_here(&self, message: &str) -> ParseError {
         let t = &self.tokens[self.pos];
-        let what = match &t.tok {
-            Tok::Num(v) => format!("number `{v}`"),
-            Tok::Name(n) => format!("name `{n}`"),
-            Tok::Op(c) => format!("`{c}`"),
-            Tok::End => "end of input".to_string(),
-        };
-        self.error_at(t, format!("{message} (found {what})"))
+        self.error_at(t, format!("{message} (found {})", describe(&t.tok)))
     }
 
     fn expect(&mut self, c: char) -> Result<(), ParseError> {
@@ -308,14 +311,19 @@ impl Parser<'_> {
                     Ok(e)
                 } else if name == "pi" {
                     Ok(Expr::constant(std::f64::consts::PI))
+                } else if name == "inf" {
+                    Ok(Expr::constant(f64::INFINITY))
                 } else {
                     Err(self.error_at(&t, format!("unknown name `{name}`")))
                 }
             }
-            _ => {
-                self.pos -= 1;
-                Err(self.error_here("expected a number, a name or `(`"))
-            }
+            other => Err(self.error_at(
+                &t,
+                format!(
+                    "expected a number, a name or `(` (found {})",
+                    describe(other)
+                ),
+            )),
         }
     }
 
@@ -379,7 +387,11 @@ impl Parser<'_> {
             }
             "pow" => {
                 arity(2)?;
-                Ok(a.pow(&args[1]))
+                Ok(match args[1].as_constant() {
+                    Some(p) if p.fract() == 0.0 && p.abs() <= 64.0 => a.powi(p as i32),
+                    Some(p) => a.powf(p),
+                    None => a.pow(&args[1]),
+                })
             }
             "atan2" => {
                 arity(2)?;
@@ -418,7 +430,10 @@ mod tests {
     }
 
     fn eval(e: &Expr, syms: &[Expr], at: &[f64]) -> f64 {
-        Function::new("e", syms, &[e.clone()]).unwrap().eval(at).unwrap()[0]
+        Function::new("e", syms, &[e.clone()])
+            .unwrap()
+            .eval(at)
+            .unwrap()[0]
     }
 
     #[test]
@@ -436,8 +451,14 @@ mod tests {
             ("x * y + z", 0.7 * -1.3 + 2.1),
             ("-x * -y", 0.7 * -1.3),
             ("x ^ 2 * 3", 0.49 * 3.0),
-            ("atan2(y, x) + max(x, z) - min(x, y)", (-1.3f64).atan2(0.7) + 2.1 + 1.3),
-            ("powi(x, 3) + powf(z, 0.5) + pow(z, x)", 0.343 + 2.1f64.sqrt() + 2.1f64.powf(0.7)),
+            (
+                "atan2(y, x) + max(x, z) - min(x, y)",
+                (-1.3f64).atan2(0.7) + 2.1 + 1.3,
+            ),
+            (
+                "powi(x, 3) + powf(z, 0.5) + pow(z, x)",
+                0.343 + 2.1f64.sqrt() + 2.1f64.powf(0.7),
+            ),
             ("select(y, 1, 2) + select(x, 10, 20)", 12.0),
             ("sin(pi / 2) + 1.5e-1 + .5 + 2E1", 1.0 + 0.15 + 0.5 + 20.0),
         ];
@@ -511,8 +532,11 @@ mod tests {
             leaf.prop_recursive(5, 40, 2, |inner| {
                 prop_oneof![
                     (0usize..9, inner.clone()).prop_map(|(k, a)| Tree::Un(k, Box::new(a))),
-                    (0usize..9, inner.clone(), inner)
-                        .prop_map(|(k, a, b)| Tree::Bin(k, Box::new(a), Box::new(b))),
+                    (0usize..9, inner.clone(), inner).prop_map(|(k, a, b)| Tree::Bin(
+                        k,
+                        Box::new(a),
+                        Box::new(b)
+                    )),
                 ]
             })
         }

@@ -11,7 +11,7 @@
 use std::collections::HashMap;
 use std::time::Instant;
 
-use ocp_ad::{Expr, Function, SparseFunction};
+use ocp_ad::{Expr, Function, SparseFunction, Workspace};
 use ocp_core::{At, Bounds, Model};
 use ocp_nlp::{EvalError, EvalResult, NlpProblem};
 
@@ -207,6 +207,9 @@ pub struct TranscribedNlp {
     jac_x: Option<Vec<f64>>,
     in_buf: Vec<f64>,
     out_buf: Vec<f64>,
+    ws_f: Vec<Workspace<f64>>,
+    ws_j: Vec<Workspace<f64>>,
+    ws_h: Vec<Workspace<f64>>,
     dyn_fn: Option<usize>,
     path_fn: Option<usize>,
 }
@@ -312,17 +315,32 @@ impl TranscribedNlp {
 
         let t_der = Instant::now();
         let mut funcs = Vec::new();
-        let mut add = |name: &str, ins: &[Expr], outs: &[Expr]| -> Result<Option<usize>, TranscribeError> {
-            if outs.is_empty() {
-                return Ok(None);
-            }
-            funcs.push(compile(name, ins, outs)?);
-            Ok(Some(funcs.len() - 1))
-        };
+        let mut add =
+            |name: &str, ins: &[Expr], outs: &[Expr]| -> Result<Option<usize>, TranscribeError> {
+                if outs.is_empty() {
+                    return Ok(None);
+                }
+                funcs.push(compile(name, ins, outs)?);
+                Ok(Some(funcs.len() - 1))
+            };
         let dyn_fn = add("dynamics", &syms, &dyn_out)?;
         let path_fn = add("path", &syms, &path_out)?;
-        let start_fn = add("path_start", &syms, &start_c.iter().map(|&c| model.path[c].expr.clone()).collect::<Vec<_>>())?;
-        let end_fn = add("path_end", &syms, &end_c.iter().map(|&c| model.path[c].expr.clone()).collect::<Vec<_>>())?;
+        let start_fn = add(
+            "path_start",
+            &syms,
+            &start_c
+                .iter()
+                .map(|&c| model.path[c].expr.clone())
+                .collect::<Vec<_>>(),
+        )?;
+        let end_fn = add(
+            "path_end",
+            &syms,
+            &end_c
+                .iter()
+                .map(|&c| model.path[c].expr.clone())
+                .collect::<Vec<_>>(),
+        )?;
         let lag_fn = if lagr {
             add("lagrange", &syms, &[&dt * &model.lagrange])?
         } else {
@@ -416,7 +434,11 @@ impl TranscribedNlp {
         for (r, def) in grid.defects.iter().enumerate() {
             for i in 0..ns {
                 let rs = 1.0 / model.states[i].scale;
-                let row = push_row(&mut rows, RowKind::Defect { state: i, r }, Bounds::fixed(0.0));
+                let row = push_row(
+                    &mut rows,
+                    RowKind::Defect { state: i, r },
+                    Bounds::fixed(0.0),
+                );
                 for &(j, a) in &def.a {
                     let c = layout.col(j, i);
                     linear.push((row, c, a * scale[c] * rs));
@@ -477,7 +499,11 @@ impl TranscribedNlp {
                         cp.c
                     )));
                 };
-                let row = push_row(&mut rows, RowKind::CheckBound { v: cp.c, s: cp.s }, var.bounds);
+                let row = push_row(
+                    &mut rows,
+                    RowKind::CheckBound { v: cp.c, s: cp.s },
+                    var.bounds,
+                );
                 for (j, l) in grid.interpolation_row(cp.s) {
                     let c = layout.col(j, cp.c);
                     linear.push((row, c, l * scale[c]));
@@ -503,7 +529,11 @@ impl TranscribedNlp {
         // Lagrange cost by quadrature.
         if let Some(f) = lag_fn {
             for j in 0..n_points {
-                instances.push((f, point_inputs(j), vec![vec![(Target::Objective, grid.quad[j])]]));
+                instances.push((
+                    f,
+                    point_inputs(j),
+                    vec![vec![(Target::Objective, grid.quad[j])]],
+                ));
             }
         }
         // Boundary constraints and Mayer cost.
@@ -525,7 +555,8 @@ impl TranscribedNlp {
             inputs.extend(t[np + 1..].iter().cloned());
             let mut targets: Vec<Vec<(Target, f64)>> = (0..model.boundary.len())
                 .map(|c| {
-                    let row = push_row(&mut rows, RowKind::Boundary { c }, model.boundary[c].bounds);
+                    let row =
+                        push_row(&mut rows, RowKind::Boundary { c }, model.boundary[c].bounds);
                     vec![(Target::Row(row), 1.0)]
                 })
                 .collect();
@@ -556,7 +587,14 @@ impl TranscribedNlp {
             let kf = &funcs[func];
             let mut jac_map = Vec::new();
             let mut grad_map = Vec::new();
-            for (e, (&r, &k)) in kf.jac.pattern.rows.iter().zip(&kf.jac.pattern.cols).enumerate() {
+            for (e, (&r, &k)) in kf
+                .jac
+                .pattern
+                .rows
+                .iter()
+                .zip(&kf.jac.pattern.cols)
+                .enumerate()
+            {
                 for &(target, co) in &outputs[r] {
                     for &(col, ci) in &inputs[k].terms {
                         match target {
@@ -640,7 +678,10 @@ impl TranscribedNlp {
             x_l[c] = p.bounds.lo / scale[c];
             x_u[c] = p.bounds.hi / scale[c];
         }
-        for (col, kind) in [(layout.t0_col, model.t0_kind), (layout.tf_col, model.tf_kind)] {
+        for (col, kind) in [
+            (layout.t0_col, model.t0_kind),
+            (layout.tf_col, model.tf_kind),
+        ] {
             if let (Some(c), ocp_core::Time::Free { bounds, .. }) = (col, kind) {
                 x_l[c] = bounds.lo;
                 x_u[c] = bounds.hi;
@@ -686,9 +727,23 @@ impl TranscribedNlp {
             jac_x: None,
             in_buf: vec![0.0; max_in],
             out_buf: vec![0.0; max_out],
+            ws_f: Vec::new(),
+            ws_j: Vec::new(),
+            ws_h: Vec::new(),
             dyn_fn,
             path_fn,
         };
+        nlp.ws_f = nlp.funcs.iter().map(|k| k.f.workspace()).collect();
+        nlp.ws_j = nlp
+            .funcs
+            .iter()
+            .map(|k| k.jac.function.workspace())
+            .collect();
+        nlp.ws_h = nlp
+            .funcs
+            .iter()
+            .map(|k| k.hess.function.workspace())
+            .collect();
         nlp.x0 = nlp.initial_guess(model, start)?;
         nlp.times.build_s = build_a + t_build2.elapsed().as_secs_f64();
         Ok(nlp)
@@ -696,7 +751,11 @@ impl TranscribedNlp {
 
     /// The starting point: given physical grid values (or the model's guesses), with the
     /// derivative pseudo-states set consistently (`w = e`, `d = Dd w / (tf - t0)`).
-    fn initial_guess(&mut self, model: &Model, start: Option<&[f64]>) -> Result<Vec<f64>, TranscribeError> {
+    fn initial_guess(
+        &mut self,
+        model: &Model,
+        start: Option<&[f64]>,
+    ) -> Result<Vec<f64>, TranscribeError> {
         let n = self.layout.n();
         let l = self.layout;
         let mut x = vec![0.0; n];
@@ -727,7 +786,11 @@ impl TranscribedNlp {
         }
         for (i, p) in model.parameters.iter().enumerate() {
             let c = l.p_col(i);
-            let g = p.guess.as_ref().map(|g| g.value(0.0, t0)).unwrap_or(p.bounds.typical());
+            let g = p
+                .guess
+                .as_ref()
+                .map(|g| g.value(0.0, t0))
+                .unwrap_or(p.bounds.typical());
             x[c] = p.bounds.clamp(g) / self.scale[c];
         }
         if let Some(c) = l.t0_col {
@@ -762,7 +825,12 @@ impl TranscribedNlp {
     }
 
     /// Outputs of knot function `func` at grid point `j` (physical values) at NLP point `x`.
-    fn point_outputs(&mut self, func: Option<usize>, j: usize, x: &[f64]) -> Result<Vec<f64>, TranscribeError> {
+    fn point_outputs(
+        &mut self,
+        func: Option<usize>,
+        j: usize,
+        x: &[f64],
+    ) -> Result<Vec<f64>, TranscribeError> {
         let Some(f) = func else { return Ok(Vec::new()) };
         // The first instance of `func` at grid point j: instances are created per point in order.
         let inst = self
@@ -773,8 +841,7 @@ impl TranscribedNlp {
             .ok_or_else(|| TranscribeError::Ad("internal: no instance".into()))?;
         let kf = &self.funcs[f];
         let ins: Vec<f64> = inst.inputs.iter().map(|a| a.eval(x)).collect();
-        kf.f
-            .eval(&ins)
+        kf.f.eval(&ins)
             .map_err(|e| TranscribeError::Ad(format!("{}: {e}", kf.name)))
     }
 
@@ -801,8 +868,7 @@ impl TranscribedNlp {
                 *b = a.eval(x);
             }
             let out = &mut self.val_cache[inst.val_at..inst.val_at + kf.n_out];
-            kf.f
-                .eval_into(&self.in_buf[..kf.n_in], out)
+            kf.f.eval_into(&self.in_buf[..kf.n_in], out, &mut self.ws_f[inst.func])
                 .map_err(|e| EvalError(format!("{}: {e}", kf.name)))?;
             if out.iter().any(|v| !v.is_finite()) {
                 return Err(EvalError(format!("{} is not finite", kf.name)));
@@ -825,7 +891,7 @@ impl TranscribedNlp {
             let out = &mut self.jac_cache[inst.jac_at..inst.jac_at + nnz];
             kf.jac
                 .function
-                .eval_into(&self.in_buf[..kf.n_in], out)
+                .eval_into(&self.in_buf[..kf.n_in], out, &mut self.ws_j[inst.func])
                 .map_err(|e| EvalError(format!("{} Jacobian: {e}", kf.name)))?;
             if out.iter().any(|v| !v.is_finite()) {
                 return Err(EvalError(format!("{} Jacobian is not finite", kf.name)));
@@ -944,7 +1010,13 @@ impl NlpProblem for TranscribedNlp {
         self.hess_pattern.clone()
     }
 
-    fn hessian_values(&mut self, x: &[f64], sigma: f64, lambda: &[f64], vals: &mut [f64]) -> EvalResult {
+    fn hessian_values(
+        &mut self,
+        x: &[f64],
+        sigma: f64,
+        lambda: &[f64],
+        vals: &mut [f64],
+    ) -> EvalResult {
         vals.fill(0.0);
         for inst in &self.instances {
             if inst.hess_map.is_empty() {
@@ -973,7 +1045,11 @@ impl NlpProblem for TranscribedNlp {
             let out = &mut self.out_buf[..nnz];
             kf.hess
                 .function
-                .eval_into(&self.in_buf[..kf.n_in + kf.n_out], out)
+                .eval_into(
+                    &self.in_buf[..kf.n_in + kf.n_out],
+                    out,
+                    &mut self.ws_h[inst.func],
+                )
                 .map_err(|e| EvalError(format!("{} Hessian: {e}", kf.name)))?;
             for &(e, idx, c) in &inst.hess_map {
                 vals[idx] += c * out[e];
