@@ -11,6 +11,7 @@ pub mod chebyshev;
 pub mod error;
 pub mod grid;
 pub mod nlp;
+pub mod report;
 pub mod solution;
 // pub mod solve; (needs ocp_nlp::solve)
 

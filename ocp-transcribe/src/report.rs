@@ -161,7 +161,13 @@ pub fn svg_plot(sol: &OcpSolution, name: &str, samples: usize) -> Option<String>
     let mut d = String::new();
     for (k, (t, v)) in ts.iter().zip(&vs).enumerate() {
         if v.is_finite() {
-            let _ = write!(d, "{}{:.2} {:.2} ", if k == 0 { "M" } else { "L" }, px(*t), py(*v));
+            let _ = write!(
+                d,
+                "{}{:.2} {:.2} ",
+                if k == 0 { "M" } else { "L" },
+                px(*t),
+                py(*v)
+            );
         }
     }
     let _ = writeln!(
