@@ -2,6 +2,9 @@
 
 use ocp_ad::{Dual, HyperDual, Scalar};
 
+/// A function on duals and its derivative in closed form.
+type Case = (fn(Dual) -> Dual, fn(f64) -> f64);
+
 #[test]
 fn dual_numbers_give_exact_first_derivatives() {
     // f(x) = x^3 sin(x) / (1 + x^2), f'(x) in closed form.
@@ -15,7 +18,7 @@ fn dual_numbers_give_exact_first_derivatives() {
     assert!((d.re - u / v).abs() < 1e-15);
     assert!((d.du - exact).abs() < 1e-14);
     // Elementary functions.
-    let cases: [(fn(Dual) -> Dual, fn(f64) -> f64); 8] = [
+    let cases: [Case; 8] = [
         (|x| x.tan(), |x| 1.0 / x.cos().powi(2)),
         (|x| x.asin(), |x| 1.0 / (1.0 - x * x).sqrt()),
         (|x| x.acos(), |x| -1.0 / (1.0 - x * x).sqrt()),
