@@ -96,7 +96,11 @@ fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Vec<(Expr, Expr)> {
             if !need(a) {
                 return vec![];
             }
-            let d = f64::from(*n) * a.powi(n - 1);
+            let nf = f64::from(*n);
+            let d = match n.checked_sub(1) {
+                Some(m) => nf * a.powi(m),
+                None => nf * a.powf(nf - 1.0), // n = i32::MIN
+            };
             vec![(a.clone(), d)]
         }
         Kind::Binary(op, a, b) => {

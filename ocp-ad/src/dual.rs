@@ -343,11 +343,14 @@ macro_rules! dual_impl {
                 match n {
                     0 => $T::from(1.0),
                     1 => *self,
-                    _ => self.chain(
-                        x.powi(n),
-                        nf * x.powi(n - 1),
-                        nf * (nf - 1.0) * x.powi(n - 2),
-                    ),
+                    _ => {
+                        // x^(n-1), x^(n-2) in f64 arithmetic if n - 2 would overflow.
+                        let (p1, p2) = match n.checked_sub(2) {
+                            Some(m) => (x.powi(m + 1), x.powi(m)),
+                            None => (x.powf(nf - 1.0), x.powf(nf - 2.0)),
+                        };
+                        self.chain(x.powi(n), nf * p1, nf * (nf - 1.0) * p2)
+                    }
                 }
             }
             fn powf(&self, p: f64) -> Self {

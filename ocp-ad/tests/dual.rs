@@ -84,3 +84,14 @@ fn nonsmooth_functions_follow_the_documented_conventions() {
     assert_eq!(0.0f64.sign(), 0.0);
     assert_eq!(Scalar::to_f64(&Dual::new(3.0, 1.0)), Some(3.0));
 }
+
+#[test]
+fn extreme_integer_powers_do_not_overflow() {
+    let x = ocp_ad::Expr::symbol("x");
+    let e = x.powi(i32::MIN);
+    let g = ocp_ad::gradient(&e, std::slice::from_ref(&x));
+    assert!(!g[0].is_zero());
+    let d = Dual::var(1.0).powi(i32::MIN);
+    assert_eq!(d.re, 1.0);
+    assert_eq!(d.du, f64::from(i32::MIN));
+}
