@@ -12,10 +12,13 @@
 //! * **Derivatives by source transformation.** [`gradient`], [`jacobian`], [`hessian`],
 //!   [`jvp`], [`vjp`] build new expression graphs. Reverse mode on the DAG: for an output `y`
 //!   the adjoints `ȳ_v = ∂y/∂v` satisfy `ȳ_y = 1`, `ȳ_c = Σ_{p parent of c} ȳ_p ∂p/∂c`, one
-//!   sweep in reverse topological order, linear in the DAG size. A Jacobian takes one sweep per
-//!   output row; the Hessian of `f` is the Jacobian of the gradient graph `∇f` (forward-over-
-//!   reverse in effect), lower triangle only. Only paths that exist create entries and zeros are
-//!   folded away, so the sparsity pattern is exactly the structural one.
+//!   sweep in reverse topological order, linear in the DAG size (forward mode, for [`jvp`],
+//!   propagates tangents `ẋ_v = Σ_c ∂v/∂c ẋ_c` the other way). A Jacobian takes one reverse
+//!   sweep per output row over that row's sub-DAG, or one forward sweep per column over that
+//!   variable's forward cone when there are fewer columns than rows. The Hessian of `f` is the
+//!   Jacobian of the gradient graph `∇f` (reverse over reverse), lower triangle only. Only
+//!   paths that exist create entries and zeros are folded away, so the sparsity pattern is
+//!   exactly the structural one.
 //!   [`Function::jacobian`] and [`Function::hessian_of_weighted_sum`] give compiled
 //!   [`SparseFunction`]s whose [`Sparsity`] is known without evaluation; the latter is
 //!   `∇²_x Σ_k w_k F_k(x)` with the weights `w` as extra inputs (an NLP passes multipliers).
