@@ -673,7 +673,7 @@ fn schedule(ops: &mut [&Expr]) {
         Kind::Powi(..) => Code::Powi as u8,
         _ => Code::Select as u8,
     };
-    ops.sort_by_key(|e| (level[&e.id()], code(e)));
+    ops.sort_by_cached_key(|e| (level[&e.id()], code(e)));
 }
 
 /// The interpreter loop.
