@@ -205,8 +205,19 @@ impl SparseFunction {
     pub fn eval_dense(&self, inputs: &[f64]) -> Result<Vec<Vec<f64>>, AdError> {
         let v = self.function.eval(inputs)?;
         let mut d = vec![vec![0.0; self.pattern.ncols]; self.pattern.nrows];
+        let p = &self.pattern;
         for (k, x) in v.into_iter().enumerate() {
-            d[self.pattern.rows[k]][self.pattern.cols[k]] = x;
+            let (r, c) = (p.rows.get(k), p.cols.get(k));
+            match (r, c) {
+                (Some(&r), Some(&c)) if r < p.nrows && c < p.ncols => d[r][c] = x,
+                _ => {
+                    return Err(AdError::DimensionMismatch {
+                        op: "SparseFunction::eval_dense (pattern does not fit the values)",
+                        lhs: (p.nrows, p.ncols),
+                        rhs: (p.rows.len(), p.cols.len()),
+                    })
+                }
+            }
         }
         Ok(d)
     }
