@@ -14,6 +14,10 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 fn hs071_reaches_the_published_optimum_with_ipopt_multipliers() {
     let mut p = hs071();
     let sol = ocp_nlp::solve(&mut p, &Options::default()).unwrap();
+    report(
+        "hs071_reaches_the_published_optimum_with_ipopt_multipliers",
+        &sol,
+    );
     assert_eq!(sol.status, Status::Solved);
     assert!(
         close(sol.objective, 17.014017289, 1e-8),
@@ -59,6 +63,7 @@ fn hs071_with_every_linear_solver_and_mu_strategy() {
                 ..Options::default()
             };
             let sol = ocp_nlp::solve(&mut hs071(), &opts).unwrap();
+            report("hs071_with_every_linear_solver_and_mu_strategy", &sol);
             assert_eq!(sol.status, Status::Solved, "{ls:?} {mu:?}");
             assert!(close(sol.objective, 17.014017289, 1e-8), "{ls:?} {mu:?}");
         }
@@ -68,6 +73,7 @@ fn hs071_with_every_linear_solver_and_mu_strategy() {
 #[test]
 fn rosenbrock_unconstrained_needs_inertia_correction() {
     let sol = ocp_nlp::solve(&mut rosenbrock(), &Options::default()).unwrap();
+    report("rosenbrock_unconstrained_needs_inertia_correction", &sol);
     assert_eq!(sol.status, Status::Solved);
     assert!(
         (sol.x[0] - 1.0).abs() < 1e-6 && (sol.x[1] - 1.0).abs() < 1e-6,
@@ -104,6 +110,7 @@ fn bound_constrained_qp_gives_the_projection() {
     p.x_l = vec![0.0; n];
     p.x_u = vec![1.0; n];
     let sol = ocp_nlp::solve(&mut p, &Options::default()).unwrap();
+    report("bound_constrained_qp_gives_the_projection", &sol);
     assert_eq!(sol.status, Status::Solved);
     for j in 0..n {
         let proj = a[j].clamp(0.0, 1.0);
@@ -149,6 +156,7 @@ fn equality_constrained_circle() {
         iterations_seen: 0,
     };
     let sol = ocp_nlp::solve(&mut p, &Options::default()).unwrap();
+    report("equality_constrained_circle", &sol);
     assert_eq!(sol.status, Status::Solved);
     assert!(
         (sol.x[0] + 1.0).abs() < 1e-7 && (sol.x[1] + 1.0).abs() < 1e-7,
@@ -168,6 +176,7 @@ fn fixed_variables_are_parameters_with_multipliers() {
     p.x_u[3] = 1.37940829;
     p.x0[3] = 1.37940829;
     let sol = ocp_nlp::solve(&mut p, &Options::default()).unwrap();
+    report("fixed_variables_are_parameters_with_multipliers", &sol);
     assert_eq!(sol.status, Status::Solved);
     assert!(
         close(sol.objective, 17.014017289, 1e-7),

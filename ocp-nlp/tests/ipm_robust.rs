@@ -58,6 +58,7 @@ fn infeasible_problem_reports_local_infeasibility() {
         ..Options::default()
     };
     let sol = ocp_nlp::solve(&mut infeasible_disk(), &opts).unwrap();
+    report("infeasible_problem_reports_local_infeasibility", &sol);
     assert_eq!(sol.status, Status::LocallyInfeasible);
     // The l1-infeasibility is stationary on the diagonal, near the disk's edge at 45 degrees.
     assert!((sol.x[0] - sol.x[1]).abs() < 1e-3, "{:?}", sol.x);
@@ -104,6 +105,7 @@ fn unbounded_problem_diverges() {
         ..Options::default()
     };
     let sol = ocp_nlp::solve(&mut p, &opts).unwrap();
+    report("unbounded_problem_diverges", &sol);
     assert_eq!(sol.status, Status::Diverging, "{:?}", sol.x);
     assert!(sol.objective < -1e19);
 }
@@ -139,6 +141,7 @@ fn failing_evaluations_at_trial_points_are_cut_back() {
         }),
     );
     let sol = ocp_nlp::solve(&mut p, &Options::default()).unwrap();
+    report("failing_evaluations_at_trial_points_are_cut_back", &sol);
     assert_eq!(sol.status, Status::Solved);
     assert!((sol.x[0] - 2f64.ln()).abs() < 1e-8);
     assert!(
@@ -180,6 +183,7 @@ fn dependent_equality_constraints_are_regularised() {
         iterations_seen: 0,
     };
     let sol = ocp_nlp::solve(&mut p, &Options::default()).unwrap();
+    report("dependent_equality_constraints_are_regularised", &sol);
     assert!(sol.status.is_success(), "{:?}", sol.status);
     assert!(
         (sol.x[0] - 0.5).abs() < 1e-6 && (sol.x[1] - 0.5).abs() < 1e-6,
@@ -243,6 +247,7 @@ impl ocp_nlp::NlpProblem for Stopper {
 #[test]
 fn user_callback_stops_the_solve() {
     let sol = ocp_nlp::solve(&mut Stopper(hs071(), 3), &Options::default()).unwrap();
+    report("user_callback_stops_the_solve", &sol);
     assert_eq!(sol.status, Status::UserStop);
     assert_eq!(sol.stats.iterations, 3);
     assert_eq!(sol.x.len(), 4);
@@ -255,6 +260,7 @@ fn iteration_limit_is_reported() {
         ..Options::default()
     };
     let sol = ocp_nlp::solve(&mut rosenbrock(), &opts).unwrap();
+    report("iteration_limit_is_reported", &sol);
     assert_eq!(sol.status, Status::MaxIterations);
     assert_eq!(sol.stats.iterations, 2);
 }
@@ -273,6 +279,7 @@ fn warm_start_from_the_solution_converges_quickly() {
         ..Options::default()
     };
     let sol = ocp_nlp::solve_warm(&mut hs071(), &opts, &warm).unwrap();
+    report("warm_start_from_the_solution_converges_quickly", &sol);
     assert_eq!(sol.status, Status::Solved);
     assert!((sol.objective - cold.objective).abs() < 1e-7);
     assert!(
@@ -292,6 +299,7 @@ fn log_goes_to_a_buffer_and_is_silent_by_default() {
         ..Options::default()
     };
     let sol = ocp_nlp::solve(&mut hs071(), &opts).unwrap();
+    report("log_goes_to_a_buffer_and_is_silent_by_default", &sol);
     let log = buf.lock().unwrap().clone();
     assert!(log.contains("iter    objective    inf_pr   inf_du"));
     assert!(log.contains("EXIT: Optimal Solution Found."));
@@ -350,5 +358,6 @@ fn evaluation_error_at_the_start_is_a_status() {
     let mut p = rosenbrock();
     p.f = Box::new(|_| Err(nan_error()));
     let sol = ocp_nlp::solve(&mut p, &Options::default()).unwrap();
+    report("evaluation_error_at_the_start_is_a_status", &sol);
     assert_eq!(sol.status, Status::EvaluationError);
 }

@@ -116,19 +116,18 @@ impl Kkt {
         self.max_entry = self.values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     }
 
-    /// Zero pivots: at the level of rounding relative to the matrix, unless the
-    /// perturbations make the matrix quasi-definite, where every pivot is of the order of
-    /// delta_w (primal) or delta_c (dual) at least and only much smaller ones are singular.
+    /// Zero pivots: at the level of rounding relative to the matrix, to detect a
+    /// rank-deficient Jacobian. With delta_c > 0 the constraint block cannot be singular and
+    /// the primal block is judged by the signs alone (tiny pivots are legitimate there: large
+    /// slacks make Sigma tiny), so only exact zeros count; the residual check of the solve
+    /// guards the accuracy.
     fn factor_once(&mut self, dw: f64, dc: f64) -> Result<Inertia, FactorError> {
         self.n_factor += 1;
         let mut tol = 1e-14 * self.max_entry;
-        if dc > 0.0 || self.m == 0 {
-            if dc > 0.0 {
-                tol = tol.min(0.01 * dc);
-            }
-            if dw > 0.0 {
-                tol = tol.min(0.01 * dw);
-            }
+        if dc > 0.0 {
+            tol = 0.0;
+        } else if self.m == 0 && dw > 0.0 {
+            tol = tol.min(0.01 * dw);
         }
         self.solver.factor(&self.values, tol).map(|i| i.inertia)
     }

@@ -171,3 +171,13 @@ pub fn rosenbrock() -> Dense {
 pub fn nan_error() -> EvalError {
     EvalError("domain error".into())
 }
+
+/// Prints the iteration count when `OCP_NLP_LOG` is set (for comparisons with Ipopt).
+pub fn report(name: &str, sol: &ocp_nlp::Solution) {
+    if std::env::var("OCP_NLP_LOG").is_ok() {
+        eprintln!(
+            "REPORT {name}: {:?} after {} iterations, f = {:.10e}",
+            sol.status, sol.stats.iterations, sol.objective
+        );
+    }
+}
