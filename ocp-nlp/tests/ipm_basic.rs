@@ -81,6 +81,8 @@ fn rosenbrock_unconstrained_needs_inertia_correction() {
         sol.x
     );
     assert!(sol.objective < 1e-12);
+    // Ipopt 3.14 (CasADi) takes 21 iterations from the same start.
+    assert!(sol.stats.iterations <= 25, "{}", sol.stats.iterations);
 }
 
 /// min 0.5 |x - a|^2 over the box [0, 1]^n with a outside the box in some coordinates:
@@ -164,6 +166,8 @@ fn equality_constrained_circle() {
         sol.x
     );
     assert!((sol.lambda[0] - 0.5).abs() < 1e-7);
+    // Ipopt 3.14: 9 iterations.
+    assert!(sol.stats.iterations <= 11, "{}", sol.stats.iterations);
     assert!(p.iterations_seen == sol.stats.iterations);
 }
 

@@ -9,7 +9,7 @@ use clarabel::solver::{
     DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
 };
 use common::*;
-use ocp_nlp::{Options, Status};
+use ocp_nlp::{LinearSolverChoice, Options, Status};
 use proptest::prelude::*;
 
 #[derive(Debug, Clone)]
@@ -174,6 +174,13 @@ proptest! {
             "objective {} vs clarabel {}", sol.objective, f_ref);
         for j in 0..qp.n {
             prop_assert!((sol.x[j] - x_ref[j]).abs() <= 1e-5, "x {:?} vs {:?}", sol.x, x_ref);
+        }
+        // The sparse LDL^T path (no pivoting) must agree with the dense Bunch-Kaufman one.
+        let opts = Options { linear_solver: LinearSolverChoice::SparseLdlt, ..Options::default() };
+        let sparse = ocp_nlp::solve(&mut as_nlp(&qp), &opts).unwrap();
+        prop_assert_eq!(sparse.status, Status::Solved);
+        for j in 0..qp.n {
+            prop_assert!((sparse.x[j] - x_ref[j]).abs() <= 1e-5, "sparse x {:?} vs {:?}", sparse.x, x_ref);
         }
     }
 }

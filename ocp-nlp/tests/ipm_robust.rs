@@ -63,6 +63,8 @@ fn infeasible_problem_reports_local_infeasibility() {
     // The l1-infeasibility is stationary on the diagonal, near the disk's edge at 45 degrees.
     assert!((sol.x[0] - sol.x[1]).abs() < 1e-3, "{:?}", sol.x);
     assert!(sol.constraint_violation > 0.5);
+    // Ipopt 3.14 detects the infeasibility after 24 iterations.
+    assert!(sol.stats.iterations <= 40, "{}", sol.stats.iterations);
 }
 
 #[test]
@@ -108,6 +110,8 @@ fn unbounded_problem_diverges() {
     report("unbounded_problem_diverges", &sol);
     assert_eq!(sol.status, Status::Diverging, "{:?}", sol.x);
     assert!(sol.objective < -1e19);
+    // Ipopt 3.14 stops with Diverging_Iterates after 5 iterations at f = -4.44e20.
+    assert!(sol.stats.iterations <= 10, "{}", sol.stats.iterations);
 }
 
 #[test]
@@ -360,4 +364,55 @@ fn evaluation_error_at_the_start_is_a_status() {
     let sol = ocp_nlp::solve(&mut p, &Options::default()).unwrap();
     report("evaluation_error_at_the_start_is_a_status", &sol);
     assert_eq!(sol.status, Status::EvaluationError);
+}
+
+#[test]
+fn licq_failure_at_a_single_feasible_point() {
+    // Two unit disks touching at (1, 0): the only feasible point, where the constraint
+    // gradients (2, 0) and (-2, 0) are parallel (LICQ and MFCQ fail, no multipliers exist).
+    let mut p = Dense {
+        n: 2,
+        m: 2,
+        x_l: vec![f64::NEG_INFINITY; 2],
+        x_u: vec![f64::INFINITY; 2],
+        g_l: vec![f64::NEG_INFINITY; 2],
+        g_u: vec![1.0, 1.0],
+        x0: vec![0.5, 0.5],
+        f: Box::new(|x| Ok(x[0] + x[1])),
+        grad: Box::new(|_, g| {
+            g.fill(1.0);
+            Ok(())
+        }),
+        g: Box::new(|x, g| {
+            g[0] = x[0] * x[0] + x[1] * x[1];
+            g[1] = (x[0] - 2.0).powi(2) + x[1] * x[1];
+            Ok(())
+        }),
+        jac: Box::new(|x, v| {
+            v.copy_from_slice(&[2.0 * x[0], 2.0 * x[1], 2.0 * (x[0] - 2.0), 2.0 * x[1]]);
+            Ok(())
+        }),
+        hess: Box::new(|_, _, l, v| {
+            v.copy_from_slice(&[2.0 * (l[0] + l[1]), 0.0, 2.0 * (l[0] + l[1])]);
+            Ok(())
+        }),
+        iterations_seen: 0,
+    };
+    let opts = Options {
+        print_level: if std::env::var("OCP_NLP_LOG").is_ok() {
+            5
+        } else {
+            0
+        },
+        ..Options::default()
+    };
+    let sol = ocp_nlp::solve(&mut p, &opts).unwrap();
+    report("licq_failure_at_a_single_feasible_point", &sol);
+    assert!(sol.status.is_success(), "{:?}", sol.status);
+    assert!(
+        (sol.x[0] - 1.0).abs() < 1e-3 && sol.x[1].abs() < 1e-3,
+        "{:?}",
+        sol.x
+    );
+    assert!((sol.objective - 1.0).abs() < 1e-3);
 }
