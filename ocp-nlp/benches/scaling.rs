@@ -14,7 +14,7 @@
 
 use std::time::Instant;
 
-use ocp_nlp::{EvalResult, NlpProblem, Options};
+use ocp_nlp::{EvalResult, LinearSolverChoice, NlpProblem, Options};
 
 struct Pendulum {
     n_stages: usize,
@@ -132,7 +132,49 @@ impl NlpProblem for Pendulum {
     }
 }
 
+/// Dense Bunch–Kaufman against sparse LDLᵀ on small instances (to place `dense_max_dim`).
+fn dense_vs_sparse() {
+    println!("small KKT systems: dense Bunch-Kaufman vs sparse LDL^T (time per iteration)");
+    println!(
+        "{:>8} {:>14} {:>14} {:>8}",
+        "n + m", "dense [us]", "sparse [us]", "ratio"
+    );
+    for &stages in &[4usize, 8, 16, 24, 32, 48, 64] {
+        let mut per_iter = [0.0; 2];
+        for (k, choice) in [
+            LinearSolverChoice::DenseBunchKaufman,
+            LinearSolverChoice::SparseLdlt,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let opts = Options {
+                linear_solver: choice,
+                ..Options::default()
+            };
+            let reps = 20;
+            let t = Instant::now();
+            let mut iters = 0;
+            for _ in 0..reps {
+                let mut p = Pendulum::new(stages);
+                iters += ocp_nlp::solve(&mut p, &opts).map_or(1, |s| s.stats.iterations.max(1));
+            }
+            per_iter[k] = t.elapsed().as_secs_f64() / iters as f64;
+        }
+        let p = Pendulum::new(stages);
+        println!(
+            "{:>8} {:>14.1} {:>14.1} {:>8.2}",
+            p.n() + p.m(),
+            1e6 * per_iter[0],
+            1e6 * per_iter[1],
+            per_iter[0] / per_iter[1]
+        );
+    }
+    println!();
+}
+
 fn main() {
+    dense_vs_sparse();
     let opts = Options::default();
     println!("pendulum OCP, explicit Euler, interior point with sparse LDL^T (faer)");
     println!(
@@ -141,17 +183,24 @@ fn main() {
     );
     let mut base = None;
     for &stages in &[33usize, 333, 3333, 33333] {
-        let mut p = Pendulum::new(stages);
-        let (n, m) = (p.n(), p.m());
+        // Small sizes are repeated so that every timing covers at least ~0.1 s.
+        let reps = (100_000 / (3 * stages)).max(1);
+        let (n, m) = (3 * (stages + 1), 2 * stages);
         let t = Instant::now();
-        let sol = match ocp_nlp::solve(&mut p, &opts) {
-            Ok(s) => s,
-            Err(e) => {
+        let mut result = None;
+        for _ in 0..reps {
+            let mut p = Pendulum::new(stages);
+            result = Some(ocp_nlp::solve(&mut p, &opts));
+        }
+        let sol = match result {
+            Some(Ok(s)) => s,
+            Some(Err(e)) => {
                 println!("{n:>8} setup error: {e}");
                 continue;
             }
+            None => continue,
         };
-        let total = t.elapsed().as_secs_f64();
+        let total = t.elapsed().as_secs_f64() / reps as f64;
         let iters = sol.stats.iterations.max(1);
         let per_iter = total / iters as f64;
         let per_n = per_iter / n as f64;

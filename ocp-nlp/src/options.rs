@@ -233,7 +233,10 @@ pub struct Options {
     pub obj_scaling_factor: f64,
     /// KKT linear solver (auto).
     pub linear_solver: LinearSolverChoice,
-    /// Largest KKT dimension factorised densely by `Auto` (not an Ipopt option; 150).
+    /// Largest KKT dimension factorised densely by `Auto` (not an Ipopt option; 64). Measured
+    /// (benches/scaling.rs): on sparse problems the sparse LDLᵀ is faster from ~20 rows on,
+    /// but below ~64 rows both take < 50 us per iteration and the pivoted dense
+    /// factorisation is the more robust one on dense, degenerate small problems.
     pub dense_max_dim: usize,
     /// Maximum iterative refinement steps per KKT solve (10).
     pub max_refinement_steps: usize,
@@ -309,7 +312,7 @@ impl Default for Options {
             nlp_scaling_min_value: 1e-8,
             obj_scaling_factor: 1.0,
             linear_solver: LinearSolverChoice::Auto,
-            dense_max_dim: 150,
+            dense_max_dim: 64,
             max_refinement_steps: 10,
             residual_ratio_max: 1e-10,
         }

@@ -158,12 +158,12 @@ fn hs111_exponentials() {
     let e: Vec<Expr> = x.iter().map(|v| v.exp()).collect();
     let mut s = Expr::from(0.0);
     for v in &e {
-        s = s + v;
+        s += v;
     }
     let ls = s.ln();
     let mut f = Expr::from(0.0);
     for j in 0..10 {
-        f = f + &e[j] * (c[j] + &x[j] - &ls);
+        f += &e[j] * (c[j] + &x[j] - &ls);
     }
     let g = [
         &e[0] + 2.0 * &e[1] + 2.0 * &e[2] + &e[5] + &e[9] - 2.0,
