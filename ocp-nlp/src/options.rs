@@ -192,11 +192,21 @@ pub struct Options {
     pub max_soc: usize,
     /// kappa_soc: required constraint-violation reduction of each correction (0.99).
     pub kappa_soc: f64,
+    /// Consecutive line searches whose last rejection was by the filter before the filter is
+    /// reset (5).
+    pub filter_reset_trigger: usize,
+    /// Maximum number of filter resets (5; 0 disables them).
+    pub max_filter_resets: usize,
     /// Trial points whose (barrier) objective grows by more than this many orders of magnitude
     /// are rejected (5).
     pub obj_max_inc: f64,
 
     // ---- restoration ----
+    /// Soft restoration: a damped primal-dual step is accepted when the line search fails if
+    /// it reduces the primal-dual error to this fraction (0.9999; 0 disables it).
+    pub soft_resto_pderror_reduction_factor: f64,
+    /// Maximum consecutive soft restoration steps before the restoration phase (10).
+    pub max_soft_resto_iters: usize,
     /// kappa_resto: restoration ends when theta falls below this fraction of its start (0.9).
     pub required_infeasibility_reduction: f64,
     /// rho: penalty on the l1 violation in the restoration problem (1000).
@@ -296,6 +306,10 @@ impl Default for Options {
             max_soc: 4,
             kappa_soc: 0.99,
             obj_max_inc: 5.0,
+            filter_reset_trigger: 5,
+            max_filter_resets: 5,
+            soft_resto_pderror_reduction_factor: 0.9999,
+            max_soft_resto_iters: 10,
             required_infeasibility_reduction: 0.9,
             resto_penalty_parameter: 1000.0,
             resto_proximity_weight: 1.0,
@@ -382,6 +396,10 @@ impl Options {
         }
         let nonneg = [
             ("bound_relax_factor", self.bound_relax_factor),
+            (
+                "soft_resto_pderror_reduction_factor",
+                self.soft_resto_pderror_reduction_factor,
+            ),
             ("resto_proximity_weight", self.resto_proximity_weight),
             (
                 "jacobian_regularization_value",

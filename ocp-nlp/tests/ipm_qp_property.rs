@@ -168,7 +168,10 @@ proptest! {
     fn interior_point_matches_clarabel_on_convex_qps(qp in qp_strategy()) {
         // Feasible by construction and bounded by the box: clarabel must solve it.
         let (x_ref, f_ref) = clarabel_solve(&qp).expect("clarabel failed");
-        let sol = ocp_nlp::solve(&mut as_nlp(&qp), &Options::default()).unwrap();
+        // With the default tol = 1e-8 a nearly active inequality (slack ~1e-4) keeps a
+        // multiplier ~mu/slack that moves x by ~1e-5, exactly as in Ipopt; compare tighter.
+        let tight = Options { tol: 1e-10, ..Options::default() };
+        let sol = ocp_nlp::solve(&mut as_nlp(&qp), &tight).unwrap();
         prop_assert_eq!(sol.status, Status::Solved);
         prop_assert!((sol.objective - f_ref).abs() <= 1e-6 * (1.0 + f_ref.abs()),
             "objective {} vs clarabel {}", sol.objective, f_ref);
@@ -176,11 +179,47 @@ proptest! {
             prop_assert!((sol.x[j] - x_ref[j]).abs() <= 1e-5, "x {:?} vs {:?}", sol.x, x_ref);
         }
         // The sparse LDL^T path (no pivoting) must agree with the dense Bunch-Kaufman one.
-        let opts = Options { linear_solver: LinearSolverChoice::SparseLdlt, ..Options::default() };
+        let opts = Options { linear_solver: LinearSolverChoice::SparseLdlt, ..tight };
         let sparse = ocp_nlp::solve(&mut as_nlp(&qp), &opts).unwrap();
         prop_assert_eq!(sparse.status, Status::Solved);
         for j in 0..qp.n {
             prop_assert!((sparse.x[j] - x_ref[j]).abs() <= 1e-5, "sparse x {:?} vs {:?}", sparse.x, x_ref);
         }
+    }
+}
+
+/// A case proptest found: zero constraint rows with zero right-hand side (0 <= 0).
+#[test]
+fn zero_rows_with_zero_margin() {
+    let qp = Qp {
+        n: 2,
+        p: vec![
+            vec![0.8891109323583687, 0.01013673992088937],
+            vec![0.01013673992088937, 0.3682231270973575],
+        ],
+        q: vec![0.5844931995294104, 1.4490509741815376],
+        a: vec![0.9660127762726891, 0.8116894584317995],
+        b: 0.5490275655266408,
+        g: vec![
+            vec![0.0, 0.0],
+            vec![0.0, 0.0],
+            vec![0.45961026256100096, -0.03918325399544713],
+        ],
+        h: vec![0.0, 0.0, 0.49571117979362944],
+    };
+    let (x_ref, f_ref) = clarabel_solve(&qp).expect("clarabel failed");
+    let opts = Options {
+        print_level: if std::env::var("OCP_NLP_LOG").is_ok() {
+            5
+        } else {
+            0
+        },
+        ..Options::default()
+    };
+    let sol = ocp_nlp::solve(&mut as_nlp(&qp), &opts).unwrap();
+    assert_eq!(sol.status, Status::Solved, "{sol:?}");
+    assert!((sol.objective - f_ref).abs() <= 1e-6 * (1.0 + f_ref.abs()));
+    for j in 0..qp.n {
+        assert!((sol.x[j] - x_ref[j]).abs() <= 1e-5);
     }
 }

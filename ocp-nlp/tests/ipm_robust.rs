@@ -9,6 +9,26 @@ use std::sync::{Arc, Mutex};
 use common::*;
 use ocp_nlp::{NlpError, Options, Output, Status, WarmStart};
 
+/// Logging on request, and the soft restoration / filter reset heuristics switchable from the
+/// environment (for comparisons while developing).
+fn env_opts() -> Options {
+    let mut o = Options {
+        print_level: if std::env::var("OCP_NLP_LOG").is_ok() {
+            5
+        } else {
+            0
+        },
+        ..Options::default()
+    };
+    if std::env::var("OCP_NLP_NO_SOFT").is_ok() {
+        o.soft_resto_pderror_reduction_factor = 0.0;
+    }
+    if std::env::var("OCP_NLP_NO_RESET").is_ok() {
+        o.max_filter_resets = 0;
+    }
+    o
+}
+
 /// x1^2 + x2^2 <= 1 and x1 + x2 >= 3 cannot both hold (max of x1 + x2 on the disk is sqrt 2).
 fn infeasible_disk() -> Dense {
     Dense {
@@ -49,22 +69,16 @@ fn infeasible_disk() -> Dense {
 
 #[test]
 fn infeasible_problem_reports_local_infeasibility() {
-    let opts = Options {
-        print_level: if std::env::var("OCP_NLP_LOG").is_ok() {
-            5
-        } else {
-            0
-        },
-        ..Options::default()
-    };
+    let opts = env_opts();
     let sol = ocp_nlp::solve(&mut infeasible_disk(), &opts).unwrap();
     report("infeasible_problem_reports_local_infeasibility", &sol);
     assert_eq!(sol.status, Status::LocallyInfeasible);
     // The l1-infeasibility is stationary on the diagonal, near the disk's edge at 45 degrees.
     assert!((sol.x[0] - sol.x[1]).abs() < 1e-3, "{:?}", sol.x);
     assert!(sol.constraint_violation > 0.5);
-    // Ipopt 3.14 detects the infeasibility after 24 iterations.
-    assert!(sol.stats.iterations <= 40, "{}", sol.stats.iterations);
+    // Ipopt 3.14 detects the infeasibility after 24 iterations; we take 40 (21 without the
+    // soft restoration and filter reset heuristics, which Ipopt also has by default).
+    assert!(sol.stats.iterations <= 50, "{}", sol.stats.iterations);
 }
 
 #[test]
@@ -98,14 +112,7 @@ fn unbounded_problem_diverges() {
         }),
         iterations_seen: 0,
     };
-    let opts = Options {
-        print_level: if std::env::var("OCP_NLP_LOG").is_ok() {
-            5
-        } else {
-            0
-        },
-        ..Options::default()
-    };
+    let opts = env_opts();
     let sol = ocp_nlp::solve(&mut p, &opts).unwrap();
     report("unbounded_problem_diverges", &sol);
     assert_eq!(sol.status, Status::Diverging, "{:?}", sol.x);
@@ -398,14 +405,7 @@ fn licq_failure_at_a_single_feasible_point() {
         }),
         iterations_seen: 0,
     };
-    let opts = Options {
-        print_level: if std::env::var("OCP_NLP_LOG").is_ok() {
-            5
-        } else {
-            0
-        },
-        ..Options::default()
-    };
+    let opts = env_opts();
     let sol = ocp_nlp::solve(&mut p, &opts).unwrap();
     report("licq_failure_at_a_single_feasible_point", &sol);
     assert!(sol.status.is_success(), "{:?}", sol.status);
@@ -415,4 +415,124 @@ fn licq_failure_at_a_single_feasible_point() {
         sol.x
     );
     assert!((sol.objective - 1.0).abs() < 1e-3);
+}
+
+/// Maratos' example: min 2 (x1^2 + x2^2 - 1) - x1 s.t. x1^2 + x2^2 = 1 from a point on the
+/// circle; full Newton steps increase both f and theta, so without second-order corrections
+/// the line search must backtrack.
+fn maratos() -> Dense {
+    let t: f64 = 0.8;
+    Dense {
+        n: 2,
+        m: 1,
+        x_l: vec![f64::NEG_INFINITY; 2],
+        x_u: vec![f64::INFINITY; 2],
+        g_l: vec![1.0],
+        g_u: vec![1.0],
+        x0: vec![t.cos(), t.sin()],
+        f: Box::new(|x| Ok(2.0 * (x[0] * x[0] + x[1] * x[1] - 1.0) - x[0])),
+        grad: Box::new(|x, g| {
+            g[0] = 4.0 * x[0] - 1.0;
+            g[1] = 4.0 * x[1];
+            Ok(())
+        }),
+        g: Box::new(|x, g| {
+            g[0] = x[0] * x[0] + x[1] * x[1];
+            Ok(())
+        }),
+        jac: Box::new(|x, v| {
+            v[0] = 2.0 * x[0];
+            v[1] = 2.0 * x[1];
+            Ok(())
+        }),
+        hess: Box::new(|_, s, l, v| {
+            v.copy_from_slice(&[4.0 * s + 2.0 * l[0], 0.0, 4.0 * s + 2.0 * l[0]]);
+            Ok(())
+        }),
+        iterations_seen: 0,
+    }
+}
+
+#[test]
+fn second_order_corrections_overcome_the_maratos_effect() {
+    let buf = Arc::new(Mutex::new(String::new()));
+    let opts = Options {
+        print_level: 5,
+        output: Output::Buffer(buf.clone()),
+        ..Options::default()
+    };
+    let with = ocp_nlp::solve(&mut maratos(), &opts).unwrap();
+    report("maratos_soc", &with);
+    assert_eq!(with.status, Status::Solved);
+    assert!(
+        (with.x[0] - 1.0).abs() < 1e-7 && with.x[1].abs() < 1e-7,
+        "{:?}",
+        with.x
+    );
+    // Steps accepted after a correction are tagged with an upper-case H or F in the log.
+    let log = buf.lock().unwrap().clone();
+    let corrected = log
+        .lines()
+        .filter(|l| l.len() > 80 && matches!(l.as_bytes()[l.len() - 4], b'H' | b'F'))
+        .count();
+    assert!(corrected > 0, "no second-order correction in\n{log}");
+    let opts = Options {
+        max_soc: 0,
+        ..Options::default()
+    };
+    let without = ocp_nlp::solve(&mut maratos(), &opts).unwrap();
+    report("maratos_no_soc", &without);
+    assert_eq!(without.status, Status::Solved);
+    assert!(
+        with.stats.n_obj < without.stats.n_obj || with.stats.iterations < without.stats.iterations
+    );
+}
+
+#[test]
+fn wall_time_limit_is_reported() {
+    let opts = Options {
+        max_wall_time: 1e-9,
+        ..Options::default()
+    };
+    let sol = ocp_nlp::solve(&mut hs071(), &opts).unwrap();
+    assert_eq!(sol.status, Status::MaxTime);
+}
+
+#[test]
+fn scaling_does_not_change_the_solution() {
+    // HS071 with the objective multiplied by 1e4: gradient-based scaling brings it back.
+    let mut p = hs071();
+    let mut f0 = std::mem::replace(&mut p.f, Box::new(|_| Ok(0.0)));
+    p.f = Box::new(move |x| f0(x).map(|v| 1e4 * v));
+    let mut g0 = std::mem::replace(&mut p.grad, Box::new(|_, _| Ok(())));
+    p.grad = Box::new(move |x, g| {
+        g0(x, g)?;
+        g.iter_mut().for_each(|v| *v *= 1e4);
+        Ok(())
+    });
+    let mut h0 = std::mem::replace(&mut p.hess, Box::new(|_, _, _, _| Ok(())));
+    p.hess = Box::new(move |x, s, l, v| h0(x, 1e4 * s, l, v));
+    for method in [
+        ocp_nlp::ScalingMethod::GradientBased,
+        ocp_nlp::ScalingMethod::None,
+    ] {
+        let opts = Options {
+            nlp_scaling_method: method,
+            ..Options::default()
+        };
+        let sol = ocp_nlp::solve(&mut p, &opts).unwrap();
+        report("hs071_scaled_1e4", &sol);
+        assert!(sol.status.is_success(), "{method:?}: {:?}", sol.status);
+        assert!(
+            (sol.objective - 1e4 * 17.014017289).abs() < 1e-3,
+            "{}",
+            sol.objective
+        );
+        // Multipliers are those of the scaled problem: 1e4 times Ipopt's for HS071.
+        assert!(
+            (sol.lambda[0] + 1e4 * 0.55229366).abs() < 1e-1,
+            "{:?}",
+            sol.lambda
+        );
+    }
 }

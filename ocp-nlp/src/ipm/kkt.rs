@@ -25,6 +25,7 @@ pub(crate) struct Kkt {
     values: Vec<f64>,
     solver: Box<dyn SymmetricSolver>,
     max_entry: f64,
+    deriv_scale: f64,
     /// Last nonzero delta_w that gave the right inertia.
     pub delta_w_last: f64,
     /// The perturbations of the current factorisation.
@@ -86,6 +87,7 @@ impl Kkt {
             values: vec![0.0; nnz],
             solver,
             max_entry: 0.0,
+            deriv_scale: 1.0,
             delta_w_last: 0.0,
             delta_w: 0.0,
             delta_c: 0.0,
@@ -114,6 +116,10 @@ impl Kkt {
             self.values[self.diag_slot[self.n + i]] -= dc;
         }
         self.max_entry = self.values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        // Scale for zero pivots: the derivatives only (Sigma can be huge near active bounds
+        // without making the matrix nearly singular).
+        let h_max = hess.map_or(0.0, |h| h.iter().fold(0.0f64, |a, v| a.max(v.abs())));
+        self.deriv_scale = jac.iter().fold(h_max, |a, v| a.max(v.abs())).max(1.0);
     }
 
     /// Zero pivots: at the level of rounding relative to the matrix, to detect a
@@ -123,7 +129,7 @@ impl Kkt {
     /// guards the accuracy.
     fn factor_once(&mut self, dw: f64, dc: f64) -> Result<Inertia, FactorError> {
         self.n_factor += 1;
-        let mut tol = 1e-14 * self.max_entry;
+        let mut tol = 1e-14 * self.deriv_scale;
         if dc > 0.0 {
             tol = 0.0;
         } else if self.m == 0 && dw > 0.0 {

@@ -6,6 +6,14 @@
 use super::iterate::fraction_to_boundary;
 use super::{Ipm, Outcome};
 
+/// Counters of Ipopt's filter reset heuristic.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FilterResetState {
+    pub last_rejection_by_filter: bool,
+    pub successive: usize,
+    pub resets: usize,
+}
+
 /// The filter: pairs `(theta, phi)` (margins already applied) that block trial points.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Filter {
@@ -31,7 +39,7 @@ impl Filter {
 /// How a trial point fared.
 enum Trial {
     Accepted { h_type: bool },
-    Rejected,
+    Rejected { by_filter: bool },
 }
 
 impl Ipm<'_> {
@@ -47,8 +55,9 @@ impl Ipm<'_> {
         alpha: f64,
     ) -> Trial {
         let o = self.opts;
+        let rejected = Trial::Rejected { by_filter: false };
         if !phi_t.is_finite() || theta_t > self.theta_max {
-            return Trial::Rejected;
+            return rejected;
         }
         if phi_t > phi {
             let base = if phi.abs() > 10.0 {
@@ -57,11 +66,11 @@ impl Ipm<'_> {
                 1.0
             };
             if (phi_t - phi).log10() > o.obj_max_inc + base {
-                return Trial::Rejected;
+                return rejected;
             }
         }
         if !self.filter.acceptable(theta_t, phi_t) {
-            return Trial::Rejected;
+            return Trial::Rejected { by_filter: true };
         }
         let switching =
             gphi_d < 0.0 && alpha * (-gphi_d).powf(o.s_phi) > o.delta * theta.powf(o.s_theta);
@@ -70,12 +79,12 @@ impl Ipm<'_> {
             if phi_t <= phi + o.eta_phi * alpha * gphi_d {
                 return Trial::Accepted { h_type: false };
             }
-            return Trial::Rejected;
+            return rejected;
         }
         if theta_t <= (1.0 - o.gamma_theta) * theta || phi_t <= phi - o.gamma_phi * theta {
             return Trial::Accepted { h_type: true };
         }
-        Trial::Rejected
+        rejected
     }
 
     /// Evaluates f and c at `w_trial`; returns `(theta, phi)` or None on failure.
@@ -135,6 +144,23 @@ impl Ipm<'_> {
             }
         }
 
+        // Ipopt's filter reset heuristic: if the last rejected trial point of several
+        // consecutive line searches was blocked by the filter, the filter is outdated.
+        if self.filter_state.last_rejection_by_filter {
+            self.filter_state.successive += 1;
+            if self.filter_state.successive >= o.filter_reset_trigger
+                && self.filter_state.resets < o.max_filter_resets
+            {
+                self.filter.reset();
+                self.filter_state.resets += 1;
+                self.filter_state.successive = 0;
+                self.log.message("  (filter reset)");
+            }
+        } else {
+            self.filter_state.successive = 0;
+        }
+        self.filter_state.last_rejection_by_filter = false;
+
         let alpha_min = o.alpha_min_frac
             * if gphi_d < 0.0 {
                 let a = o.gamma_theta.min(o.gamma_phi * theta / (-gphi_d));
@@ -146,6 +172,37 @@ impl Ipm<'_> {
             } else {
                 o.gamma_theta
             };
+        // In the soft restoration phase: leave it if the filter accepts the damped step, else
+        // continue it if the primal-dual error decreases, else go to the restoration phase.
+        if self.soft_resto > 0 {
+            let a = alpha_max.min(alpha_z);
+            for i in 0..n {
+                self.w_trial[i] = self.it.w[i] + a * self.sol[i];
+            }
+            if let Some((theta_t, phi_t)) = self.eval_trial() {
+                if let Trial::Accepted { h_type } =
+                    self.check_trial(theta, phi, gphi_d, theta_t, phi_t, a)
+                {
+                    if self.accept(a, alpha_z).is_ok() {
+                        if h_type {
+                            self.filter
+                                .add((1.0 - o.gamma_theta) * theta, phi - o.gamma_phi * theta);
+                        }
+                        self.soft_resto = 0;
+                        self.last = super::StepInfo {
+                            alpha_pr: a,
+                            alpha_du: alpha_z,
+                            d_norm,
+                            ls: 1,
+                            tag: if h_type { 'h' } else { 'f' },
+                            reg: self.kkt.delta_w,
+                        };
+                        return Ok(());
+                    }
+                }
+            }
+            return self.soft_restoration_step(alpha_max, alpha_z, d_norm);
+        }
         let mut alpha = alpha_max;
         let mut trials = 0;
         loop {
@@ -158,14 +215,16 @@ impl Ipm<'_> {
                     // Evaluation failed (or left the domain): cut the step.
                     alpha *= 0.5;
                     if alpha < alpha_min {
-                        return Err(Outcome::Failed);
+                        return self.soft_restoration_step(alpha_max, alpha_z, d_norm);
                     }
                     continue;
                 }
                 Some((theta_t, phi_t)) => {
-                    if let Trial::Accepted { h_type } =
-                        self.check_trial(theta, phi, gphi_d, theta_t, phi_t, alpha)
-                    {
+                    let verdict = self.check_trial(theta, phi, gphi_d, theta_t, phi_t, alpha);
+                    if let Trial::Rejected { by_filter } = verdict {
+                        self.filter_state.last_rejection_by_filter = by_filter;
+                    }
+                    if let Trial::Accepted { h_type } = verdict {
                         if self.accept(alpha, alpha_z).is_ok() {
                             if h_type {
                                 self.filter
@@ -204,9 +263,59 @@ impl Ipm<'_> {
             }
             alpha *= 0.5;
             if alpha < alpha_min {
-                return Err(Outcome::Failed);
+                return self.soft_restoration_step(alpha_max, alpha_z, d_norm);
             }
         }
+    }
+
+    /// Soft restoration (Ipopt's implementation): take the primal-dual step damped only by
+    /// the fraction-to-the-boundary rule if it reduces the primal-dual error by the factor
+    /// `soft_resto_pderror_reduction_factor`; otherwise ask for the restoration phase.
+    fn soft_restoration_step(
+        &mut self,
+        alpha_max: f64,
+        alpha_z: f64,
+        d_norm: f64,
+    ) -> Result<(), Outcome> {
+        let o = self.opts;
+        let factor = o.soft_resto_pderror_reduction_factor;
+        if self.resto || factor == 0.0 || self.soft_resto >= o.max_soft_resto_iters {
+            self.soft_resto = 0;
+            return Err(Outcome::Failed);
+        }
+        let a = alpha_max.min(alpha_z);
+        let e_old = self.primal_dual_error();
+        for i in 0..self.n {
+            self.w_trial[i] = self.it.w[i] + a * self.sol[i];
+        }
+        if self.eval_trial().is_none() {
+            self.soft_resto = 0;
+            return Err(Outcome::Failed);
+        }
+        let saved = (
+            self.it.clone(),
+            self.f,
+            self.grad.clone(),
+            self.c.clone(),
+            self.jac.clone(),
+            self.b.clone(),
+        );
+        if self.accept(a, a).is_ok() && self.primal_dual_error() <= factor * e_old {
+            self.soft_resto += 1;
+            self.last = super::StepInfo {
+                alpha_pr: a,
+                alpha_du: a,
+                d_norm,
+                ls: 1,
+                tag: 's',
+                reg: self.kkt.delta_w,
+            };
+            return Ok(());
+        }
+        (self.it, self.f, self.grad, self.c, self.jac, self.b) = saved;
+        self.b.slacks(&self.it.w, &mut self.sl, &mut self.su);
+        self.soft_resto = 0;
+        Err(Outcome::Failed)
     }
 
     /// Second-order corrections (paper Sec. 2.4): solve with the constraint right-hand side

@@ -101,6 +101,7 @@ pub(crate) struct Ipm<'a> {
     mu: f64,
     tau: f64,
     filter: Filter,
+    filter_state: line_search::FilterResetState,
     kkt: Kkt,
     theta_max: f64,
     theta_min: f64,
@@ -114,6 +115,8 @@ pub(crate) struct Ipm<'a> {
     /// Iteration at which the last restoration phase ended (to detect a restoration loop).
     last_resto_end: Option<usize>,
     f_trial: f64,
+    /// Consecutive soft restoration steps (0: not in the soft restoration phase).
+    soft_resto: usize,
     last: StepInfo,
     log: Log,
     // work vectors
@@ -163,6 +166,7 @@ impl<'a> Ipm<'a> {
             mu,
             tau: opts.tau_min.max(1.0 - mu),
             filter: Filter::default(),
+            filter_state: Default::default(),
             kkt,
             theta_max: 0.0,
             theta_min: 0.0,
@@ -174,6 +178,7 @@ impl<'a> Ipm<'a> {
             tiny_step: false,
             last_resto_end: None,
             f_trial: 0.0,
+            soft_resto: 0,
             last: StepInfo {
                 tag: ' ',
                 ..Default::default()

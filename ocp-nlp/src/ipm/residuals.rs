@@ -159,6 +159,23 @@ impl Ipm<'_> {
         }
     }
 
+    /// The primal-dual error of the barrier problem used by the soft restoration phase: the
+    /// mean absolute entry of (dual residual, c, S z - mu).
+    pub(crate) fn primal_dual_error(&self) -> f64 {
+        let rd = self.dual_residual();
+        let mut sum: f64 = rd.iter().map(|v| v.abs()).sum::<f64>();
+        sum += self.c.iter().map(|v| v.abs()).sum::<f64>();
+        for i in 0..self.n {
+            if self.b.has_l[i] {
+                sum += (self.sl[i] * self.it.zl[i] - self.mu).abs();
+            }
+            if self.b.has_u[i] {
+                sum += (self.su[i] * self.it.zu[i] - self.mu).abs();
+            }
+        }
+        sum / (self.n + self.m + self.b.n_l + self.b.n_u).max(1) as f64
+    }
+
     /// Average complementarity `(s_L'z_L + s_U'z_U) / (n_L + n_U)` and its smallest product.
     pub(crate) fn complementarity_stats(&self) -> (f64, f64) {
         let mut sum = 0.0;
