@@ -50,9 +50,12 @@ pub(crate) trait Inner {
     fn obj_scale(&self) -> f64 {
         1.0
     }
-    /// Unscaled (dual infeasibility, constraint violation, complementarity) from the scaled
-    /// dual residual `r_d`, residuals `c` and the largest complementarity product.
-    fn unscaled_errors(&self, r_d: &[f64], c: &[f64], compl: f64) -> (f64, f64, f64) {
+    /// Unscaled (dual infeasibility, constraint violation, complementarity) at `w` from the
+    /// scaled dual residual `r_d`, residuals `c` and the largest complementarity product.
+    /// The constraint violation is that of the original constraints (for an inequality row,
+    /// the distance of `g_i(x)` to `[g_L, g_U]`), as Ipopt reports it.
+    fn unscaled_errors(&self, w: &[f64], r_d: &[f64], c: &[f64], compl: f64) -> (f64, f64, f64) {
+        let _ = w;
         (max_abs(r_d), max_abs(c), compl)
     }
     /// In a restoration problem: the original objective and constraint residuals at the
@@ -438,16 +441,20 @@ impl<P: NlpProblem + ?Sized> Inner for Reformulated<'_, P> {
     fn intermediate(&mut self, info: &crate::problem::IterationInfo) -> bool {
         self.problem.intermediate(info)
     }
-    fn unscaled_errors(&self, r_d: &[f64], c: &[f64], compl: f64) -> (f64, f64, f64) {
+    fn unscaled_errors(&self, w: &[f64], r_d: &[f64], c: &[f64], compl: f64) -> (f64, f64, f64) {
         let sf = self.scaling.f;
         let nf = self.free.len();
         let mut du = max_abs(&r_d[..nf]) / sf;
         let mut pr = 0.0f64;
         for i in 0..self.m_g {
             let sg = self.scaling.g[i];
-            pr = pr.max(c[i].abs() / sg);
-            if let Some(k) = self.slack_of_row[i] {
-                du = du.max(r_d[k].abs() * sg / sf);
+            match self.slack_of_row[i] {
+                Some(k) => {
+                    let g = (c[i] + w[k]) / sg;
+                    pr = pr.max(self.g_l[i] - g).max(g - self.g_u[i]);
+                    du = du.max(r_d[k].abs() * sg / sf);
+                }
+                None => pr = pr.max(c[i].abs() / sg),
             }
         }
         (du, pr, compl / sf)

@@ -149,7 +149,7 @@ impl Ipm<'_> {
         };
         let e = (dual / s_d).max(primal).max(compl / s_c);
         let (unscaled_du, unscaled_pr, unscaled_co) =
-            self.prob.unscaled_errors(&rd, &self.c, compl0);
+            self.prob.unscaled_errors(&self.it.w, &rd, &self.c, compl0);
         Errors {
             dual,
             e,

@@ -282,7 +282,9 @@ impl Ipm<'_> {
             Outcome::RestoSuccess => restore(self),
             Outcome::RestoConverged => {
                 restore(self)?;
-                let (_, pr, _) = self.prob.unscaled_errors(&vec![0.0; n0], &self.c, 0.0);
+                let (_, pr, _) =
+                    self.prob
+                        .unscaled_errors(&self.it.w, &vec![0.0; n0], &self.c, 0.0);
                 if pr > o.constr_viol_tol {
                     Err(Outcome::Infeasible)
                 } else {
