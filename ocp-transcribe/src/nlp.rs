@@ -759,14 +759,19 @@ impl TranscribedNlp {
         let n = self.layout.n();
         let l = self.layout;
         let mut x = vec![0.0; n];
-        let t0 = model.t0_kind.guess();
-        let tf = model.tf_kind.guess();
-        match start {
+        let (mut t0, mut tf) = (model.t0_kind.guess(), model.tf_kind.guess());
+        let given = match start {
             Some(s) if s.len() == n => {
                 for c in 0..n {
                     x[c] = s[c] / self.scale[c];
                 }
-                return Ok(x);
+                if let Some(c) = l.t0_col {
+                    t0 = x[c];
+                }
+                if let Some(c) = l.tf_col {
+                    tf = x[c];
+                }
+                true
             }
             Some(s) => {
                 return Err(TranscribeError::InvalidStart {
@@ -774,30 +779,32 @@ impl TranscribedNlp {
                     got: s.len(),
                 })
             }
-            None => {}
-        }
-        let grid_vars: Vec<&ocp_core::Variable> = model.grid().collect();
-        for j in 0..l.n_points {
-            for (v, var) in grid_vars.iter().enumerate() {
-                let c = l.col(j, v);
-                let val = Model::guess_value(var, self.grid.s[j], t0, tf);
-                x[c] = val / self.scale[c];
+            None => false,
+        };
+        if !given {
+            let grid_vars: Vec<&ocp_core::Variable> = model.grid().collect();
+            for j in 0..l.n_points {
+                for (v, var) in grid_vars.iter().enumerate() {
+                    let c = l.col(j, v);
+                    let val = Model::guess_value(var, self.grid.s[j], t0, tf);
+                    x[c] = val / self.scale[c];
+                }
             }
-        }
-        for (i, p) in model.parameters.iter().enumerate() {
-            let c = l.p_col(i);
-            let g = p
-                .guess
-                .as_ref()
-                .map(|g| g.value(0.0, t0))
-                .unwrap_or(p.bounds.typical());
-            x[c] = p.bounds.clamp(g) / self.scale[c];
-        }
-        if let Some(c) = l.t0_col {
-            x[c] = t0;
-        }
-        if let Some(c) = l.tf_col {
-            x[c] = tf;
+            for (i, p) in model.parameters.iter().enumerate() {
+                let c = l.p_col(i);
+                let g = p
+                    .guess
+                    .as_ref()
+                    .map(|g| g.value(0.0, t0))
+                    .unwrap_or(p.bounds.typical());
+                x[c] = p.bounds.clamp(g) / self.scale[c];
+            }
+            if let Some(c) = l.t0_col {
+                x[c] = t0;
+            }
+            if let Some(c) = l.tf_col {
+                x[c] = tf;
+            }
         }
         // Consistent derivative pseudo-states, in order (later ones may use earlier d's).
         for k in 0..l.nd {

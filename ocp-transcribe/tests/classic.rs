@@ -1,0 +1,138 @@
+//! Classic optimal control problems against their known optima, for every transcription.
+
+use ocp_core::{load, Model, Ocp};
+use ocp_transcribe::{solve, Method, OcpSolution, SolverOptions, Transcription};
+
+fn model(file: &str) -> Model {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples/problems")
+        .join(file);
+    load(&p).unwrap_or_else(|e| panic!("{e}")).ocp.build().unwrap()
+}
+
+fn run(m: &Model, tr: Transcription) -> OcpSolution {
+    let sol = solve(m, &tr, &SolverOptions::default()).unwrap();
+    assert!(
+        sol.status.is_success(),
+        "{} {:?}: {:?} after {} iterations",
+        m.name,
+        tr.method,
+        sol.status,
+        sol.iterations
+    );
+    sol
+}
+
+const ALL: [(Method, usize); 3] = [
+    (Method::ChebyshevLobatto, 24),
+    (Method::Trapezoidal, 61),
+    (Method::HermiteSimpson, 31),
+];
+
+fn tr(method: Method, knots: usize) -> Transcription {
+    Transcription { method, knots }
+}
+
+#[test]
+fn minimum_time_double_integrator() {
+    // Rest to rest over d = 1 with |u| <= 1: tf = 2 sqrt(d) = 2.
+    let m = model("double_integrator.toml");
+    for (method, knots) in ALL {
+        let sol = run(&m, tr(method, knots));
+        assert!((sol.tf - 2.0).abs() < 2e-2, "{method:?}: tf = {}", sol.tf);
+        assert!(sol.verification.max_violation_knots < 1e-6);
+    }
+}
+
+#[test]
+fn bryson_denham_with_active_state_constraint() {
+    // J* = 4 / (9 l) = 4 at l = 1/9.
+    let m = model("bryson_denham.toml");
+    for (method, knots) in ALL {
+        let sol = run(&m, tr(method, knots));
+        assert!((sol.objective - 4.0).abs() < 2e-2, "{method:?}: J = {}", sol.objective);
+        // The bound is active: x touches 1/9 at the knots.
+        let xmax = sol.states[0].values.iter().cloned().fold(f64::MIN, f64::max);
+        assert!((xmax - 1.0 / 9.0).abs() < 1e-6, "{method:?}: max x = {xmax}");
+    }
+}
+
+#[test]
+fn velocity_limited_double_integrator() {
+    // v <= 1/2 is active on the cruise arc: tf = 2.5.
+    let m = model("double_integrator_vlimit.toml");
+    for (method, knots) in ALL {
+        let sol = run(&m, tr(method, knots));
+        assert!((sol.tf - 2.5).abs() < 2e-2, "{method:?}: tf = {}", sol.tf);
+    }
+}
+
+fn brachistochrone_tf() -> f64 {
+    // Cycloid through (2, 1): (phi - sin phi) / (1 - cos phi) = 2, R = 1 / (1 - cos phi).
+    let f = |p: f64| (p - p.sin()) / (1.0 - p.cos()) - 2.0;
+    let (mut a, mut b) = (0.1, 2.0 * std::f64::consts::PI - 0.01);
+    for _ in 0..200 {
+        let c = 0.5 * (a + b);
+        if f(c) > 0.0 {
+            b = c;
+        } else {
+            a = c;
+        }
+    }
+    let phi = 0.5 * (a + b);
+    let r = 1.0 / (1.0 - phi.cos());
+    phi * (r / 9.81).sqrt()
+}
+
+#[test]
+fn brachistochrone() {
+    let exact = brachistochrone_tf();
+    assert!((exact - 0.805564).abs() < 1e-5);
+    let m = model("brachistochrone.toml");
+    for (method, knots) in ALL {
+        let sol = run(&m, tr(method, knots));
+        assert!((sol.tf - exact).abs() < 1e-3, "{method:?}: tf = {} vs {exact}", sol.tf);
+        assert!(sol.verification.defect_resimulated < 1e-2, "{method:?}");
+    }
+}
+
+#[test]
+fn jerk_limited_triple_integrator() {
+    // Jerk +1, -1, +1 on quarters: d = T^3 / 32, T = 32^(1/3).
+    let exact = 32f64.cbrt();
+    let m = model("triple_integrator_jerk.toml");
+    for (method, knots) in ALL {
+        let sol = run(&m, tr(method, knots));
+        assert!((sol.tf - exact).abs() < 3e-2, "{method:?}: tf = {} vs {exact}", sol.tf);
+    }
+}
+
+#[test]
+fn jerk_limit_through_der_matches_the_triple_integrator() {
+    // The control is the acceleration; der(a) is bounded and a = 0 at both ends.
+    let exact = 32f64.cbrt();
+    let m = model("double_integrator_der.toml");
+    for (method, knots) in ALL {
+        let sol = run(&m, tr(method, knots));
+        assert!((sol.tf - exact).abs() < 3e-2, "{method:?}: tf = {} vs {exact}", sol.tf);
+    }
+}
+
+#[test]
+fn builder_api_matches_the_issue_snippet() {
+    use ocp_transcribe::Solve;
+    let mut ocp = Ocp::new("double_integrator");
+    let [x, v] = ocp.states(["x", "v"]);
+    let u = ocp.control("u");
+    let tf = ocp.free_final_time(0.1..=10.0, 2.0);
+    ocp.dynamics([&v, &u]);
+    ocp.bounds(&u, -1.0..=1.0);
+    ocp.initial([(&x, 0.0), (&v, 0.0)]);
+    ocp.final_([(&x, 1.0), (&v, 0.0)]);
+    ocp.minimize(tf.clone());
+    let sol = ocp
+        .solve(&Transcription::chebyshev_lobatto(20), &SolverOptions::default())
+        .unwrap();
+    assert!((sol.tf - 2.0).abs() < 2e-2, "tf = {}", sol.tf);
+    assert!(sol.timings.total_s >= sol.timings.solve_s);
+}
