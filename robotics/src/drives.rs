@@ -9,6 +9,7 @@
 //! i.e. the motor torque referred to the joint side; its time derivative is
 //! `R τ̇_m = R J_m R q⃛ + τ̇` (5.42b).
 
+use ocp_ad::{Dual, Expr};
 use serde::Deserialize;
 
 use crate::dynamics::{bias_torques, inverse_dynamics, mass_matrix, solve_spd};
@@ -51,13 +52,17 @@ impl Drives {
     pub fn from_toml_str(text: &str) -> Result<Drives, RoboticsError> {
         let d: Drives = toml::from_str(text).map_err(|e| RoboticsError::Drives(e.to_string()))?;
         for (i, dr) in d.drive.iter().enumerate() {
-            if !(dr.gear_ratio > 0.0) || !(dr.rotor_inertia >= 0.0) {
+            if dr.gear_ratio.is_nan()
+                || dr.gear_ratio <= 0.0
+                || dr.rotor_inertia.is_nan()
+                || dr.rotor_inertia < 0.0
+            {
                 return Err(RoboticsError::Drives(format!(
                     "drive {i} (`{}`): gear ratio must be > 0 and rotor inertia >= 0",
                     dr.joint
                 )));
             }
-            if !(dr.position_min_deg < dr.position_max_deg) {
+            if dr.position_min_deg.is_nan() || dr.position_min_deg >= dr.position_max_deg {
                 return Err(RoboticsError::Drives(format!(
                     "drive {i} (`{}`): position_min_deg must be below position_max_deg",
                     dr.joint
@@ -194,5 +199,51 @@ impl Drives {
             .map(|(t, h)| t.clone() - h)
             .collect();
         solve_spd(&m, &rhs)
+    }
+
+    /// Scaled motor torque rate `R τ̇_m = R J_m R q⃛ + τ̇` (5.42b) along a motion passing
+    /// through `(q, q̇, q̈, q⃛)`: the exact time derivative of [`Self::scaled_motor_torque`],
+    /// by forward-mode dual numbers through the inverse dynamics (`q + q̇ ε`, `q̇ + q̈ ε`,
+    /// `q̈ + q⃛ ε`).
+    pub fn scaled_torque_rate(
+        &self,
+        chain: &Chain,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        qddd: &[f64],
+    ) -> Result<Vec<f64>, RoboticsError> {
+        chain.check_len("qddd", qddd.len())?;
+        chain.check_len("qdd", qdd.len())?;
+        chain.check_len("qd", qd.len())?;
+        chain.check_len("q", q.len())?;
+        let dual = |a: &[f64], b: &[f64]| -> Vec<Dual> {
+            a.iter().zip(b).map(|(&x, &y)| Dual::new(x, y)).collect()
+        };
+        let t = self.scaled_motor_torque(chain, &dual(q, qd), &dual(qd, qdd), &dual(qdd, qddd))?;
+        Ok(t.into_iter().map(|d| d.du).collect())
+    }
+
+    /// The symbolic scaled torque rate `R τ̇_m = R J_m R q⃛ + τ̇` (5.42b), with
+    /// `τ̇ = ∂τ/∂q q̇ + ∂τ/∂q̇ q̈ + ∂τ/∂q̈ q⃛` by a symbolic Jacobian-vector product. `q`, `qd`,
+    /// `qdd` must be symbols (the state); `qddd` any expressions.
+    pub fn scaled_torque_rate_expr(
+        &self,
+        chain: &Chain,
+        q: &[Expr],
+        qd: &[Expr],
+        qdd: &[Expr],
+        qddd: &[Expr],
+    ) -> Result<Vec<Expr>, RoboticsError> {
+        chain.check_len("qddd", qddd.len())?;
+        if let Some(x) = q.iter().chain(qd).chain(qdd).find(|x| !x.is_symbol()) {
+            return Err(RoboticsError::InvalidModel(format!(
+                "scaled_torque_rate_expr needs symbols for q, qd, qdd, got `{x}`"
+            )));
+        }
+        let tau = self.scaled_motor_torque(chain, q, qd, qdd)?;
+        let wrt: Vec<Expr> = q.iter().chain(qd).chain(qdd).cloned().collect();
+        let dir: Vec<Expr> = qd.iter().chain(qdd).chain(qddd).cloned().collect();
+        Ok(ocp_ad::jvp(&tau, &wrt, &dir))
     }
 }
