@@ -21,14 +21,33 @@ fn main() {
         "double_integrator_der.toml",
         "double_integrator_vlimit.toml",
     ];
-    let knots: &[usize] = if quick { &[8, 12, 20] } else { &[8, 12, 20, 35, 100] };
+    let knots: &[usize] = if quick {
+        &[8, 12, 20]
+    } else {
+        &[8, 12, 20, 35, 100]
+    };
     println!(
         "{:<28} {:<18} {:>4} {:>6} {:>6} {:>9} {:>9} {:>9} {:>9} {:>5} {:>14} {:>7}",
-        "problem", "method", "N+1", "n", "m", "build_ms", "deriv_ms", "solve_ms", "total_ms", "iter", "objective", "x base"
+        "problem",
+        "method",
+        "N+1",
+        "n",
+        "m",
+        "build_ms",
+        "deriv_ms",
+        "solve_ms",
+        "total_ms",
+        "iter",
+        "objective",
+        "x base"
     );
     for file in problems {
         let model = load(&dir.join(file)).unwrap().ocp.build().unwrap();
-        for method in [Method::ChebyshevLobatto, Method::Trapezoidal, Method::HermiteSimpson] {
+        for method in [
+            Method::ChebyshevLobatto,
+            Method::Trapezoidal,
+            Method::HermiteSimpson,
+        ] {
             let mut base = None;
             for &k in knots {
                 let tr = Transcription { method, knots: k };
@@ -37,7 +56,10 @@ fn main() {
                 let mut best: Option<ocp_transcribe::OcpSolution> = None;
                 for _ in 0..3 {
                     let sol = solve(&model, &tr, &opts).unwrap();
-                    if best.as_ref().is_none_or(|b| sol.timings.total_s < b.timings.total_s) {
+                    if best
+                        .as_ref()
+                        .is_none_or(|b| sol.timings.total_s < b.timings.total_s)
+                    {
                         best = Some(sol);
                     }
                 }

@@ -13,10 +13,10 @@ pub mod grid;
 pub mod nlp;
 pub mod report;
 pub mod solution;
-// pub mod solve; (needs ocp_nlp::solve)
+pub mod solve;
 
 pub use error::TranscribeError;
 pub use grid::{Grid, Method};
 pub use nlp::{CheckPoint, TranscribedNlp};
 pub use solution::{OcpSolution, Timings, Verification};
-// pub use solve::{solve, solve_warm, Solve, SolverOptions, Transcription};
+pub use solve::{solve, solve_warm, Solve, SolverOptions, Transcription};

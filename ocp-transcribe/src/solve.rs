@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use ocp_ad::{Expr, Function};
 use ocp_core::{At, Model, Ocp};
-use ocp_nlp::{NlpProblem, Status, WarmStart};
+use ocp_nlp::{NlpProblem, WarmStart};
 use serde::{Deserialize, Serialize};
 
 use crate::error::TranscribeError;
@@ -99,11 +99,19 @@ impl Default for SolverOptions {
 /// `ocp.solve(&Transcription::chebyshev_lobatto(20), &SolverOptions::default())`.
 pub trait Solve {
     /// Validates, transcribes, solves and verifies.
-    fn solve(&self, tr: &Transcription, opts: &SolverOptions) -> Result<OcpSolution, TranscribeError>;
+    fn solve(
+        &self,
+        tr: &Transcription,
+        opts: &SolverOptions,
+    ) -> Result<OcpSolution, TranscribeError>;
 }
 
 impl Solve for Ocp {
-    fn solve(&self, tr: &Transcription, opts: &SolverOptions) -> Result<OcpSolution, TranscribeError> {
+    fn solve(
+        &self,
+        tr: &Transcription,
+        opts: &SolverOptions,
+    ) -> Result<OcpSolution, TranscribeError> {
         let t = Instant::now();
         let model = self.build()?;
         let build = t.elapsed().as_secs_f64();
@@ -133,7 +141,11 @@ fn uniform_check_points(model: &Model, k: usize) -> Vec<CheckPoint> {
 }
 
 /// Solves `model` with transcription `tr`: the refinement loop if asked, verification always.
-pub fn solve(model: &Model, tr: &Transcription, opts: &SolverOptions) -> Result<OcpSolution, TranscribeError> {
+pub fn solve(
+    model: &Model,
+    tr: &Transcription,
+    opts: &SolverOptions,
+) -> Result<OcpSolution, TranscribeError> {
     solve_from(model, tr, opts, None)
 }
 
@@ -222,7 +234,9 @@ fn solve_from(
         let added = check_points.len() > before;
         if (!added || stalled >= 2) && opts.mesh_refinement && tr.knots < opts.max_knots {
             tr.knots = match tr.method {
-                Method::ChebyshevLobatto => ((tr.knots as f64 * 1.5).round() as usize).min(opts.max_knots),
+                Method::ChebyshevLobatto => {
+                    ((tr.knots as f64 * 1.5).round() as usize).min(opts.max_knots)
+                }
                 _ => (2 * tr.knots - 1).min(opts.max_knots),
             };
             stalled = 0;
@@ -259,7 +273,10 @@ fn start_from(model: &Model, grid: &Grid, p: &OcpSolution) -> Vec<f64> {
     let nd = model.der_vars.len();
     let nz = ns + nc + 2 * nd;
     let np = model.parameters.len();
-    let n = grid.len() * nz + np + usize::from(model.t0_kind.is_free()) + usize::from(model.tf_kind.is_free());
+    let n = grid.len() * nz
+        + np
+        + usize::from(model.t0_kind.is_free())
+        + usize::from(model.tf_kind.is_free());
     let mut x = vec![0.0; n];
     let names: Vec<&str> = model.grid().map(|v| v.name.as_str()).collect();
     for (j, &s) in grid.s.iter().enumerate() {
@@ -340,7 +357,12 @@ fn extract(
             Vec::new()
         },
     };
-    let states = model.states.iter().enumerate().map(|(i, v)| traj(i, &v.name, true)).collect();
+    let states = model
+        .states
+        .iter()
+        .enumerate()
+        .map(|(i, v)| traj(i, &v.name, true))
+        .collect();
     let controls = model
         .controls
         .iter()
@@ -428,7 +450,10 @@ impl Simulator {
         let path_index: Vec<usize> = (0..model.path.len())
             .filter(|&c| model.path[c].at == At::Path)
             .collect();
-        let outs: Vec<Expr> = path_index.iter().map(|&c| model.path[c].expr.clone()).collect();
+        let outs: Vec<Expr> = path_index
+            .iter()
+            .map(|&c| model.path[c].expr.clone())
+            .collect();
         let err = |e: ocp_ad::AdError| TranscribeError::Ad(e.to_string());
         let path = if outs.is_empty() {
             None
@@ -451,7 +476,14 @@ impl Simulator {
 
 /// The point-symbol inputs `[x, u, d, w, p, t, t0, tf]` at time `t` from the interpolants
 /// (`x` replaced by `state` when given).
-fn point_input(model: &Model, sol: &OcpSolution, grid: &Grid, t: f64, state: Option<&[f64]>, n_sym: usize) -> Vec<f64> {
+fn point_input(
+    model: &Model,
+    sol: &OcpSolution,
+    grid: &Grid,
+    t: f64,
+    state: Option<&[f64]>,
+    n_sym: usize,
+) -> Vec<f64> {
     let mut v = Vec::with_capacity(n_sym);
     for (i, var) in model.grid().enumerate() {
         match state {
@@ -479,14 +511,25 @@ pub fn verify(
     // variable bounds.
     let mut knots = 0.0f64;
     let mut g = vec![0.0; nlp.m()];
-    let (mut xl, mut xu, mut gl, mut gu) = (vec![0.0; nlp.n()], vec![0.0; nlp.n()], vec![0.0; nlp.m()], vec![0.0; nlp.m()]);
+    let (mut xl, mut xu, mut gl, mut gu) = (
+        vec![0.0; nlp.n()],
+        vec![0.0; nlp.n()],
+        vec![0.0; nlp.m()],
+        vec![0.0; nlp.m()],
+    );
     nlp.bounds(&mut xl, &mut xu, &mut gl, &mut gu);
     if sol.nlp.g.len() == nlp.m() {
         // g at the solution as returned by the solver.
         g.clone_from(&sol.nlp.g);
     }
     for (r, kind) in nlp.rows.iter().enumerate() {
-        if matches!(kind, RowKind::Path { .. } | RowKind::Boundary { .. } | RowKind::Check { .. } | RowKind::CheckBound { .. }) {
+        if matches!(
+            kind,
+            RowKind::Path { .. }
+                | RowKind::Boundary { .. }
+                | RowKind::Check { .. }
+                | RowKind::CheckBound { .. }
+        ) {
             knots = knots.max((gl[r] - g[r]).max(g[r] - gu[r]).max(0.0));
         }
     }
@@ -498,13 +541,20 @@ pub fn verify(
     // Dense samples.
     let n_samples = (dense_factor.max(1) * sol.s.len()).max(2);
     let mut worst: Vec<Worst> = Vec::new();
-    let path_names: Vec<String> = sim.path_index.iter().map(|&c| model.path[c].name.clone()).collect();
+    let path_names: Vec<String> = sim
+        .path_index
+        .iter()
+        .map(|&c| model.path[c].name.clone())
+        .collect();
     let bounded: Vec<(usize, &ocp_core::Variable)> = model
         .grid()
         .enumerate()
         .filter(|(_, v)| v.bounds.lo.is_finite() || v.bounds.hi.is_finite())
         .collect();
-    for n in path_names.iter().chain(bounded.iter().map(|(_, v)| &v.name)) {
+    for n in path_names
+        .iter()
+        .chain(bounded.iter().map(|(_, v)| &v.name))
+    {
         worst.push(Worst {
             name: n.clone(),
             violation: 0.0,
@@ -545,7 +595,11 @@ pub fn verify(
     // Re-simulation under the interpolated controls.
     let ns = model.states.len();
     let x0: Vec<f64> = sol.states.iter().map(|s| s.values[0]).collect();
-    let xf: Vec<f64> = sol.states.iter().map(|s| *s.values.last().unwrap_or(&0.0)).collect();
+    let xf: Vec<f64> = sol
+        .states
+        .iter()
+        .map(|s| *s.values.last().unwrap_or(&0.0))
+        .collect();
     let (defect, per_state) = match &sim.dynamics {
         Some(f) if ns > 0 => {
             let sim_res = rk45(

@@ -7,7 +7,11 @@ fn model(file: &str) -> Model {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../examples/problems")
         .join(file);
-    load(&p).unwrap_or_else(|e| panic!("{e}")).ocp.build().unwrap()
+    load(&p)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .ocp
+        .build()
+        .unwrap()
 }
 
 fn run(m: &Model, tr: Transcription) -> OcpSolution {
@@ -50,10 +54,21 @@ fn bryson_denham_with_active_state_constraint() {
     let m = model("bryson_denham.toml");
     for (method, knots) in ALL {
         let sol = run(&m, tr(method, knots));
-        assert!((sol.objective - 4.0).abs() < 2e-2, "{method:?}: J = {}", sol.objective);
+        assert!(
+            (sol.objective - 4.0).abs() < 2e-2,
+            "{method:?}: J = {}",
+            sol.objective
+        );
         // The bound is active: x touches 1/9 at the knots.
-        let xmax = sol.states[0].values.iter().cloned().fold(f64::MIN, f64::max);
-        assert!((xmax - 1.0 / 9.0).abs() < 1e-6, "{method:?}: max x = {xmax}");
+        let xmax = sol.states[0]
+            .values
+            .iter()
+            .cloned()
+            .fold(f64::MIN, f64::max);
+        assert!(
+            (xmax - 1.0 / 9.0).abs() < 1e-6,
+            "{method:?}: max x = {xmax}"
+        );
     }
 }
 
@@ -91,7 +106,11 @@ fn brachistochrone() {
     let m = model("brachistochrone.toml");
     for (method, knots) in ALL {
         let sol = run(&m, tr(method, knots));
-        assert!((sol.tf - exact).abs() < 1e-3, "{method:?}: tf = {} vs {exact}", sol.tf);
+        assert!(
+            (sol.tf - exact).abs() < 1e-3,
+            "{method:?}: tf = {} vs {exact}",
+            sol.tf
+        );
         assert!(sol.verification.defect_resimulated < 1e-2, "{method:?}");
     }
 }
@@ -103,7 +122,11 @@ fn jerk_limited_triple_integrator() {
     let m = model("triple_integrator_jerk.toml");
     for (method, knots) in ALL {
         let sol = run(&m, tr(method, knots));
-        assert!((sol.tf - exact).abs() < 3e-2, "{method:?}: tf = {} vs {exact}", sol.tf);
+        assert!(
+            (sol.tf - exact).abs() < 3e-2,
+            "{method:?}: tf = {} vs {exact}",
+            sol.tf
+        );
     }
 }
 
@@ -114,7 +137,11 @@ fn jerk_limit_through_der_matches_the_triple_integrator() {
     let m = model("double_integrator_der.toml");
     for (method, knots) in ALL {
         let sol = run(&m, tr(method, knots));
-        assert!((sol.tf - exact).abs() < 3e-2, "{method:?}: tf = {} vs {exact}", sol.tf);
+        assert!(
+            (sol.tf - exact).abs() < 3e-2,
+            "{method:?}: tf = {} vs {exact}",
+            sol.tf
+        );
     }
 }
 
@@ -131,7 +158,10 @@ fn builder_api_matches_the_issue_snippet() {
     ocp.final_([(&x, 1.0), (&v, 0.0)]);
     ocp.minimize(tf.clone());
     let sol = ocp
-        .solve(&Transcription::chebyshev_lobatto(20), &SolverOptions::default())
+        .solve(
+            &Transcription::chebyshev_lobatto(20),
+            &SolverOptions::default(),
+        )
         .unwrap();
     assert!((sol.tf - 2.0).abs() < 2e-2, "tf = {}", sol.tf);
     assert!(sol.timings.total_s >= sol.timings.solve_s);

@@ -1,0 +1,182 @@
+//! The `ocp` command: solve an optimal control problem given as a TOML file.
+//!
+//! ```text
+//! ocp solve FILE.toml [--knots N] [--method chebyshev-lobatto|trapezoidal|hermite-simpson]
+//!     [--check-points K] [--refine] [--tolerance TOL] [--json OUT.json] [--csv OUT.csv]
+//!     [--plot DIR] [--verbose]
+//! ```
+//!
+//! Exit status: 0 solved (or solved to the acceptable level), 1 the solver did not succeed,
+//! 2 bad input (problem file, options, files).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use ocp_transcribe::report::{csv, summary_json, svg_plot};
+use ocp_transcribe::{solve, Method, SolverOptions, Transcription};
+
+#[derive(Parser)]
+#[command(
+    name = "ocp",
+    version,
+    about = "Optimal control problems from TOML files"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Transcribe, solve, verify and report.
+    Solve {
+        /// The problem file (see docs/problem-format.md).
+        file: PathBuf,
+        /// Knots: N + 1 for chebyshev-lobatto, mesh points for the local methods.
+        #[arg(long)]
+        knots: Option<usize>,
+        /// chebyshev-lobatto (default), trapezoidal or hermite-simpson.
+        #[arg(long)]
+        method: Option<String>,
+        /// Check points per path constraint, equally spaced, imposed from the first solve.
+        #[arg(long)]
+        check_points: Option<usize>,
+        /// Refinement loop: check points at the worst dense samples, then more knots.
+        #[arg(long)]
+        refine: bool,
+        /// Tolerance of the dense verification (default 1e-6).
+        #[arg(long)]
+        tolerance: Option<f64>,
+        /// Write the JSON summary here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Write the knot values as CSV here.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Write one SVG plot per state and control into this directory.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        /// Print the solver's iteration log.
+        #[arg(long)]
+        verbose: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(code) => code,
+        Err(msg) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<ExitCode, String> {
+    let Command::Solve {
+        file,
+        knots,
+        method,
+        check_points,
+        refine,
+        tolerance,
+        json,
+        csv: csv_out,
+        plot,
+        verbose,
+    } = cli.command;
+    let problem = ocp_core::load(&file).map_err(|e| e.to_string())?;
+    let model = problem.ocp.build().map_err(|e| e.to_string())?;
+    let hints = &problem.solve;
+    let method_name = method
+        .or(hints.method.clone())
+        .unwrap_or_else(|| "chebyshev-lobatto".into());
+    let method = Method::from_name(&method_name).ok_or_else(|| {
+        format!("unknown method `{method_name}` (chebyshev-lobatto, trapezoidal, hermite-simpson)")
+    })?;
+    let knots = knots.or(hints.knots).unwrap_or(match method {
+        Method::ChebyshevLobatto => 20,
+        _ => 41,
+    });
+    let tr = Transcription { method, knots };
+    let mut opts = SolverOptions {
+        check_points: check_points.or(hints.check_points).unwrap_or(0),
+        refine: refine || hints.refine.unwrap_or(false),
+        ..SolverOptions::default()
+    };
+    if let Some(t) = tolerance.or(hints.tolerance) {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(format!("--tolerance must be positive, got {t}"));
+        }
+        opts.tolerance = t;
+    }
+    if verbose {
+        opts.nlp.print_level = 5;
+    }
+    let sol = solve(&model, &tr, &opts).map_err(|e| e.to_string())?;
+
+    let v = &sol.verification;
+    println!("problem            {}", sol.problem);
+    println!(
+        "method             {} ({} knots)",
+        method.name(),
+        sol.times.len()
+    );
+    println!("status             {:?}", sol.status);
+    println!("objective          {:.10}", sol.objective);
+    println!("t0, tf             {:.10}, {:.10}", sol.t0, sol.tf);
+    println!("iterations         {}", sol.iterations);
+    println!(
+        "NLP                n = {}, m = {}, nnz(J) = {}, nnz(H) = {}",
+        sol.nlp.n, sol.nlp.m, sol.nlp.nnz_jacobian, sol.nlp.nnz_hessian
+    );
+    println!(
+        "time [s]           build {:.4}, derivatives {:.4}, solve {:.4}, total {:.4}",
+        sol.timings.build_s, sol.timings.derivatives_s, sol.timings.solve_s, sol.timings.total_s
+    );
+    println!("violation knots    {:.3e}", v.max_violation_knots);
+    println!(
+        "violation dense    {:.3e} ({} samples)",
+        v.max_violation_dense, v.samples
+    );
+    println!("defect resimulated {:.3e}", v.defect_resimulated);
+    if sol.rounds.len() > 1 || opts.refine {
+        println!("refinement         {} solve(s)", sol.rounds.len());
+        for (k, r) in sol.rounds.iter().enumerate() {
+            println!(
+                "  round {k}: knots {}, check points {}, {:?}, {} it, J = {:.8}, dense violation {:.3e}",
+                r.knots, r.check_points, r.status, r.iterations, r.objective, r.max_violation_dense
+            );
+        }
+    }
+    for w in v.worst.iter().filter(|w| w.violation > 0.0) {
+        println!(
+            "  worst {:<12} {:.3e} at t = {:.6}",
+            w.name, w.violation, w.t
+        );
+    }
+
+    if let Some(path) = json {
+        let text = serde_json::to_string_pretty(&summary_json(&sol)).map_err(|e| e.to_string())?;
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    if let Some(path) = csv_out {
+        std::fs::write(&path, csv(&sol)).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    if let Some(dir) = plot {
+        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        for t in sol.states.iter().chain(&sol.controls) {
+            if let Some(svg) = svg_plot(&sol, &t.name, 400) {
+                let p = dir.join(format!("{}.svg", t.name));
+                std::fs::write(&p, svg).map_err(|e| format!("{}: {e}", p.display()))?;
+            }
+        }
+    }
+    Ok(if sol.status.is_success() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
