@@ -2,7 +2,7 @@
 //! J* = tanh(1)/2. Pseudospectral converges exponentially in N, trapezoidal at order 2,
 //! Hermite–Simpson at order 4.
 
-use ocp_core::{load, Model};
+use ocp_core::{load, Model, Ocp};
 use ocp_transcribe::{solve, Method, SolverOptions, Transcription};
 
 fn model() -> Model {
@@ -23,17 +23,45 @@ fn error(m: &Model, method: Method, knots: usize) -> f64 {
     (sol.objective - 1f64.tanh() / 2.0).abs()
 }
 
+/// The same problem with the cost as a state (`z' = (x^2 + u^2)/2`, minimise `z(1)`).
+fn mayer_model() -> Model {
+    let mut ocp = Ocp::new("lq_mayer");
+    let [x, z] = ocp.states(["x", "z"]);
+    let u = ocp.control("u");
+    ocp.fixed_final_time(1.0);
+    ocp.dynamics([u.clone(), 0.5 * (x.square() + u.square())]);
+    ocp.initial([(&x, 1.0), (&z, 0.0)]);
+    let zf = ocp.final_value(&z);
+    ocp.minimize(zf);
+    ocp.build().unwrap()
+}
+
 #[test]
 fn pseudospectral_converges_exponentially() {
-    let m = model();
+    // Measured: 3.9e-2, 1.0e-5, 7.3e-9, 7.7e-12 for N + 1 = 3, 5, 7, 9.
+    let m = mayer_model();
     let e: Vec<f64> = [3, 5, 7, 9]
         .iter()
         .map(|&n| error(&m, Method::ChebyshevLobatto, n))
         .collect();
     for w in e.windows(2) {
-        assert!(w[1] < 0.02 * w[0] || w[1] < 1e-12, "{e:?}");
+        assert!(w[1] < 1e-2 * w[0], "{e:?}");
     }
     assert!(e[3] < 1e-10, "{e:?}");
+}
+
+#[test]
+fn pseudospectral_with_clenshaw_curtis_running_cost() {
+    // The thesis' quadrature (5.22) of the running cost: Clenshaw-Curtis is exact to degree N
+    // only, which costs spectral accuracy once the error is below ~1e-8 (measured: 6.6e-4,
+    // 5.5e-6, 6.4e-8, 7.3e-9, 1.6e-9 for N + 1 = 3, 5, 7, 9, 11; about N^-6 beyond 9).
+    let m = model();
+    let e: Vec<f64> = [3, 5, 7, 11]
+        .iter()
+        .map(|&n| error(&m, Method::ChebyshevLobatto, n))
+        .collect();
+    assert!(e[1] < 1e-2 * e[0] && e[2] < 1e-1 * e[1], "{e:?}");
+    assert!(e[3] < 5e-9, "{e:?}");
 }
 
 #[test]
