@@ -88,7 +88,7 @@ impl Default for SolverOptions {
             refine: false,
             tolerance: 1e-6,
             max_rounds: 8,
-            points_per_round: 2,
+            points_per_round: 6,
             mesh_refinement: true,
             max_knots: 200,
             dense_factor: 20,

@@ -1,0 +1,129 @@
+//! The `ocp` command end to end: summary, JSON fields, CSV, SVG plots, error exit codes.
+
+use std::process::Command;
+
+fn problems() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/problems")
+}
+
+fn out_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("ocp-cli-test-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn solve_writes_json_csv_and_plots() {
+    let dir = out_dir("ok");
+    let json = dir.join("out.json");
+    let csv = dir.join("out.csv");
+    let plots = dir.join("plots");
+    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
+        .arg("solve")
+        .arg(problems().join("double_integrator.toml"))
+        .args(["--knots", "16", "--method", "chebyshev-lobatto"])
+        .arg("--json")
+        .arg(&json)
+        .arg("--csv")
+        .arg(&csv)
+        .arg("--plot")
+        .arg(&plots)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("status             Solved"), "{stdout}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+    let mut want = vec![
+        "status",
+        "objective",
+        "tf",
+        "iterations",
+        "timings",
+        "max_violation_knots",
+        "max_violation_dense",
+        "defect_resimulated",
+        "knots",
+        "times",
+        "states",
+        "controls",
+    ];
+    let mut got = keys.clone();
+    want.sort();
+    got.sort();
+    assert_eq!(got, want);
+    assert_eq!(v["status"], "solved");
+    assert!((v["tf"].as_f64().unwrap() - 2.0).abs() < 3e-2);
+    assert_eq!(v["knots"], 16);
+    assert_eq!(v["times"].as_array().unwrap().len(), 16);
+    assert_eq!(v["states"]["x"].as_array().unwrap().len(), 16);
+    assert_eq!(v["controls"]["u"].as_array().unwrap().len(), 16);
+    for k in ["build_s", "derivatives_s", "solve_s", "total_s"] {
+        assert!(v["timings"][k].as_f64().unwrap() >= 0.0);
+    }
+    let csv = std::fs::read_to_string(&csv).unwrap();
+    assert!(csv.starts_with("t,x,v,u\n"));
+    assert_eq!(csv.lines().count(), 17);
+    for name in ["x", "v", "u"] {
+        let svg = std::fs::read_to_string(plots.join(format!("{name}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        assert_eq!(svg.matches("<circle").count(), 16);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn every_method_runs_from_the_command_line() {
+    for method in ["trapezoidal", "hermite-simpson"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
+            .arg("solve")
+            .arg(problems().join("bryson_denham.toml"))
+            .args([
+                "--method",
+                method,
+                "--knots",
+                "21",
+                "--refine",
+                "--tolerance",
+                "1e-4",
+            ])
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{method}: {stdout}");
+        assert!(stdout.contains("refinement"), "{stdout}");
+    }
+}
+
+#[test]
+fn bad_files_exit_with_a_located_error() {
+    let dir = out_dir("bad");
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "[time]\ntf = 1.0\n[[states]]\nname = \"x\"\n[dynamics]\nx = \"2 * * x\"\n",
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
+        .arg("solve")
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.toml:6:10:"), "{err}");
+    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
+        .arg("solve")
+        .arg(problems().join("double_integrator.toml"))
+        .args(["--method", "euler"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,156 @@
+//! Verification, check points and the refinement loop; solutions as JSON and warm starts.
+
+use ocp_core::{load, Model};
+use ocp_transcribe::{solve, solve_warm, Method, OcpSolution, SolverOptions, Transcription};
+
+fn model(file: &str) -> Model {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples/problems")
+        .join(file);
+    load(&p).unwrap().ocp.build().unwrap()
+}
+
+#[test]
+fn bang_bang_jerk_overshoots_between_knots_and_refinement_cures_it() {
+    let m = model("double_integrator_der.toml");
+    let tr = Transcription::chebyshev_lobatto(20);
+    let plain = solve(&m, &tr, &SolverOptions::default()).unwrap();
+    assert!(plain.status.is_success());
+    // Every knot satisfies |jerk| <= 1, yet the interpolant overshoots by tens of percent.
+    assert!(plain.verification.max_violation_knots < 1e-6);
+    assert!(
+        plain.verification.max_violation_dense > 0.1,
+        "{:?}",
+        plain.verification
+    );
+    let opts = SolverOptions {
+        refine: true,
+        tolerance: 1e-3,
+        ..SolverOptions::default()
+    };
+    let refined = solve(&m, &tr, &opts).unwrap();
+    assert!(refined.status.is_success());
+    assert!(refined.rounds.len() > 1);
+    assert!(
+        refined.verification.max_violation_dense <= 1e-3,
+        "{:?}",
+        refined.rounds
+    );
+    // Feasible between the knots costs time: the polynomial motion is slower than bang-bang.
+    assert!(refined.tf > plain.tf && refined.tf < 1.05 * 32f64.cbrt());
+    assert!(!refined.check_points.is_empty());
+    assert_eq!(
+        refined.iterations,
+        refined.rounds.iter().map(|r| r.iterations).sum::<usize>()
+    );
+}
+
+#[test]
+fn uniform_check_points_are_imposed_from_the_start() {
+    let m = model("bryson_denham.toml");
+    let tr = Transcription::chebyshev_lobatto(16);
+    let opts = SolverOptions {
+        check_points: 30,
+        ..SolverOptions::default()
+    };
+    let a = solve(&m, &tr, &SolverOptions::default()).unwrap();
+    let b = solve(&m, &tr, &opts).unwrap();
+    assert_eq!(b.check_points.len(), 30);
+    assert!(b.verification.max_violation_dense < a.verification.max_violation_dense);
+    assert!(b.objective >= a.objective - 1e-9);
+}
+
+#[test]
+fn resimulation_matches_a_smooth_solution() {
+    let m = model("brachistochrone.toml");
+    let sol = solve(
+        &m,
+        &Transcription::chebyshev_lobatto(24),
+        &SolverOptions::default(),
+    )
+    .unwrap();
+    assert!(
+        sol.verification.defect_resimulated < 1e-5,
+        "{:?}",
+        sol.verification
+    );
+    assert_eq!(sol.verification.defect_per_state.len(), 3);
+}
+
+#[test]
+fn interpolation_reproduces_the_knots_and_is_smooth_between() {
+    let m = model("brachistochrone.toml");
+    for method in [
+        Method::ChebyshevLobatto,
+        Method::Trapezoidal,
+        Method::HermiteSimpson,
+    ] {
+        let sol = solve(
+            &m,
+            &Transcription { method, knots: 15 },
+            &SolverOptions::default(),
+        )
+        .unwrap();
+        for (j, &t) in sol.times.iter().enumerate() {
+            for tr in sol.states.iter().chain(&sol.controls) {
+                let v = sol.value(&tr.name, t).unwrap();
+                // Midpoints of Hermite–Simpson are matched up to the defect residual.
+                assert!(
+                    (v - tr.values[j]).abs() < 1e-6,
+                    "{method:?} {} at {t}: {v} vs {}",
+                    tr.name,
+                    tr.values[j]
+                );
+            }
+        }
+        // x(t) at the middle against the cycloid's monotone growth: between its neighbours.
+        let (ts, xs) = sol.sample("x", 101).unwrap();
+        assert_eq!(ts.len(), 101);
+        assert!(xs.windows(2).all(|w| w[1] >= w[0] - 1e-3), "{method:?}");
+    }
+}
+
+#[test]
+fn solutions_round_trip_through_json_and_warm_start() {
+    let m = model("double_integrator_vlimit.toml");
+    let tr = Transcription::hermite_simpson(21);
+    let opts = SolverOptions::default();
+    let sol = solve(&m, &tr, &opts).unwrap();
+    let text = sol.to_json().unwrap();
+    let back = OcpSolution::from_json(&text).unwrap();
+    assert_eq!(back.states, sol.states);
+    assert_eq!(back.tf, sol.tf);
+    let warm = solve_warm(&m, &tr, &opts, &back).unwrap();
+    assert!(warm.status.is_success());
+    assert!((warm.tf - sol.tf).abs() < 1e-6);
+    assert!(
+        warm.iterations < sol.iterations,
+        "warm {} vs cold {}",
+        warm.iterations,
+        sol.iterations
+    );
+    // A previous solution on another grid seeds the guess by interpolation.
+    let finer = solve_warm(&m, &Transcription::hermite_simpson(41), &opts, &back).unwrap();
+    assert!(finer.status.is_success());
+    assert!((finer.tf - 2.5).abs() < 1e-2);
+}
+
+#[test]
+fn multipliers_and_timings_are_reported() {
+    let m = model("bryson_denham.toml");
+    let sol = solve(
+        &m,
+        &Transcription::chebyshev_lobatto(20),
+        &SolverOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(sol.multipliers.defects.len(), 2);
+    assert_eq!(sol.multipliers.path[0].len(), 20);
+    // The state constraint is active: some multipliers are nonzero, all have one sign.
+    let lam = &sol.multipliers.path[0];
+    assert!(lam.iter().any(|l| l.abs() > 1e-3));
+    assert!(lam.iter().all(|&l| l >= -1e-6) || lam.iter().all(|&l| l <= 1e-6));
+    let t = sol.timings;
+    assert!(t.build_s > 0.0 && t.derivatives_s > 0.0 && t.solve_s > 0.0);
+    assert!(t.total_s >= t.build_s + t.derivatives_s + t.solve_s - 1e-9);
+}
