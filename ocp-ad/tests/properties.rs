@@ -8,6 +8,8 @@
 //! case is finite; points near a kink (abs, sign, min, max, select, the atan2 cut) are skipped
 //! for finite differences.
 
+#![allow(clippy::needless_range_loop)] // index loops mirror the matrix notation
+
 use ocp_ad::{gradient, jacobian, Dual, Expr, Function, HyperDual, Scalar};
 use proptest::prelude::*;
 
@@ -205,6 +207,24 @@ proptest! {
             }
         }
 
+        // jvp (forward) columns and vjp (reverse) rows agree with the Jacobian.
+        for j in 0..n {
+            let v: Vec<Expr> = (0..n).map(|i| Expr::constant(f64::from(u8::from(i == j)))).collect();
+            let col = ocp_ad::jvp(&y, &syms, &v);
+            for k in 0..m {
+                let c = col[k].eval_tree(&syms, &x).unwrap();
+                prop_assert!(close(c, jd[k][j], 1e-10), "jvp ({k},{j}) {} vs {}", c, jd[k][j]);
+            }
+        }
+        for k in 0..m {
+            let w: Vec<Expr> = (0..m).map(|i| Expr::constant(f64::from(u8::from(i == k)))).collect();
+            let row = ocp_ad::vjp(&y, &syms, &w);
+            for j in 0..n {
+                let c = row[j].eval_tree(&syms, &x).unwrap();
+                prop_assert!(close(c, jd[k][j], 1e-10), "vjp ({k},{j}) {} vs {}", c, jd[k][j]);
+            }
+        }
+
         // Hessian of sum_k w_k y_k: symbolic (lower) = hyper-duals = FD of the gradient;
         // the full symbolic Hessian is symmetric.
         let w: Vec<f64> = (0..m).map(|k| 0.5 + 0.7 * k as f64).collect();
@@ -280,9 +300,18 @@ fn heavy_sharing_compiles_to_linear_tapes() {
         jac.function.n_instructions(),
         hess.function.n_instructions(),
     );
-    // Linear bounds: a fixed number of instructions per step (measured 8 and 25 here).
-    assert!(nj <= 10 * steps, "jacobian tape {nj}");
-    assert!(nh <= 30 * steps, "hessian tape {nh}");
+    // Linear bounds: a fixed number of instructions per step (measured 4 and 11 here).
+    assert!(nj <= 6 * steps, "jacobian tape {nj}");
+    assert!(nh <= 15 * steps, "hessian tape {nh}");
+    // The derivative graphs themselves are linear too (measured 7 and 22 nodes per step, the chain itself included).
+    let g = gradient(&e, std::slice::from_ref(&x));
+    let h = ocp_ad::hessian(&e, std::slice::from_ref(&x));
+    let (sg, sh) = (Expr::dag_size(&g), Expr::dag_size(&h.values()));
+    eprintln!("derivative DAGs: gradient {sg} hessian {sh} nodes");
+    assert!(
+        sg <= 8 * steps && sh <= 25 * steps,
+        "gradient {sg}, hessian {sh} nodes"
+    );
     // And the derivatives are right: dual numbers through the same chain.
     let mut d = Dual::var(2.0);
     let mut hd = HyperDual::new(2.0, 1.0, 1.0, 0.0);
