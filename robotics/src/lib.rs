@@ -28,6 +28,7 @@ pub mod pvd;
 pub mod scalar;
 pub mod spatial;
 pub mod urdf;
+pub mod wafer;
 
 pub use error::RoboticsError;
 pub use scalar::Scalar;
