@@ -19,3 +19,68 @@ fn wafer_problem_builds_with_the_thesis_sizes() {
     let (q0, qf) = wafer_case(1).unwrap();
     assert!(wafer_ocp(q0, qf, 1.5).is_err());
 }
+
+/// Solves the raw thesis setting (N + 1 = 20 Chebyshev–Lobatto knots, no refinement) through
+/// the public transcription and NLP APIs, and checks the knots with this crate's own f64
+/// functions: within every limit, clear of the corners, rest to rest, no faster than the
+/// jerk-only bound, and faster than the path-velocity-decomposition baseline.
+#[test]
+fn wafer_problem_solves_at_20_knots_and_beats_the_baseline() {
+    use ocp_transcribe::{Grid, Method, TranscribedNlp};
+    use robotics::models::*;
+    use robotics::pvd::wafer_baseline;
+    let chain = wafer_robot();
+    let spheres = wafer_spheres();
+    for case in [1, 2] {
+        let (q0, qf) = wafer_case(case).unwrap();
+        let model = wafer_ocp(q0, qf, 0.0).unwrap().ocp.build().unwrap();
+        let grid = Grid::new(Method::ChebyshevLobatto, 20).unwrap();
+        let mut nlp = TranscribedNlp::new(&model, grid, &[], None).unwrap();
+        let res = ocp_nlp::solve(&mut nlp, &ocp_nlp::Options::default()).unwrap();
+        assert!(
+            matches!(
+                res.status,
+                ocp_nlp::Status::Solved | ocp_nlp::Status::SolvedToAcceptableLevel
+            ),
+            "case {case}: {:?}",
+            res.status
+        );
+        let lay = nlp.layout;
+        let tf = nlp.physical(&res.x, lay.tf_col.unwrap());
+        let lim = WAFER_LIMITS;
+        let tol = 1e-6;
+        for j in 0..lay.n_points {
+            let v = |k: usize| nlp.physical(&res.x, lay.col(j, k));
+            let q: Vec<f64> = (0..3).map(v).collect();
+            let qd: Vec<f64> = (3..6).map(v).collect();
+            let qdd: Vec<f64> = (6..9).map(v).collect();
+            let jerk: Vec<f64> = (9..12).map(v).collect();
+            for i in 0..3 {
+                assert!(qd[i].abs() <= lim.velocity[i] + tol);
+                assert!(qdd[i].abs() <= lim.acceleration[i] + tol);
+                assert!(jerk[i].abs() <= lim.jerk[i] + tol);
+                if j == 0 || j + 1 == lay.n_points {
+                    let target = if j == 0 { q0[i] } else { qf[i] };
+                    assert!((q[i] - target).abs() < tol && qd[i].abs() < tol && qdd[i].abs() < tol);
+                }
+            }
+            let a = wafer_acceleration(&q, &qd, &qdd).unwrap();
+            assert!(a.x.abs().max(a.y.abs()) <= lim.wafer_acceleration + tol);
+            let cl = spheres.clearances(&chain, &q).unwrap();
+            assert!(
+                cl.min() >= spheres.epsilon - tol,
+                "case {case} knot {j}: {cl:?}"
+            );
+        }
+        let base = wafer_baseline(&q0, &qf).unwrap();
+        println!(
+            "case {case}: tf = {tf:.4} s, {} iterations; baseline {:.4} s; jerk bound {:.4} s",
+            res.stats.iterations, base.tf, base.jerk_lower_bound
+        );
+        assert!(tf >= base.jerk_lower_bound - 1e-6);
+        assert!(
+            tf < base.tf,
+            "the trajectory optimisation should beat the fixed-path baseline"
+        );
+    }
+}
