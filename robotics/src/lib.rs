@@ -26,6 +26,7 @@ pub mod model;
 pub mod models;
 pub mod pvd;
 pub mod scalar;
+pub mod sixaxis;
 pub mod spatial;
 pub mod urdf;
 pub mod wafer;

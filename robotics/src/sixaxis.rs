@@ -1,0 +1,199 @@
+//! The 6-axis robot's time-optimal problem (5.37)-(5.43) as an `ocp-core` model.
+//!
+//! Formulation: state `(q, q̇, q̈)` (18), control the jerk `q⃛` (6), a triple integrator, and the
+//! scaled motor torque from the inverse dynamics with the drives (6.2),
+//! `R τ_m = [M(q) + R J_m R] q̈ + C(q, q̇) q̇ + G(q)`. This is equivalent to the thesis's
+//! `(q, q̇)` state with torque control (5.37)-(5.38): τ and q̈ determine each other through
+//! the dynamics, the torque rate (5.42b) `R τ̇_m = R J_m R q⃛ + τ̇` becomes an explicit path
+//! expression (a symbolic Jacobian-vector product of the inverse dynamics), the jerk of the
+//! cost (5.39) is the control itself, and the end conditions `q̈ = 0` (5.43) are plain state
+//! bounds. It trades 6 more variables per knot for a model with no `M(q)⁻¹`.
+//!
+//! Cost `t_f + μ ∫ q⃛ᵀ Q q⃛ dt`, `Q = diag(1/R_i²)` (5.39)-(5.40); path constraints: joint
+//! positions and speeds of Table 5.2 (5.41a)-(5.41b), the sphere model's workspace,
+//! self-collision and obstacle rows (5.41c)-(5.41e), and the scaled motor torque and torque
+//! rate within `torque_fraction` (0.8 in the thesis) of Table 5.2 (5.42a)-(5.42b); rest to
+//! rest with zero acceleration (5.43); `t_f ∈ [0.2, 10]` s.
+
+use ocp_ad::Expr;
+use ocp_core::{Guess, Ocp};
+
+use crate::error::RoboticsError;
+use crate::models::{m16ib20, m16ib20_drives, m16ib20_spheres};
+
+/// Degrees to radians for a 6-vector.
+pub fn deg(v: [f64; 6]) -> [f64; 6] {
+    v.map(f64::to_radians)
+}
+
+/// The start of the Chapter 5 scenario, (-59.04, 41.64, -13.55, 0, -34.81, 59.04) deg.
+pub fn sixaxis_start() -> [f64; 6] {
+    deg([-59.04, 41.64, -13.55, 0.0, -34.81, 59.04])
+}
+
+/// The target, (59.04, 41.64, -13.55, 0, -34.81, -59.04) deg.
+pub fn sixaxis_target() -> [f64; 6] {
+    deg([59.04, 41.64, -13.55, 0.0, -34.81, -59.04])
+}
+
+/// The intuitive initialisation's middle point, (0, 0, -20, 0, -70, 0) deg.
+pub fn sixaxis_middle() -> [f64; 6] {
+    deg([0.0, 0.0, -20.0, 0.0, -70.0, 0.0])
+}
+
+/// How the positions are initialised (the rates start at zero, `t_f` at 10 s).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Init {
+    /// The straight joint-space line.
+    Naive,
+    /// Two straight lines through a middle point, reached at half time.
+    Intuitive([f64; 6]),
+}
+
+/// Settings of the problem.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SixAxisSettings {
+    /// Start configuration (rad).
+    pub q0: [f64; 6],
+    /// Target configuration (rad).
+    pub qf: [f64; 6],
+    /// Jerk weight μ of (5.39).
+    pub mu: f64,
+    /// Fraction of Table 5.2's torque and torque-rate limits enforced (0.8 in the thesis).
+    pub torque_fraction: f64,
+    /// Extra tightening of every limit, `(1 - margin)` (0 for the thesis's setting).
+    pub margin: f64,
+    /// Initial guess of the positions.
+    pub init: Init,
+}
+
+impl Default for SixAxisSettings {
+    fn default() -> Self {
+        SixAxisSettings {
+            q0: sixaxis_start(),
+            qf: sixaxis_target(),
+            mu: 0.3,
+            torque_fraction: 0.8,
+            margin: 0.0,
+            init: Init::Intuitive(sixaxis_middle()),
+        }
+    }
+}
+
+/// The model and its symbols.
+#[derive(Debug, Clone)]
+pub struct SixAxisOcp {
+    /// The problem.
+    pub ocp: Ocp,
+    /// Joint positions.
+    pub q: Vec<Expr>,
+    /// Joint speeds.
+    pub qd: Vec<Expr>,
+    /// Joint accelerations.
+    pub qdd: Vec<Expr>,
+    /// Joint jerks (the control).
+    pub jerk: Vec<Expr>,
+    /// Scaled motor torques `R τ_m`.
+    pub torque: Vec<Expr>,
+    /// Scaled motor torque rates `R τ̇_m`.
+    pub torque_rate: Vec<Expr>,
+}
+
+/// Builds the problem.
+pub fn sixaxis_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError> {
+    if !(0.0..1.0).contains(&s.margin) || !(s.torque_fraction > 0.0 && s.torque_fraction <= 1.0) {
+        return Err(RoboticsError::InvalidModel(format!(
+            "margin must be in [0, 1) and torque_fraction in (0, 1], got {} and {}",
+            s.margin, s.torque_fraction
+        )));
+    }
+    if s.mu.is_nan() || s.mu < 0.0 {
+        return Err(RoboticsError::InvalidModel(format!(
+            "mu must be >= 0, got {}",
+            s.mu
+        )));
+    }
+    let chain = m16ib20()?;
+    let drives = m16ib20_drives()?;
+    drives.check(&chain)?;
+    let spheres = m16ib20_spheres();
+    let scale = 1.0 - s.margin;
+    let (qmin, qmax) = drives.position_limits();
+    let vmax = drives.velocity_limits();
+    let tmax = drives.torque_limits();
+    let rmax = drives.torque_rate_limits();
+    let gear = drives.gear_ratios();
+
+    let mut ocp = Ocp::new("sixaxis");
+    let q: Vec<Expr> = (1..=6).map(|i| ocp.state(&format!("q{i}"))).collect();
+    let qd: Vec<Expr> = (1..=6).map(|i| ocp.state(&format!("qd{i}"))).collect();
+    let qdd: Vec<Expr> = (1..=6).map(|i| ocp.state(&format!("qdd{i}"))).collect();
+    let jerk: Vec<Expr> = (1..=6).map(|i| ocp.control(&format!("jerk{i}"))).collect();
+    ocp.free_final_time((0.2, 10.0), 10.0);
+    ocp.minimize(ocp.final_time());
+    ocp.dynamics(
+        qd.iter()
+            .chain(&qdd)
+            .chain(&jerk)
+            .cloned()
+            .collect::<Vec<_>>(),
+    );
+    if s.mu > 0.0 {
+        let mut l = Expr::constant(0.0);
+        for (j, r) in jerk.iter().zip(&gear) {
+            l = l + j.square() * (s.mu / (r * r));
+        }
+        ocp.minimize_integral(l);
+    }
+    for i in 0..6 {
+        ocp.bounds(&q[i], (qmin[i], qmax[i]));
+        let v = vmax[i] * scale;
+        ocp.bounds(&qd[i], (-v, v));
+        ocp.initial([(&q[i], s.q0[i]), (&qd[i], 0.0), (&qdd[i], 0.0)]);
+        ocp.final_([(&q[i], s.qf[i]), (&qd[i], 0.0), (&qdd[i], 0.0)]);
+        let guess = match &s.init {
+            Init::Naive => Guess::Linear(s.q0[i], s.qf[i]),
+            Init::Intuitive(m) => Guess::Via(vec![(0.0, s.q0[i]), (0.5, m[i]), (1.0, s.qf[i])]),
+        };
+        ocp.guess(&q[i], guess);
+        ocp.guess(&qd[i], Guess::Constant(0.0));
+        ocp.guess(&qdd[i], Guess::Constant(0.0));
+        ocp.guess(&jerk[i], Guess::Constant(0.0));
+        ocp.scale(&qd[i], vmax[i]);
+        // Typical accelerations and jerks: what the torque limit allows against the reflected
+        // inertia, and 15 x that (the torque-rate limits are 15 x the torque limits).
+        let a_typ = tmax[i] / (drives.reflected_inertia()[i] + 1.0);
+        ocp.scale(&qdd[i], a_typ);
+        ocp.scale(&jerk[i], 15.0 * a_typ);
+    }
+    let torque = drives.scaled_motor_torque(&chain, &q, &qd, &qdd)?;
+    let torque_rate = drives.scaled_torque_rate_expr(&chain, &q, &qd, &qdd, &jerk)?;
+    for i in 0..6 {
+        let t = tmax[i] * s.torque_fraction * scale;
+        ocp.path(&torque[i], (-t, t));
+        ocp.name_last_path(&format!("motor torque {}", i + 1));
+        let r = rmax[i] * s.torque_fraction * scale;
+        ocp.path(&torque_rate[i], (-r, r));
+        ocp.name_last_path(&format!("motor torque rate {}", i + 1));
+    }
+    let rows = spheres.constraints(&chain, &q)?;
+    for (((e, lo), hi), label) in rows
+        .values
+        .iter()
+        .zip(&rows.lower)
+        .zip(&rows.upper)
+        .zip(&rows.labels)
+    {
+        ocp.path(e, (*lo, *hi));
+        ocp.name_last_path(label);
+    }
+    Ok(SixAxisOcp {
+        ocp,
+        q,
+        qd,
+        qdd,
+        jerk,
+        torque,
+        torque_rate,
+    })
+}
