@@ -141,7 +141,7 @@ pub fn sixaxis_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError> {
     if s.mu > 0.0 {
         let mut l = Expr::constant(0.0);
         for (j, r) in jerk.iter().zip(&gear) {
-            l = l + j.square() * (s.mu / (r * r));
+            l += j.square() * (s.mu / (r * r));
         }
         ocp.minimize_integral(l);
     }
