@@ -101,7 +101,8 @@ pub struct SixAxisOcp {
 
 /// Builds the problem.
 pub fn sixaxis_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError> {
-    if !(0.0..1.0).contains(&s.margin) || !(s.torque_fraction > 0.0 && s.torque_fraction <= 1.0) {
+    let fraction_ok = s.torque_fraction > 0.0 && s.torque_fraction <= 1.0;
+    if !((0.0..1.0).contains(&s.margin) && fraction_ok) {
         return Err(RoboticsError::InvalidModel(format!(
             "margin must be in [0, 1) and torque_fraction in (0, 1], got {} and {}",
             s.margin, s.torque_fraction
