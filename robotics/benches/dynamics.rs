@@ -72,6 +72,16 @@ fn main() {
             .ok();
         black_box(&jout);
     });
+    let drives = robotics::models::m16ib20_drives().expect("shipped drives");
+    let jerks = Expr::symbols("qddd", 6);
+    let torque = drives
+        .scaled_motor_torque(&chain, &qs, &qds, &qdds)
+        .expect("torque");
+    let rate = drives
+        .scaled_torque_rate_expr(&chain, &qs, &qds, &qdds, &jerks)
+        .expect("torque rate");
+    let rate_inputs: Vec<Expr> = inputs.iter().chain(&jerks).cloned().collect();
+    let f_rate = Function::new("rate", &rate_inputs, &rate).expect("compile rate");
     let m_expr: Vec<Expr> = mass_matrix(&chain, &qs)
         .expect("symbolic CRBA")
         .into_iter()
@@ -114,6 +124,12 @@ fn main() {
         "  tape eval                   {:9.0} ns  ({:.2} x RNEA)",
         t_tape,
         t_tape / t_rnea
+    );
+    println!(
+        "  scaled motor torque R tau_m: {} DAG nodes; its rate by jvp: {} DAG nodes, {} instructions",
+        Expr::dag_size(&torque),
+        Expr::dag_size(&rate),
+        f_rate.n_instructions()
     );
     println!(
         "  Jacobian: {} nonzeros, {} instructions, eval {:.0} ns ({:.2} x RNEA)",
