@@ -17,7 +17,13 @@ use crate::spatial::{Mat3, Transform, Vec3};
 pub fn joint_transform<T: Scalar>(chain: &Chain, i: usize, qi: &T) -> Transform<T> {
     let j = &chain.joints[i];
     let o = Transform::<T>::from_f64(&j.origin);
+    // URDF origins usually have rpy = 0: skip the product with the identity.
+    let identity = j.origin.rot == Mat3::<f64>::identity();
     match j.kind {
+        JointKind::Revolute if identity => Transform {
+            rot: Mat3::rot_axis(j.axis, qi),
+            pos: o.pos,
+        },
         JointKind::Revolute => Transform {
             rot: o.rot.mul(&Mat3::rot_axis(j.axis, qi)),
             pos: o.pos,
