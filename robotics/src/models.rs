@@ -43,7 +43,7 @@ pub fn m16ib20_drives() -> Result<Drives, RoboticsError> {
 }
 
 /// The rotation from DH frame 6 (ROS `tool0`) to the flange frame:
-/// flange = T06 · [[0,0,1],[0,-1,0],[1,0,0]].
+/// `flange = T06 · [[0,0,1],[0,-1,0],[1,0,0]]`.
 pub const TOOL0_TO_FLANGE: [[f64; 3]; 3] = [[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]];
 
 /// The M-16iB/20-class robot from its standard DH table (robot-models.md):

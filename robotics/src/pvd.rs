@@ -1,5 +1,5 @@
 //! The path-velocity-decomposition baseline for the wafer robot (issue 5, "Also"; the thesis
-//! compares its trajectory optimisation against such a planner, [76]).
+//! compares its trajectory optimisation against such a planner, its ref. 76).
 //!
 //! 1. **Path.** The straight joint-space line from `q0` to `qf` (the thesis's initial guess)
 //!    bent through one via point so that it clears the corner spheres and the workspace walls:
