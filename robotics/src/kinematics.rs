@@ -267,3 +267,34 @@ pub fn jacobian<T: Scalar>(
     }
     Ok(jac)
 }
+
+/// Motion of a tool point expressed in the tool (link) frame: what the flexible end-effector
+/// model (6.8)-(6.17) needs (`ẍ₁ = ẍ · i`, `ω₂`, `ω₃`, and the off-direction speeds of (6.21b)).
+#[derive(Clone, Debug)]
+pub struct ToolMotion<T> {
+    /// Velocity of the point, tool-frame components.
+    pub velocity: Vec3<T>,
+    /// Acceleration of the point, tool-frame components.
+    pub acceleration: Vec3<T>,
+    /// Angular velocity of the tool frame, tool-frame components.
+    pub omega: Vec3<T>,
+}
+
+/// The motion of the point `p` of link `link` in that link's frame, at `(q, q̇, q̈)`.
+pub fn tool_motion<T: Scalar>(
+    chain: &Chain,
+    q: &[T],
+    qd: &[T],
+    qdd: &[T],
+    link: usize,
+    p: [f64; 3],
+) -> Result<ToolMotion<T>, RoboticsError> {
+    check_link(chain, link)?;
+    let m = &link_motions(chain, q, qd, qdd)?[link];
+    let r = &m.pose.rot;
+    Ok(ToolMotion {
+        velocity: r.tmul_vec(&m.point_velocity(p)),
+        acceleration: r.tmul_vec(&m.point_acceleration(p)),
+        omega: m.omega_local(),
+    })
+}

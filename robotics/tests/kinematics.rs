@@ -292,3 +292,29 @@ fn rotation_vector_inverts_rodrigues() {
         }
     }
 }
+
+#[test]
+fn tool_motion_is_the_world_motion_in_tool_axes() {
+    use robotics::kinematics::tool_motion;
+    let chain = m16ib20().unwrap();
+    let q = [0.2, 0.3, -0.4, 0.5, -0.6, 0.7];
+    let qd = [0.5, -0.4, 0.3, -0.2, 0.6, -0.7];
+    let qdd = [1.0, 0.5, -1.5, 2.0, -0.5, 0.3];
+    let p = [0.10, 0.0, 0.0];
+    let tm = tool_motion(&chain, &q, &qd, &qdd, 5, p).unwrap();
+    let m = &link_motions(&chain, &q, &qd, &qdd).unwrap()[5];
+    let a = point_acceleration(&chain, &q, &qd, &qdd, 5, p).unwrap();
+    // Tool-frame components are projections on the tool axes (columns of the rotation).
+    for k in 0..3 {
+        let axis = m.pose.rot.column(k);
+        assert!(close(*tm.acceleration.get(k), axis.dot(&a), 1e-12));
+        assert!(close(
+            *tm.velocity.get(k),
+            axis.dot(&m.point_velocity(p)),
+            1e-12
+        ));
+        assert!(close(*tm.omega.get(k), axis.dot(&m.omega), 1e-12));
+    }
+    // Speed is frame-independent.
+    assert!(close(tm.velocity.norm(), m.point_velocity(p).norm(), 1e-12));
+}
