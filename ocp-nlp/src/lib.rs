@@ -8,6 +8,7 @@
 //! Wächter & Biegler (2006), and a line-search SQP whose QP subproblems are solved by clarabel.
 #![warn(missing_docs)]
 
+pub mod ampl;
 pub mod problem;
 pub mod result;
 

@@ -1,0 +1,47 @@
+//! Errors of the AMPL interface: every one names the construct and the byte offset.
+
+use thiserror::Error;
+
+/// An error reading an `.nl` file or writing a `.sol` file.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum NlError {
+    /// The file could not be read or written.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// What the operating system said.
+        message: String,
+    },
+    /// The input does not follow the `.nl` format.
+    #[error("byte {offset}: {construct}: {message}")]
+    Syntax {
+        /// Byte offset (from the start of the file) of the token that failed.
+        offset: usize,
+        /// The construct being read (a header line, a segment, an expression, ...).
+        construct: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A well-formed construct this solver does not handle (complementarity, logical
+    /// constraints, integer variables, imported functions, non-smooth rounding operators, ...).
+    #[error("byte {offset}: unsupported {construct}: {message}")]
+    Unsupported {
+        /// Byte offset of the construct.
+        offset: usize,
+        /// The construct.
+        construct: String,
+        /// Why, and what to do instead.
+        message: String,
+    },
+}
+
+impl NlError {
+    /// The byte offset the error refers to, if any.
+    pub fn offset(&self) -> Option<usize> {
+        match self {
+            NlError::Io { .. } => None,
+            NlError::Syntax { offset, .. } | NlError::Unsupported { offset, .. } => Some(*offset),
+        }
+    }
+}
