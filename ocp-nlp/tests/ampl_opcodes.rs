@@ -77,7 +77,8 @@ fn lists_less_and_atan2() {
 #[test]
 fn elementary_functions() {
     let [x0, _, x2] = X;
-    let cases: [(u32, fn(f64) -> f64, f64); 17] = [
+    type Case = (u32, fn(f64) -> f64, f64);
+    let cases: [Case; 17] = [
         (37, f64::tanh, x0),
         (38, f64::tan, x0),
         (39, f64::sqrt, x2),
