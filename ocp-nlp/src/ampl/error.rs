@@ -34,13 +34,26 @@ pub enum NlError {
         /// Why, and what to do instead.
         message: String,
     },
+    /// The model read fine but cannot be turned into an NLP.
+    #[error("building the NLP: {message}")]
+    Model {
+        /// What went wrong.
+        message: String,
+    },
 }
 
 impl NlError {
+    /// The model could not be turned into an NLP (no such objective, compilation failed).
+    pub fn model(message: impl Into<String>) -> NlError {
+        NlError::Model {
+            message: message.into(),
+        }
+    }
+
     /// The byte offset the error refers to, if any.
     pub fn offset(&self) -> Option<usize> {
         match self {
-            NlError::Io { .. } => None,
+            NlError::Io { .. } | NlError::Model { .. } => None,
             NlError::Syntax { offset, .. } | NlError::Unsupported { offset, .. } => Some(*offset),
         }
     }
