@@ -252,3 +252,52 @@ fn jvp_and_vjp_agree_with_jacobian() {
         assert!((wj[i].eval_tree(&x, &pt).unwrap() - s_wj).abs() < 1e-13);
     }
 }
+
+#[test]
+fn substitute_and_symbolic_call() {
+    let x = Expr::symbol("x");
+    let y = Expr::symbol("y");
+    let e = x.sin() * &y + &x;
+    let s = ocp_ad::substitute(
+        std::slice::from_ref(&e),
+        std::slice::from_ref(&y),
+        &[Expr::constant(0.0)],
+    )
+    .unwrap();
+    assert_eq!(s[0], x); // sin(x) * 0 + x folds to x
+    let t = Expr::symbol("t");
+    let s = ocp_ad::substitute(
+        std::slice::from_ref(&e),
+        std::slice::from_ref(&x),
+        &[t.square()],
+    )
+    .unwrap();
+    assert_eq!(s[0], t.square().sin() * &y + t.square());
+    assert!(ocp_ad::substitute(std::slice::from_ref(&e), std::slice::from_ref(&x), &[]).is_err());
+    let f = Function::new("f", &[&x, &y], &[&e]).unwrap();
+    let c = f.call(&[t.clone(), Expr::constant(2.0)]).unwrap();
+    assert_eq!(c[0], t.sin() * 2.0 + &t);
+}
+
+#[test]
+fn sparsity_positions_and_column_pointers() {
+    let p = ocp_ad::Sparsity {
+        nrows: 3,
+        ncols: 3,
+        rows: vec![0, 2, 1, 0, 2],
+        cols: vec![0, 0, 1, 2, 2],
+    };
+    assert_eq!(p.col_ptrs(), vec![0, 2, 3, 5]);
+    assert_eq!(p.position(2, 0), Some(1));
+    assert_eq!(p.position(1, 1), Some(2));
+    assert_eq!(p.position(2, 2), Some(4));
+    assert_eq!(p.position(1, 0), None);
+    let unsorted = ocp_ad::Sparsity {
+        nrows: 2,
+        ncols: 2,
+        rows: vec![1, 0],
+        cols: vec![1, 0],
+    };
+    assert_eq!(unsorted.position(0, 0), Some(1));
+    assert_eq!(unsorted.position(0, 1), None);
+}
