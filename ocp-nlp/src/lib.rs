@@ -18,6 +18,7 @@
 // Numerical loops index several vectors at once; iterator chains would obscure the maths.
 #![allow(clippy::needless_range_loop)]
 
+pub mod ampl;
 mod ipm;
 pub mod linalg;
 pub mod options;

@@ -25,6 +25,7 @@ pub(crate) struct Kkt {
     values: Vec<f64>,
     solver: Box<dyn SymmetricSolver>,
     max_entry: f64,
+    deriv_scale: f64,
     /// Last nonzero delta_w that gave the right inertia.
     pub delta_w_last: f64,
     /// The perturbations of the current factorisation.
@@ -86,6 +87,7 @@ impl Kkt {
             values: vec![0.0; nnz],
             solver,
             max_entry: 0.0,
+            deriv_scale: 1.0,
             delta_w_last: 0.0,
             delta_w: 0.0,
             delta_c: 0.0,
@@ -114,21 +116,24 @@ impl Kkt {
             self.values[self.diag_slot[self.n + i]] -= dc;
         }
         self.max_entry = self.values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        // Scale for zero pivots: the derivatives only (Sigma can be huge near active bounds
+        // without making the matrix nearly singular).
+        let h_max = hess.map_or(0.0, |h| h.iter().fold(0.0f64, |a, v| a.max(v.abs())));
+        self.deriv_scale = jac.iter().fold(h_max, |a, v| a.max(v.abs())).max(1.0);
     }
 
-    /// Zero pivots: at the level of rounding relative to the matrix, unless the
-    /// perturbations make the matrix quasi-definite, where every pivot is of the order of
-    /// delta_w (primal) or delta_c (dual) at least and only much smaller ones are singular.
+    /// Zero pivots: at the level of rounding relative to the matrix, to detect a
+    /// rank-deficient Jacobian. With delta_c > 0 the constraint block cannot be singular and
+    /// the primal block is judged by the signs alone (tiny pivots are legitimate there: large
+    /// slacks make Sigma tiny), so only exact zeros count; the residual check of the solve
+    /// guards the accuracy.
     fn factor_once(&mut self, dw: f64, dc: f64) -> Result<Inertia, FactorError> {
         self.n_factor += 1;
-        let mut tol = 1e-14 * self.max_entry;
-        if dc > 0.0 || self.m == 0 {
-            if dc > 0.0 {
-                tol = tol.min(0.01 * dc);
-            }
-            if dw > 0.0 {
-                tol = tol.min(0.01 * dw);
-            }
+        let mut tol = 1e-14 * self.deriv_scale;
+        if dc > 0.0 {
+            tol = 0.0;
+        } else if self.m == 0 && dw > 0.0 {
+            tol = tol.min(0.01 * dw);
         }
         self.solver.factor(&self.values, tol).map(|i| i.inertia)
     }
