@@ -281,7 +281,6 @@ impl<'a> Ipm<'a> {
             }
             self.sigma[i] = s;
         }
-        let (n, m) = (self.n, self.m);
         let hess = std::mem::take(&mut self.hess);
         let r = self.kkt.factor_and_solve(
             Some(&hess),
@@ -300,7 +299,6 @@ impl<'a> Ipm<'a> {
             ));
             return Err(Outcome::Failed);
         }
-        let _ = (n, m);
         self.bound_multiplier_steps();
         Ok(())
     }
@@ -534,7 +532,7 @@ pub(crate) fn solve<P: NlpProblem + ?Sized>(
         }
     }
 
-    let (outcome, it_final, iters, kkt_time, mu_final, dual_unscaled) = {
+    let (outcome, it_final, iters, kkt_time, dual_unscaled) = {
         let inner: &mut dyn Inner = &mut nlp;
         match Ipm::new(inner, opts, b, it.clone(), opts.mu_init, false, 0, start) {
             Ok(mut ipm) => {
@@ -555,14 +553,12 @@ pub(crate) fn solve<P: NlpProblem + ?Sized>(
                     ipm.it.clone(),
                     ipm.iter,
                     ipm.kkt.time,
-                    ipm.mu,
                     e.unscaled_du,
                 )
             }
-            Err(o) => (o, it, 0, 0.0, opts.mu_init, f64::NAN),
+            Err(o) => (o, it, 0, 0.0, f64::NAN),
         }
     };
-    let _ = mu_final;
     Ok(assemble_solution(
         &mut nlp,
         outcome,
