@@ -385,14 +385,12 @@ impl Ipm<'_> {
     /// multipliers, applies the kappa_Sigma safeguard and evaluates the derivatives there.
     /// On failure (derivatives cannot be evaluated) the iterate is left unchanged.
     pub(crate) fn accept(&mut self, alpha: f64, alpha_z: f64) -> crate::EvalResult {
+        // Derivatives at the trial point first: a failure leaves the iterate untouched.
+        self.prob.grad_f(&self.w_trial, &mut self.grad_trial)?;
+        self.prob.jac_values(&self.w_trial, &mut self.jac_trial)?;
+        std::mem::swap(&mut self.grad, &mut self.grad_trial);
+        std::mem::swap(&mut self.jac, &mut self.jac_trial);
         let n = self.n;
-        let old = (
-            self.it.clone(),
-            self.f,
-            self.grad.clone(),
-            self.c.clone(),
-            self.jac.clone(),
-        );
         self.it.w.copy_from_slice(&self.w_trial);
         for i in 0..self.m {
             self.it.y[i] += alpha * self.sol[n + i];
@@ -401,14 +399,10 @@ impl Ipm<'_> {
             self.it.zl[i] += alpha_z * self.dzl[i];
             self.it.zu[i] += alpha_z * self.dzu[i];
         }
-        self.b.move_if_too_close(&self.it.w);
         self.f = self.f_trial;
         self.c.copy_from_slice(&self.c_trial);
-        if let Err(e) = self.evaluate_derivatives() {
-            (self.it, self.f, self.grad, self.c, self.jac) = old;
-            self.b.slacks(&self.it.w, &mut self.sl, &mut self.su);
-            return Err(e);
-        }
+        self.b.move_if_too_close(&self.it.w);
+        self.b.slacks(&self.it.w, &mut self.sl, &mut self.su);
         // kappa_Sigma: keep z within [mu / (kappa s), kappa mu / s].
         let k = self.opts.kappa_sigma;
         let mu = self.mu;

@@ -127,6 +127,8 @@ pub(crate) struct Ipm<'a> {
     sigma: Vec<f64>,
     w_trial: Vec<f64>,
     c_trial: Vec<f64>,
+    grad_trial: Vec<f64>,
+    jac_trial: Vec<f64>,
 }
 
 impl<'a> Ipm<'a> {
@@ -191,6 +193,8 @@ impl<'a> Ipm<'a> {
             sigma: vec![0.0; n],
             w_trial: vec![0.0; n],
             c_trial: vec![0.0; m],
+            grad_trial: vec![0.0; n],
+            jac_trial: vec![0.0; nj],
         };
         ipm.evaluate_current().map_err(|_| Outcome::EvalError)?;
         let theta0 = ipm.theta();
@@ -548,13 +552,7 @@ pub(crate) fn solve<P: NlpProblem + ?Sized>(
                 let o = ipm.run(None);
                 let e = ipm.errors(0.0);
                 ipm.log.footer(o, ipm.iter);
-                (
-                    o,
-                    ipm.it.clone(),
-                    ipm.iter,
-                    ipm.kkt.time,
-                    e.unscaled_du,
-                )
+                (o, ipm.it.clone(), ipm.iter, ipm.kkt.time, e.unscaled_du)
             }
             Err(o) => (o, it, 0, 0.0, f64::NAN),
         }
