@@ -536,3 +536,90 @@ fn scaling_does_not_change_the_solution() {
         );
     }
 }
+
+#[test]
+fn all_variables_fixed_and_free_rows() {
+    // Every variable fixed: nothing to optimise, the solver must still report the point.
+    let mut p = hs071();
+    p.x_l = vec![1.0, 4.743, 3.82115, 1.379408];
+    p.x_u = p.x_l.clone();
+    p.g_l = vec![f64::NEG_INFINITY, f64::NEG_INFINITY];
+    p.g_u = vec![f64::INFINITY, f64::INFINITY];
+    let sol = ocp_nlp::solve(&mut p, &Options::default()).unwrap();
+    assert_eq!(sol.status, Status::Solved);
+    assert_eq!(sol.x, vec![1.0, 4.743, 3.82115, 1.379408]);
+    // Rows without bounds (free constraints) are carried as unbounded slacks.
+    let mut p = hs071();
+    p.g_l[0] = f64::NEG_INFINITY;
+    let sol = ocp_nlp::solve(&mut p, &Options::default()).unwrap();
+    assert_eq!(sol.status, Status::Solved);
+    // Without the product constraint the optimum moves: x1 = 1 and sum of squares 40 remain.
+    assert!(sol.objective < 17.0140172, "{}", sol.objective);
+}
+
+#[test]
+fn duplicate_pattern_entries_are_summed() {
+    // HS071 with the Jacobian row of the sum of squares given twice as half values, and the
+    // Hessian diagonal split into two entries.
+    struct Split(Dense);
+    impl ocp_nlp::NlpProblem for Split {
+        fn n(&self) -> usize {
+            4
+        }
+        fn m(&self) -> usize {
+            2
+        }
+        fn bounds(&self, a: &mut [f64], b: &mut [f64], c: &mut [f64], d: &mut [f64]) {
+            self.0.bounds(a, b, c, d)
+        }
+        fn initial_point(&self, x: &mut [f64]) {
+            self.0.initial_point(x)
+        }
+        fn objective(&mut self, x: &[f64]) -> ocp_nlp::EvalResult<f64> {
+            self.0.objective(x)
+        }
+        fn gradient(&mut self, x: &[f64], g: &mut [f64]) -> ocp_nlp::EvalResult {
+            self.0.gradient(x, g)
+        }
+        fn constraints(&mut self, x: &[f64], g: &mut [f64]) -> ocp_nlp::EvalResult {
+            self.0.constraints(x, g)
+        }
+        fn jacobian_structure(&self) -> Vec<(usize, usize)> {
+            let mut s = self.0.jacobian_structure();
+            s.extend((0..4).map(|j| (1, j)));
+            s
+        }
+        fn jacobian_values(&mut self, x: &[f64], v: &mut [f64]) -> ocp_nlp::EvalResult {
+            self.0.jacobian_values(x, &mut v[..8])?;
+            for j in 0..4 {
+                v[4 + j] *= 0.5;
+                v[8 + j] = v[4 + j];
+            }
+            Ok(())
+        }
+        fn hessian_structure(&self) -> Vec<(usize, usize)> {
+            let mut s = self.0.hessian_structure();
+            // Upper-triangle duplicates of two off-diagonal entries (mirrored, summed).
+            s.extend([(0, 1), (2, 3)]);
+            s
+        }
+        fn hessian_values(
+            &mut self,
+            x: &[f64],
+            s: f64,
+            l: &[f64],
+            v: &mut [f64],
+        ) -> ocp_nlp::EvalResult {
+            self.0.hessian_values(x, s, l, &mut v[..10])?;
+            v[1] *= 0.5;
+            v[10] = v[1];
+            v[8] *= 0.5;
+            v[11] = v[8];
+            Ok(())
+        }
+    }
+    let sol = ocp_nlp::solve(&mut Split(hs071()), &Options::default()).unwrap();
+    assert_eq!(sol.status, Status::Solved);
+    assert!((sol.objective - 17.014017289).abs() < 1e-7);
+    assert_eq!(sol.stats.iterations, 8);
+}
