@@ -7,6 +7,25 @@
 //! with sparse derivatives: an interior-point method with a filter line search in the manner of
 //! Wächter & Biegler (2006), and a line-search SQP whose QP subproblems are solved by clarabel.
 //!
+//! # The interior-point solver (the default)
+//!
+//! Ipopt's algorithm: inequalities get slacks, fixed variables become parameters, bounds are
+//! relaxed by `bound_relax_factor`; a primal-dual barrier method with bound multipliers,
+//! fraction-to-the-boundary rule and the kappa_Sigma safeguard; a filter line search with the
+//! switching condition, Armijo, second-order corrections, Ipopt's filter reset and soft
+//! restoration heuristics, and a feasibility restoration phase (the same interior-point method
+//! applied to the l1 violation with a proximity term) that also detects local infeasibility;
+//! inertia correction of the KKT matrix (`delta_w`, `delta_c`); monotone or adaptive (LOQO)
+//! barrier updates; gradient-based scaling; least-squares multiplier initialisation. KKT
+//! systems are factorised by faer's sparse LDLᵀ (inertia read from `D`) or, for tiny systems,
+//! its dense Bunch–Kaufman ([`linalg`]). From the same start points it takes the same
+//! iterations as Ipopt 3.14 on the problems of its tests (HS71: 8, Rosenbrock: 21, ...).
+//!
+//! - Options: [`Options`] (serde; Ipopt's names and defaults where the meaning is the same).
+//! - Log: `print_level = 5` prints Ipopt's iteration table to [`Options::output`].
+//! - Callback: [`NlpProblem::intermediate`] sees every iteration and can stop the solve.
+//! - Result: [`Solution`] with a [`Status`]; `Err(NlpError)` only for invalid input.
+//!
 //! ```no_run
 //! # fn demo(problem: &mut impl ocp_nlp::NlpProblem) -> Result<(), ocp_nlp::NlpError> {
 //! let opts = ocp_nlp::Options::default();

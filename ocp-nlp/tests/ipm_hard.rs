@@ -25,6 +25,11 @@ fn opts() -> Options {
         } else {
             0
         },
+        mu_strategy: if std::env::var("OCP_NLP_ADAPTIVE").is_ok() {
+            ocp_nlp::MuStrategy::Adaptive
+        } else {
+            ocp_nlp::MuStrategy::Monotone
+        },
         ..Options::default()
     }
 }
