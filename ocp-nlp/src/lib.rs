@@ -10,6 +10,7 @@
 
 pub mod problem;
 pub mod result;
+pub mod sqp;
 
 pub use problem::{EvalError, EvalResult, NlpProblem};
 pub use result::{Solution, Statistics, Status};

@@ -1,0 +1,1037 @@
+//! Line-search SQP with convex QP subproblems solved by clarabel.
+//!
+//! Each iteration solves
+//!
+//! ```text
+//! min_d  grad f(x)' d + 1/2 d' B d
+//! s.t.   g_L - g(x) <= J(x) d <= g_U - g(x),   x_L - x <= d <= x_U - x
+//! ```
+//!
+//! where `B` is either the exact Hessian of the Lagrangian made positive definite or a damped
+//! BFGS approximation ([`SqpHessian`]). The exact Hessian is convexified in two stages, both
+//! tested by a sparse Cholesky factorisation (no eigenvalues):
+//! 1. augmented-Lagrangian terms `rho/2 (J_r d - t_r)^2` on the rows and bounds active in the
+//!    previous QP - zero on that active face, so the QP's solution is the exact-Hessian one
+//!    whenever the active set is stable and the reduced Hessian is positive definite (this
+//!    keeps the local quadratic convergence of Newton's method on nonconvex problems);
+//! 2. if that is not enough, an Ipopt-style diagonal shift `delta I` (Wächter & Biegler
+//!    2006, Algorithm IC, with the shift remembered between iterations).
+//!
+//! The step is globalised by a backtracking line search on the l1 merit function
+//! `phi(x) = f(x) + nu * ||viol(x)||_1` with a second-order correction against the Maratos
+//! effect (Nocedal & Wright 2006, Algorithm 18.3 and Section 15.6). An infeasible
+//! linearisation switches to elastic mode (Sl1QP: each row gets elastic variables with
+//! cost `nu`); a point where even the elastic QP with a huge `nu` cannot reduce the
+//! linearised violation is a stationary point of the violation: locally infeasible.
+//! Bounds on `x` are kept satisfied at every iterate, so the model is never evaluated
+//! outside them.
+
+// Index loops read like the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
+mod hessian;
+mod qp;
+
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::problem::NlpProblem;
+use crate::result::{Solution, Statistics, Status};
+use hessian::{is_positive_definite, DampedBfgs, Shift};
+use qp::{Qp, QpOutcome, QpSolution, Side, INF_BOUND};
+
+/// How the SQP builds the Hessian `B` of its QP subproblems.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SqpHessian {
+    /// The exact Hessian of the Lagrangian, convexified (see the module documentation).
+    #[default]
+    Exact,
+    /// A dense damped-BFGS approximation (Powell's damping); for small problems or when
+    /// second derivatives are unavailable or expensive.
+    DampedBfgs,
+}
+
+/// Settings of the SQP solver. Defaults follow Ipopt's where the meaning is the same.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SqpSettings {
+    /// Tolerance on the scaled optimality error (Ipopt's `tol`). Default 1e-8.
+    pub tol: f64,
+    /// Acceptable tolerance (Ipopt's `acceptable_tol`). Default 1e-6.
+    pub acceptable_tol: f64,
+    /// Consecutive acceptable iterations to stop at the acceptable level. Default 15.
+    pub acceptable_iter: usize,
+    /// Iteration limit. Default 3000.
+    pub max_iter: usize,
+    /// Wall-time limit in seconds. Default 1e6.
+    pub max_wall_time: f64,
+    /// 0 silent (default); 5 an iteration log on stderr.
+    pub print_level: u8,
+    /// Exact (convexified) Hessian or damped BFGS. Default exact.
+    pub hessian: SqpHessian,
+    /// Tolerance handed to clarabel for the QP subproblems. Default 1e-10.
+    pub qp_tol: f64,
+    /// Armijo constant of the merit line search. Default 1e-4.
+    pub armijo: f64,
+    /// Initial l1 penalty parameter `nu`. Default 1.
+    pub penalty_init: f64,
+    /// Largest penalty before declaring local infeasibility. Default 1e10.
+    pub penalty_max: f64,
+    /// Second-order correction when the full step is rejected. Default true.
+    pub second_order_correction: bool,
+    /// `|x|` beyond this means the iterates diverge (Ipopt's `diverging_iterates_tol`).
+    /// Default 1e20.
+    pub diverging_iterates_tol: f64,
+}
+
+impl Default for SqpSettings {
+    fn default() -> Self {
+        Self {
+            tol: 1e-8,
+            acceptable_tol: 1e-6,
+            acceptable_iter: 15,
+            max_iter: 3000,
+            max_wall_time: 1e6,
+            print_level: 0,
+            hessian: SqpHessian::Exact,
+            qp_tol: 1e-10,
+            armijo: 1e-4,
+            penalty_init: 1.0,
+            penalty_max: 1e10,
+            second_order_correction: true,
+            diverging_iterates_tol: 1e20,
+        }
+    }
+}
+
+/// Invalid settings, problem data or start values (a solve that runs never errs: it returns
+/// a [`Solution`] with a [`Status`]).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SqpError {
+    /// A setting is out of range.
+    #[error("invalid SQP setting `{name}`: {reason}")]
+    InvalidSetting {
+        /// The setting.
+        name: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Inconsistent problem data (bounds, patterns).
+    #[error("invalid problem: {0}")]
+    InvalidProblem(String),
+    /// Start values of the wrong length or non-finite.
+    #[error("invalid start: {0}")]
+    InvalidStart(String),
+}
+
+/// Optional start values: primal `x` and multipliers (Ipopt's sign convention).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SqpStart<'a> {
+    /// Primal start (length `n`); `None` uses the problem's initial point.
+    pub x: Option<&'a [f64]>,
+    /// Constraint multipliers (length `m`).
+    pub lambda: Option<&'a [f64]>,
+    /// Lower-bound multipliers (length `n`).
+    pub z_l: Option<&'a [f64]>,
+    /// Upper-bound multipliers (length `n`).
+    pub z_u: Option<&'a [f64]>,
+}
+
+impl SqpSettings {
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<(), SqpError> {
+        let positive = |name: &'static str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(SqpError::InvalidSetting {
+                    name,
+                    reason: format!("must be finite and > 0, got {v}"),
+                })
+            }
+        };
+        positive("tol", self.tol)?;
+        positive("acceptable_tol", self.acceptable_tol)?;
+        positive("max_wall_time", self.max_wall_time)?;
+        positive("qp_tol", self.qp_tol)?;
+        positive("penalty_init", self.penalty_init)?;
+        positive("penalty_max", self.penalty_max)?;
+        positive("diverging_iterates_tol", self.diverging_iterates_tol)?;
+        if !(self.armijo > 0.0 && self.armijo < 0.5) {
+            return Err(SqpError::InvalidSetting {
+                name: "armijo",
+                reason: format!("must be in (0, 0.5), got {}", self.armijo),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The problem's fixed data, validated.
+struct Data {
+    n: usize,
+    m: usize,
+    x_l: Vec<f64>,
+    x_u: Vec<f64>,
+    g_l: Vec<f64>,
+    g_u: Vec<f64>,
+    jac: Vec<(usize, usize)>,
+    hess: Vec<(usize, usize)>,
+}
+
+fn read_data<P: NlpProblem + ?Sized>(p: &P) -> Result<Data, SqpError> {
+    let (n, m) = (p.n(), p.m());
+    let mut d = Data {
+        n,
+        m,
+        x_l: vec![f64::NEG_INFINITY; n],
+        x_u: vec![f64::INFINITY; n],
+        g_l: vec![f64::NEG_INFINITY; m],
+        g_u: vec![f64::INFINITY; m],
+        jac: p.jacobian_structure(),
+        hess: p.hessian_structure(),
+    };
+    p.bounds(&mut d.x_l, &mut d.x_u, &mut d.g_l, &mut d.g_u);
+    let check = |what: &str, lo: &[f64], hi: &[f64]| {
+        for (i, (&l, &h)) in lo.iter().zip(hi).enumerate() {
+            if l.is_nan() || h.is_nan() || l > h || l >= INF_BOUND || h <= -INF_BOUND {
+                return Err(SqpError::InvalidProblem(format!(
+                    "{what} bounds of index {i} are inconsistent: [{l}, {h}]"
+                )));
+            }
+        }
+        Ok(())
+    };
+    check("variable", &d.x_l, &d.x_u)?;
+    check("constraint", &d.g_l, &d.g_u)?;
+    if let Some(&(r, c)) = d.jac.iter().find(|&&(r, c)| r >= m || c >= n) {
+        return Err(SqpError::InvalidProblem(format!(
+            "Jacobian entry ({r}, {c}) is outside {m} x {n}"
+        )));
+    }
+    if let Some(&(r, c)) = d.hess.iter().find(|&&(r, c)| r >= n || c > r) {
+        return Err(SqpError::InvalidProblem(format!(
+            "Hessian entry ({r}, {c}) is not in the lower triangle of {n} x {n}"
+        )));
+    }
+    Ok(d)
+}
+
+/// Counting, timing, finiteness-checking wrapper of the callbacks.
+struct Oracle<'p, P: ?Sized> {
+    p: &'p mut P,
+    stats: Statistics,
+}
+
+impl<P: NlpProblem + ?Sized> Oracle<'_, P> {
+    fn timed<T>(&mut self, f: impl FnOnce(&mut P) -> Option<T>) -> Option<T> {
+        let t = Instant::now();
+        let r = f(self.p);
+        self.stats.time_eval_s += t.elapsed().as_secs_f64();
+        r
+    }
+    fn objective(&mut self, x: &[f64]) -> Option<f64> {
+        self.stats.n_obj += 1;
+        self.timed(|p| p.objective(x).ok().filter(|v| v.is_finite()))
+    }
+    fn gradient(&mut self, x: &[f64], out: &mut [f64]) -> Option<()> {
+        self.stats.n_grad += 1;
+        self.timed(|p| p.gradient(x, out).ok())
+            .filter(|_| all_finite(out))
+    }
+    fn constraints(&mut self, x: &[f64], out: &mut [f64]) -> Option<()> {
+        self.stats.n_con += 1;
+        self.timed(|p| p.constraints(x, out).ok())
+            .filter(|_| all_finite(out))
+    }
+    fn jacobian(&mut self, x: &[f64], out: &mut [f64]) -> Option<()> {
+        self.stats.n_jac += 1;
+        self.timed(|p| p.jacobian_values(x, out).ok())
+            .filter(|_| all_finite(out))
+    }
+    fn hessian(&mut self, x: &[f64], sigma: f64, lambda: &[f64], out: &mut [f64]) -> Option<()> {
+        self.stats.n_hess += 1;
+        self.timed(|p| p.hessian_values(x, sigma, lambda, out).ok())
+            .filter(|_| all_finite(out))
+    }
+}
+
+fn all_finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+fn norm_inf(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |a, x| a.max(x.abs()))
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The l1 and max-norm violations of `g_L <= g <= g_U`.
+fn violation(g: &[f64], g_l: &[f64], g_u: &[f64]) -> (f64, f64) {
+    let mut l1 = 0.0;
+    let mut inf: f64 = 0.0;
+    for i in 0..g.len() {
+        let v = (g_l[i] - g[i]).max(g[i] - g_u[i]).max(0.0);
+        l1 += v;
+        inf = inf.max(v);
+    }
+    (l1, inf)
+}
+
+/// A sparse matrix as `(row, col, value)` triplets.
+type Triplets = Vec<(usize, usize, f64)>;
+
+/// `B d` for `B` given by its lower triangle.
+fn sym_mul(lower: &[(usize, usize, f64)], d: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; d.len()];
+    for &(i, j, v) in lower {
+        out[i] += v * d[j];
+        if i != j {
+            out[j] += v * d[i];
+        }
+    }
+    out
+}
+
+/// One primal point with everything evaluated there.
+#[derive(Clone)]
+struct Point {
+    x: Vec<f64>,
+    f: f64,
+    g: Vec<f64>,
+    grad: Vec<f64>,
+    jac: Vec<f64>,
+}
+
+/// The optimality error, Ipopt style: (scaled total, dual infeasibility, primal, compl).
+fn kkt_error(d: &Data, pt: &Point, lambda: &[f64], z_l: &[f64], z_u: &[f64]) -> [f64; 4] {
+    let mut r = pt.grad.clone();
+    for (k, &(i, j)) in d.jac.iter().enumerate() {
+        r[j] += pt.jac[k] * lambda[i];
+    }
+    for j in 0..d.n {
+        r[j] += z_u[j] - z_l[j];
+    }
+    let dual = norm_inf(&r);
+    let primal = violation(&pt.g, &d.g_l, &d.g_u).1;
+    let mut compl: f64 = 0.0;
+    for i in 0..d.m {
+        let l = lambda[i];
+        if d.g_l[i] == d.g_u[i] {
+            continue;
+        }
+        let c = if l > 0.0 {
+            if d.g_u[i] < INF_BOUND {
+                l * (d.g_u[i] - pt.g[i]).abs()
+            } else {
+                l
+            }
+        } else if l < 0.0 {
+            if d.g_l[i] > -INF_BOUND {
+                -l * (pt.g[i] - d.g_l[i]).abs()
+            } else {
+                -l
+            }
+        } else {
+            0.0
+        };
+        compl = compl.max(c);
+    }
+    for j in 0..d.n {
+        if d.x_l[j] > -INF_BOUND {
+            compl = compl.max(z_l[j] * (pt.x[j] - d.x_l[j]));
+        } else {
+            compl = compl.max(z_l[j].abs());
+        }
+        if d.x_u[j] < INF_BOUND {
+            compl = compl.max(z_u[j] * (d.x_u[j] - pt.x[j]));
+        } else {
+            compl = compl.max(z_u[j].abs());
+        }
+    }
+    let s_max = 100.0;
+    let sum_mult: f64 = lambda.iter().chain(z_l).chain(z_u).map(|v| v.abs()).sum();
+    let count = (d.m + 2 * d.n).max(1) as f64;
+    let s_d = (sum_mult / count).max(s_max) / s_max;
+    let z_sum: f64 = z_l.iter().chain(z_u).map(|v| v.abs()).sum();
+    let s_c = (z_sum / (2 * d.n).max(1) as f64).max(s_max) / s_max;
+    [
+        (dual / s_d).max(primal).max(compl / s_c),
+        dual,
+        primal,
+        compl,
+    ]
+}
+
+/// Solves the NLP with the SQP method.
+///
+/// Returns `Err` only for invalid settings, problem data or start values; every solve that
+/// runs returns a [`Solution`] whose [`Status`] says how it ended.
+pub fn solve<P: NlpProblem + ?Sized>(
+    problem: &mut P,
+    settings: &SqpSettings,
+    start: SqpStart<'_>,
+) -> Result<Solution, SqpError> {
+    settings.validate()?;
+    let data = read_data(problem)?;
+    let (n, m) = (data.n, data.m);
+    let len_check = |what: &str, v: Option<&[f64]>, len: usize| match v {
+        Some(v) if v.len() != len || !all_finite(v) => Err(SqpError::InvalidStart(format!(
+            "{what} must have {len} finite entries, got {}",
+            v.len()
+        ))),
+        _ => Ok(()),
+    };
+    len_check("x", start.x, n)?;
+    len_check("lambda", start.lambda, m)?;
+    len_check("z_l", start.z_l, n)?;
+    len_check("z_u", start.z_u, n)?;
+    let mut x0 = vec![0.0; n];
+    match start.x {
+        Some(x) => x0.copy_from_slice(x),
+        None => problem.initial_point(&mut x0),
+    }
+    if !all_finite(&x0) {
+        return Err(SqpError::InvalidStart(
+            "the initial point is not finite".into(),
+        ));
+    }
+    let mut sqp = Sqp {
+        settings,
+        started: Instant::now(),
+        oracle: Oracle {
+            p: problem,
+            stats: Statistics::default(),
+        },
+        data,
+    };
+    Ok(sqp.run(x0, start))
+}
+
+struct Sqp<'a, 'p, P: ?Sized> {
+    settings: &'a SqpSettings,
+    started: Instant,
+    oracle: Oracle<'p, P>,
+    data: Data,
+}
+
+/// What a line search found.
+struct Accepted {
+    pt: Point,
+    alpha: f64,
+    trials: usize,
+}
+
+impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
+    /// Evaluates f, g (and, if `derivs`, grad and J) at `x`.
+    fn eval(&mut self, x: Vec<f64>, derivs: bool) -> Option<Point> {
+        let d = &self.data;
+        let mut pt = Point {
+            f: 0.0,
+            g: vec![0.0; d.m],
+            grad: vec![0.0; d.n],
+            jac: vec![0.0; d.jac.len()],
+            x,
+        };
+        pt.f = self.oracle.objective(&pt.x)?;
+        self.oracle.constraints(&pt.x, &mut pt.g)?;
+        if derivs {
+            self.derivs(&mut pt)?;
+        }
+        Some(pt)
+    }
+
+    fn derivs(&mut self, pt: &mut Point) -> Option<()> {
+        self.oracle.gradient(&pt.x, &mut pt.grad)?;
+        self.oracle.jacobian(&pt.x, &mut pt.jac)
+    }
+
+    fn jac_rows(&self, pt: &Point) -> Vec<Vec<(usize, f64)>> {
+        let mut rows: Vec<Vec<(usize, f64)>> = vec![Vec::new(); self.data.m];
+        for (k, &(i, j)) in self.data.jac.iter().enumerate() {
+            rows[i].push((j, pt.jac[k]));
+        }
+        for row in &mut rows {
+            row.sort_unstable_by_key(|e| e.0);
+            row.dedup_by(|b, a| {
+                if a.0 == b.0 {
+                    a.1 += b.1;
+                    true
+                } else {
+                    false
+                }
+            });
+        }
+        rows
+    }
+
+    fn finish(
+        &mut self,
+        status: Status,
+        pt: &Point,
+        lambda: Vec<f64>,
+        z_l: Vec<f64>,
+        z_u: Vec<f64>,
+        iterations: usize,
+    ) -> Solution {
+        let err = kkt_error(&self.data, pt, &lambda, &z_l, &z_u);
+        let mut stats = self.oracle.stats.clone();
+        stats.iterations = iterations;
+        stats.time_total_s = self.started.elapsed().as_secs_f64();
+        Solution {
+            status,
+            x: pt.x.clone(),
+            g: pt.g.clone(),
+            objective: pt.f,
+            lambda,
+            z_l,
+            z_u,
+            constraint_violation: err[2],
+            dual_infeasibility: err[1],
+            stats,
+        }
+    }
+
+    fn log(&self, line: std::fmt::Arguments<'_>) {
+        if self.settings.print_level >= 5 {
+            eprintln!("{line}");
+        }
+    }
+
+    /// The QP Hessian at `pt`: the Hessian of `sigma f + lambda' g` (or the BFGS matrix),
+    /// convexified. Returns the lower triangle with the shift included, and `rho`.
+    /// `Err(())` when the Hessian cannot be evaluated or made definite.
+    #[allow(clippy::too_many_arguments)]
+    fn model(
+        &mut self,
+        pt: &Point,
+        sigma: f64,
+        lambda: &[f64],
+        bfgs: Option<&DampedBfgs>,
+        shift: &mut Shift,
+        jac_rows: &[Vec<(usize, f64)>],
+        bounds: [&[f64]; 4],
+        active_rows: &[(usize, Side)],
+        active_bounds: &[(usize, Side)],
+    ) -> Result<(Triplets, f64, f64), String> {
+        let n = self.data.n;
+        let h: Vec<(usize, usize, f64)> = match bfgs {
+            Some(b) => return Ok((b.lower(), 0.0, 0.0)),
+            None if sigma == 0.0 && self.settings.hessian == SqpHessian::DampedBfgs => Vec::new(),
+            None => {
+                let mut vals = vec![0.0; self.data.hess.len()];
+                if self
+                    .oracle
+                    .hessian(&pt.x, sigma, lambda, &mut vals)
+                    .is_none()
+                {
+                    return Err("the Hessian evaluation failed at an accepted point".into());
+                }
+                self.data
+                    .hess
+                    .iter()
+                    .zip(vals)
+                    .map(|(&(i, j), v)| (i, j, v))
+                    .collect()
+            }
+        };
+        if is_positive_definite(n, &h) {
+            return Ok((h, 0.0, 0.0));
+        }
+        // Without second derivatives (BFGS restoration) B is a pure proximal term.
+        let no_curvature = h.is_empty();
+        if !no_curvature && (!active_rows.is_empty() || !active_bounds.is_empty()) {
+            let hmax = h.iter().fold(1.0f64, |a, t| a.max(t.2.abs()));
+            let [c_lo, c_hi, d_lo, d_hi] = bounds;
+            for k in 0..5 {
+                let rho = hmax * 10f64.powi(k);
+                let probe = Qp {
+                    hess: &h,
+                    grad: &pt.grad,
+                    jac_rows,
+                    c_lo,
+                    c_hi,
+                    d_lo,
+                    d_hi,
+                    elastic: None,
+                    rho,
+                    active_rows,
+                    active_bounds,
+                };
+                let mut hh = h.clone();
+                let mut gg = pt.grad.clone();
+                qp::convexify_terms(&probe, &mut hh, &mut gg);
+                if is_positive_definite(n, &hh) {
+                    return Ok((h, rho, 0.0));
+                }
+            }
+        }
+        let delta = shift
+            .find(|dl| {
+                let mut t = h.clone();
+                t.extend((0..n).map(|j| (j, j, dl)));
+                is_positive_definite(n, &t)
+            })
+            .ok_or_else(|| "no shift makes the Hessian definite".to_string())?;
+        let mut h = h;
+        h.extend((0..n).map(|j| (j, j, delta)));
+        Ok((h, 0.0, delta))
+    }
+
+    /// Solves the QP; an unbounded answer (numerical, from a tiny shift) is retried with a
+    /// larger shift. Returns the outcome, the Hessian used, and whether the first attempt
+    /// was unbounded.
+    fn qp_with_retries(&self, qp: &Qp<'_>) -> (QpOutcome, Vec<(usize, usize, f64)>, bool) {
+        let n = self.data.n;
+        let mut h = qp.hess.to_vec();
+        let mut extra = 0.0;
+        let mut first_unbounded = false;
+        for attempt in 0..4 {
+            let out = qp::solve(&Qp { hess: &h, ..*qp }, self.settings.qp_tol);
+            match out {
+                QpOutcome::Unbounded => {
+                    first_unbounded |= attempt == 0;
+                    extra = (extra * 100.0f64).max(1e-4);
+                    h = qp.hess.to_vec();
+                    h.extend((0..n).map(|j| (j, j, extra)));
+                }
+                other => return (other, h, first_unbounded),
+            }
+        }
+        (QpOutcome::Unbounded, h, first_unbounded)
+    }
+
+    fn run(&mut self, mut x0: Vec<f64>, start: SqpStart<'_>) -> Solution {
+        let (n, m) = (self.data.n, self.data.m);
+        for j in 0..n {
+            x0[j] = x0[j].clamp(self.data.x_l[j], self.data.x_u[j]);
+        }
+        let mut lambda = start.lambda.map_or(vec![0.0; m], <[f64]>::to_vec);
+        let mut z_l = start.z_l.map_or(vec![0.0; n], <[f64]>::to_vec);
+        let mut z_u = start.z_u.map_or(vec![0.0; n], <[f64]>::to_vec);
+        let Some(mut pt) = self.eval(x0.clone(), true) else {
+            let pt = Point {
+                f: f64::NAN,
+                g: vec![f64::NAN; m],
+                grad: vec![f64::NAN; n],
+                jac: vec![f64::NAN; self.data.jac.len()],
+                x: x0,
+            };
+            return self.finish(Status::EvaluationError, &pt, lambda, z_l, z_u, 0);
+        };
+        let mut nu = self.settings.penalty_init.max(norm_inf(&lambda) * 1.1);
+        let mut shift = Shift { last: 0.0 };
+        let mut bfgs = match self.settings.hessian {
+            SqpHessian::DampedBfgs => Some(DampedBfgs::new(n)),
+            SqpHessian::Exact => None,
+        };
+        // Feasibility restoration: the multipliers of the violation problem and the
+        // violation at entry.
+        let mut resto: Option<(Vec<f64>, f64)> = None;
+        let mut shift_r = Shift { last: 0.0 };
+        let mut active_rows: Vec<(usize, Side)> = Vec::new();
+        let mut active_bounds: Vec<(usize, Side)> = Vec::new();
+        let mut acceptable_count = 0usize;
+        let mut unbounded_streak = 0usize;
+        self.log(format_args!(
+            "iter    objective    inf_pr   inf_du   ||d||    alpha    nu       shift    ls"
+        ));
+
+        for iter in 0..=self.settings.max_iter {
+            let err = kkt_error(&self.data, &pt, &lambda, &z_l, &z_u);
+            if resto.is_none() {
+                if err[0] <= self.settings.tol {
+                    return self.finish(Status::Solved, &pt, lambda, z_l, z_u, iter);
+                }
+                if err[0] <= self.settings.acceptable_tol {
+                    acceptable_count += 1;
+                    if acceptable_count >= self.settings.acceptable_iter {
+                        let s = Status::SolvedToAcceptableLevel;
+                        return self.finish(s, &pt, lambda, z_l, z_u, iter);
+                    }
+                } else {
+                    acceptable_count = 0;
+                }
+            }
+            let stop = if iter == self.settings.max_iter {
+                Some(Status::MaxIterations)
+            } else if self.started.elapsed().as_secs_f64() > self.settings.max_wall_time {
+                Some(Status::MaxTime)
+            } else if norm_inf(&pt.x) > self.settings.diverging_iterates_tol
+                || pt.f < -self.settings.diverging_iterates_tol
+            {
+                Some(Status::Diverging)
+            } else {
+                None
+            };
+            if let Some(status) = stop {
+                return self.finish(status, &pt, lambda, z_l, z_u, iter);
+            }
+
+            let t_la = Instant::now();
+            let jac_rows = self.jac_rows(&pt);
+            let c_lo: Vec<f64> = (0..m).map(|i| self.data.g_l[i] - pt.g[i]).collect();
+            let c_hi: Vec<f64> = (0..m).map(|i| self.data.g_u[i] - pt.g[i]).collect();
+            let d_lo: Vec<f64> = (0..n).map(|j| self.data.x_l[j] - pt.x[j]).collect();
+            let d_hi: Vec<f64> = (0..n).map(|j| self.data.x_u[j] - pt.x[j]).collect();
+            let bounds = [&c_lo[..], &c_hi[..], &d_lo[..], &d_hi[..]];
+            let (l1_viol, _) = violation(&pt.g, &self.data.g_l, &self.data.g_u);
+            let infeasible = l1_viol > self.settings.tol;
+
+            if let Some((lambda_r, viol_entry)) = resto.as_mut() {
+                // Restoration: a Newton-type SQP on the l1 violation (elastic QP with zero
+                // objective gradient, Hessian of lambda_r' g).
+                let zero = vec![0.0; n];
+                let model = self.model(
+                    &pt,
+                    0.0,
+                    lambda_r,
+                    None,
+                    &mut shift_r,
+                    &jac_rows,
+                    bounds,
+                    &active_rows,
+                    &active_bounds,
+                );
+                let (h, rho, delta) = match model {
+                    Ok(v) => v,
+                    Err(why) => {
+                        self.log(format_args!("restoration: {why}"));
+                        return self.finish(Status::Failed, &pt, lambda, z_l, z_u, iter);
+                    }
+                };
+                let qp = Qp {
+                    hess: &h,
+                    grad: &zero,
+                    jac_rows: &jac_rows,
+                    c_lo: &c_lo,
+                    c_hi: &c_hi,
+                    d_lo: &d_lo,
+                    d_hi: &d_hi,
+                    elastic: Some(1.0),
+                    rho,
+                    active_rows: &active_rows,
+                    active_bounds: &active_bounds,
+                };
+                let (out, _, _) = self.qp_with_retries(&qp);
+                self.oracle.stats.time_linalg_s += t_la.elapsed().as_secs_f64();
+                let QpOutcome::Solved(s) = out else {
+                    self.log(format_args!("restoration QP failed: {out:?}"));
+                    return self.finish(Status::Failed, &pt, lambda, z_l, z_u, iter);
+                };
+                let pred = l1_viol - s.lin_viol;
+                let dnorm = norm_inf(&s.d);
+                // The QP's stationarity B d + J'y - z_l + z_u = 0: |B d| is the violation's
+                // dual infeasibility at x with the QP's multipliers.
+                let stationary = norm_inf(&sym_mul(&h, &s.d)) <= 1e-6 && pred <= 1e-4 * l1_viol;
+                if stationary
+                    || pred <= 1e-9 * l1_viol.max(1.0)
+                    || dnorm <= 1e-12 * (1.0 + norm_inf(&pt.x))
+                {
+                    self.log(format_args!(
+                        "the violation {l1_viol:e} is stationary: locally infeasible"
+                    ));
+                    return self.finish(Status::LocallyInfeasible, &pt, lambda, z_l, z_u, iter);
+                }
+                let Some(acc) = self.line_search(&pt, &s, None, (0.0, 1.0), l1_viol, -pred) else {
+                    let status = if pred <= 1e-6 * l1_viol {
+                        Status::LocallyInfeasible
+                    } else {
+                        Status::Failed
+                    };
+                    self.log(format_args!("restoration line search failed"));
+                    return self.finish(status, &pt, lambda, z_l, z_u, iter);
+                };
+                lambda_r.clone_from(&s.lambda);
+                if acc.alpha < 1.0 {
+                    // A poor model: a larger proximal term next time (trust-region-like).
+                    shift_r.last *= 10.0;
+                }
+                active_rows = s.active_rows;
+                active_bounds = s.active_bounds;
+                let viol_new = violation(&acc.pt.g, &self.data.g_l, &self.data.g_u).0;
+                self.log(format_args!(
+                    "{iter:4}r{:14.7e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:3}",
+                    pt.f,
+                    err[2],
+                    err[1],
+                    dnorm,
+                    acc.alpha,
+                    nu,
+                    delta.max(rho),
+                    acc.trials,
+                ));
+                if viol_new <= 0.5 * *viol_entry || viol_new <= self.settings.tol {
+                    // Back to the optimality phase with fresh multipliers and penalty.
+                    resto = None;
+                    lambda.fill(0.0);
+                    z_l.fill(0.0);
+                    z_u.fill(0.0);
+                    nu = self.settings.penalty_init;
+                    active_rows.clear();
+                    active_bounds.clear();
+                }
+                pt = acc.pt;
+                continue;
+            }
+
+            // The optimality phase.
+            let model = self.model(
+                &pt,
+                1.0,
+                &lambda,
+                bfgs.as_ref(),
+                &mut shift,
+                &jac_rows,
+                bounds,
+                &active_rows,
+                &active_bounds,
+            );
+            let (h, rho, delta) = match model {
+                Ok(v) => v,
+                Err(why) => {
+                    self.log(format_args!("{why}"));
+                    return self.finish(Status::EvaluationError, &pt, lambda, z_l, z_u, iter);
+                }
+            };
+            let mut qp = Qp {
+                hess: &h,
+                grad: &pt.grad,
+                jac_rows: &jac_rows,
+                c_lo: &c_lo,
+                c_hi: &c_hi,
+                d_lo: &d_lo,
+                d_hi: &d_hi,
+                elastic: None,
+                rho,
+                active_rows: &active_rows,
+                active_bounds: &active_bounds,
+            };
+            let (out, h, first_unbounded) = self.qp_with_retries(&qp);
+            if first_unbounded && norm_inf(&pt.x) > 1e10 {
+                unbounded_streak += 1;
+                if unbounded_streak >= 5 {
+                    self.log(format_args!("huge iterates, unbounded linearisations"));
+                    return self.finish(Status::Diverging, &pt, lambda, z_l, z_u, iter);
+                }
+            } else {
+                unbounded_streak = 0;
+            }
+            qp.hess = &h;
+            let mut elastic = false;
+            let sol = match out {
+                QpOutcome::Solved(s) => Some(s),
+                other => {
+                    // Sl1QP: elastic variables with the penalty as their cost.
+                    self.log(format_args!("QP: {other:?}; elastic mode"));
+                    elastic = true;
+                    qp.elastic = Some(nu.max(10.0 * norm_inf(&lambda)).max(1.0));
+                    match self.qp_with_retries(&qp).0 {
+                        QpOutcome::Solved(s)
+                            if !infeasible || l1_viol - s.lin_viol > 1e-3 * l1_viol.max(1e-6) =>
+                        {
+                            nu = nu.max(qp.elastic.unwrap_or(nu));
+                            Some(s)
+                        }
+                        _ => None,
+                    }
+                }
+            };
+            self.oracle.stats.time_linalg_s += t_la.elapsed().as_secs_f64();
+            let Some(s) = sol else {
+                if infeasible {
+                    self.log(format_args!("no progress on the violation: restoration"));
+                    resto = Some((vec![0.0; m], l1_viol));
+                    active_rows.clear();
+                    active_bounds.clear();
+                    continue;
+                }
+                return self.finish(Status::Failed, &pt, lambda, z_l, z_u, iter);
+            };
+
+            // Penalty update (Nocedal & Wright (18.36)) and the merit's directional derivative.
+            let gd = dot(&pt.grad, &s.d);
+            let dbd = dot(&sym_mul(&h, &s.d), &s.d);
+            let reduction = l1_viol - s.lin_viol;
+            let mut nu_req = norm_inf(&s.lambda);
+            if reduction > 0.0 && gd + 0.5 * dbd > 0.0 {
+                nu_req = nu_req.max((gd + 0.5 * dbd) / (0.9 * reduction));
+            }
+            if nu < nu_req {
+                nu = (1.1 * nu_req).min(self.settings.penalty_max.max(nu));
+            }
+            let dphi = gd - nu * reduction;
+            let phi0 = pt.f + nu * l1_viol;
+
+            let dnorm = norm_inf(&s.d);
+            let accepted = if dnorm <= 1e-14 * (1.0 + norm_inf(&pt.x)) || dphi >= 0.0 {
+                // No descent left: x is stationary for the QP (to rounding); take the
+                // multipliers and let the convergence test decide.
+                Some(Accepted {
+                    pt: pt.clone(),
+                    alpha: 1.0,
+                    trials: 0,
+                })
+            } else {
+                self.line_search(&pt, &s, Some(&qp), (1.0, nu), phi0, dphi)
+            };
+            let Some(accepted) = accepted else {
+                if err[0] <= self.settings.acceptable_tol {
+                    self.log(format_args!("line search failed at an acceptable point"));
+                    let status = Status::SolvedToAcceptableLevel;
+                    return self.finish(status, &pt, lambda, z_l, z_u, iter);
+                }
+                if infeasible {
+                    self.log(format_args!("line search failed: restoration"));
+                    resto = Some((vec![0.0; m], l1_viol));
+                    active_rows.clear();
+                    active_bounds.clear();
+                    continue;
+                }
+                self.log(format_args!("line search failed"));
+                return self.finish(Status::Failed, &pt, lambda, z_l, z_u, iter);
+            };
+            let alpha = accepted.alpha;
+            let step: Vec<f64> = (0..n).map(|j| accepted.pt.x[j] - pt.x[j]).collect();
+            for i in 0..m {
+                lambda[i] += alpha * (s.lambda[i] - lambda[i]);
+            }
+            for j in 0..n {
+                z_l[j] += alpha * (s.z_l[j] - z_l[j]);
+                z_u[j] += alpha * (s.z_u[j] - z_u[j]);
+            }
+            let new_pt = accepted.pt;
+            if let Some(b) = bfgs.as_mut() {
+                let mut y = vec![0.0; n];
+                for j in 0..n {
+                    y[j] = new_pt.grad[j] - pt.grad[j];
+                }
+                for (k, &(i, j)) in self.data.jac.iter().enumerate() {
+                    y[j] += (new_pt.jac[k] - pt.jac[k]) * lambda[i];
+                }
+                b.update(&step, &y);
+            }
+            active_rows = s.active_rows;
+            active_bounds = s.active_bounds;
+            self.log(format_args!(
+                "{iter:4} {:14.7e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:3}{}",
+                pt.f,
+                err[2],
+                err[1],
+                dnorm,
+                alpha,
+                nu,
+                delta.max(rho),
+                accepted.trials,
+                if elastic { " elastic" } else { "" }
+            ));
+            // Tiny steps while infeasible: the linearisation misleads; restore feasibility.
+            if alpha < 1e-6 && infeasible {
+                resto = Some((vec![0.0; m], l1_viol));
+                active_rows.clear();
+                active_bounds.clear();
+            }
+            pt = new_pt;
+        }
+        let iters = self.settings.max_iter;
+        self.finish(Status::MaxIterations, &pt, lambda, z_l, z_u, iters)
+    }
+
+    /// Backtracking Armijo search on the merit `w_f f + nu ||viol||_1` (weights
+    /// `(w_f, nu)`), with one second-order correction when the full step is rejected (if a
+    /// QP is given). Returns the accepted point with its derivatives, or `None` when the
+    /// step shrinks to nothing.
+    fn line_search(
+        &mut self,
+        pt: &Point,
+        s: &QpSolution,
+        qp: Option<&Qp<'_>>,
+        (w_f, nu): (f64, f64),
+        phi0: f64,
+        dphi: f64,
+    ) -> Option<Accepted> {
+        let n = self.data.n;
+        let eta = self.settings.armijo;
+        let merit = |p: &Point, d: &Data| w_f * p.f + nu * violation(&p.g, &d.g_l, &d.g_u).0;
+        let trial_x = |alpha: f64, d: &[f64], data: &Data| -> Vec<f64> {
+            (0..n)
+                .map(|j| (pt.x[j] + alpha * d[j]).clamp(data.x_l[j], data.x_u[j]))
+                .collect()
+        };
+        let mut alpha = 1.0;
+        let mut trials = 0usize;
+        while alpha > 1e-14 {
+            trials += 1;
+            let xt = trial_x(alpha, &s.d, &self.data);
+            let cand = self.eval(xt, false);
+            let phi = cand
+                .as_ref()
+                .map_or(f64::INFINITY, |c| merit(c, &self.data));
+            if phi <= phi0 + eta * alpha * dphi {
+                if let Some(mut c) = cand.clone() {
+                    if self.derivs(&mut c).is_some() {
+                        return Some(Accepted {
+                            pt: c,
+                            alpha,
+                            trials,
+                        });
+                    }
+                }
+            }
+            let soc_qp = qp.filter(|_| trials == 1 && self.settings.second_order_correction);
+            if let (Some(qp), Some(c)) = (soc_qp, &cand) {
+                if self.data.m > 0 {
+                    // Second-order correction: shift the linearised constraints by the
+                    // curvature seen at x + d, keep J(x) and B.
+                    let m = self.data.m;
+                    let corr: Vec<f64> = (0..m)
+                        .map(|i| {
+                            let jd: f64 = qp.jac_rows[i].iter().map(|&(j, v)| v * s.d[j]).sum();
+                            c.g[i] - pt.g[i] - jd
+                        })
+                        .collect();
+                    let c_lo: Vec<f64> = (0..m).map(|i| qp.c_lo[i] - corr[i]).collect();
+                    let c_hi: Vec<f64> = (0..m).map(|i| qp.c_hi[i] - corr[i]).collect();
+                    let soc = Qp {
+                        c_lo: &c_lo,
+                        c_hi: &c_hi,
+                        elastic: None,
+                        ..*qp
+                    };
+                    if let QpOutcome::Solved(ss) = qp::solve(&soc, self.settings.qp_tol) {
+                        let xs = trial_x(1.0, &ss.d, &self.data);
+                        if let Some(mut cs) = self.eval(xs, false) {
+                            if merit(&cs, &self.data) <= phi0 + eta * dphi
+                                && self.derivs(&mut cs).is_some()
+                            {
+                                return Some(Accepted {
+                                    pt: cs,
+                                    alpha: 1.0,
+                                    trials: trials + 1,
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+            // Quadratic interpolation, safeguarded to [0.1, 0.5] of the current step.
+            let next = if phi.is_finite() {
+                let denom = 2.0 * (phi - phi0 - dphi * alpha);
+                if denom > 0.0 {
+                    -dphi * alpha * alpha / denom
+                } else {
+                    0.5 * alpha
+                }
+            } else {
+                0.5 * alpha
+            };
+            alpha = next.clamp(0.1 * alpha, 0.5 * alpha);
+        }
+        None
+    }
+}

@@ -1,0 +1,406 @@
+//! The convex QP subproblem of one SQP iteration, solved by clarabel.
+//!
+//! ```text
+//! min_d  grad' d + 1/2 d' B d (+ nu * sum(elastic))
+//! s.t.   c_lo <= J d (+ elastic) <= c_hi,   d_lo <= d <= d_hi
+//! ```
+//!
+//! This is the only module that talks to clarabel (its API moves between minor versions).
+//! Clarabel's form is `min 1/2 x'Px + q'x  s.t.  Ax + s = b, s in K` with stationarity
+//! `Px + q + A'z = 0`; the multipliers are mapped back to the NLP's convention
+//! (`grad + J' lambda - z_l + z_u = 0`, Ipopt's signs).
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+
+/// Bounds beyond this magnitude are infinite (Ipopt's `nlp_upper_bound_inf`).
+pub(crate) const INF_BOUND: f64 = 1e19;
+
+/// Which side of a row or a variable bound is active.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Side {
+    /// An equality row.
+    Both,
+    /// The lower bound.
+    Lower,
+    /// The upper bound.
+    Upper,
+}
+
+/// A convex QP in the SQP's terms. `hess` is the lower triangle of `B` (duplicates summed),
+/// `jac_rows[i]` the nonzeros `(col, value)` of row `i` of `J`.
+pub(crate) struct Qp<'a> {
+    pub hess: &'a [(usize, usize, f64)],
+    pub grad: &'a [f64],
+    pub jac_rows: &'a [Vec<(usize, f64)>],
+    pub c_lo: &'a [f64],
+    pub c_hi: &'a [f64],
+    pub d_lo: &'a [f64],
+    pub d_hi: &'a [f64],
+    /// `Some(nu)`: every row gets elastic variables with cost `nu` (Sl1QP), so the QP is
+    /// always feasible.
+    pub elastic: Option<f64>,
+    /// Augmented-Lagrangian convexification: adds `rho/2 (J_r d - target_r)^2` for the rows
+    /// and bounds predicted active. Zero on the predicted active face, so it leaves the QP's
+    /// solution unchanged when that prediction holds; it makes `B` convex on the whole space
+    /// when the reduced Hessian is positive definite (Debreu's lemma).
+    pub rho: f64,
+    pub active_rows: &'a [(usize, Side)],
+    pub active_bounds: &'a [(usize, Side)],
+}
+
+/// The solution of a QP.
+#[derive(Debug, Clone)]
+pub(crate) struct QpSolution {
+    pub d: Vec<f64>,
+    pub lambda: Vec<f64>,
+    pub z_l: Vec<f64>,
+    pub z_u: Vec<f64>,
+    /// The l1 violation of the linearised constraints at `d` (the sum of elastic variables).
+    pub lin_viol: f64,
+    /// Rows and bounds active at the solution.
+    pub active_rows: Vec<(usize, Side)>,
+    pub active_bounds: Vec<(usize, Side)>,
+}
+
+/// How a QP solve ended.
+#[derive(Debug, Clone)]
+pub(crate) enum QpOutcome {
+    Solved(QpSolution),
+    Infeasible,
+    /// Clarabel found a ray of unboundedness (possible only numerically, as `B` is positive
+    /// definite: a tiny shift makes the model nearly linear).
+    Unbounded,
+    Failed(#[allow(dead_code)] String),
+}
+
+fn finite(v: f64) -> bool {
+    v.abs() < INF_BOUND
+}
+
+/// The target of an active row or bound: the value `J_r d` (or `d_j`) takes on its face.
+fn target(lo: f64, hi: f64, side: Side) -> f64 {
+    match side {
+        Side::Lower => lo,
+        Side::Upper | Side::Both => hi,
+    }
+}
+
+/// Adds the convexification terms to the lower-triangular Hessian and the gradient.
+pub(crate) fn convexify_terms(qp: &Qp<'_>, hess: &mut Vec<(usize, usize, f64)>, grad: &mut [f64]) {
+    if qp.rho == 0.0 {
+        return;
+    }
+    let rho = qp.rho;
+    for &(r, side) in qp.active_rows {
+        let row = &qp.jac_rows[r];
+        let t = target(qp.c_lo[r], qp.c_hi[r], side);
+        for (a, &(ca, va)) in row.iter().enumerate() {
+            grad[ca] -= rho * t * va;
+            for &(cb, vb) in &row[..=a] {
+                let (i, j) = if ca >= cb { (ca, cb) } else { (cb, ca) };
+                hess.push((i, j, rho * va * vb));
+            }
+        }
+    }
+    for &(j, side) in qp.active_bounds {
+        let t = target(qp.d_lo[j], qp.d_hi[j], side);
+        hess.push((j, j, rho));
+        grad[j] -= rho * t;
+    }
+}
+
+/// Compressed columns from triplets, duplicates summed.
+fn csc(nrows: usize, ncols: usize, mut trip: Vec<(usize, usize, f64)>) -> CscMatrix<f64> {
+    trip.sort_unstable_by_key(|&(r, c, _)| (c, r));
+    let mut colptr = vec![0usize; ncols + 1];
+    let mut rowval = Vec::with_capacity(trip.len());
+    let mut nzval: Vec<f64> = Vec::with_capacity(trip.len());
+    let mut last: Option<(usize, usize)> = None;
+    for (r, c, v) in trip {
+        if last == Some((r, c)) {
+            if let Some(x) = nzval.last_mut() {
+                *x += v;
+            }
+            continue;
+        }
+        last = Some((r, c));
+        rowval.push(r);
+        nzval.push(v);
+        colptr[c + 1] += 1;
+    }
+    for c in 0..ncols {
+        colptr[c + 1] += colptr[c];
+    }
+    CscMatrix::new(nrows, ncols, colptr, rowval, nzval)
+}
+
+/// One constraint row of clarabel's `A`, remembered to map multipliers back.
+#[derive(Clone, Copy)]
+enum RowKind {
+    /// `J_i d (+v - w) = b` (zero cone).
+    Eq(usize),
+    /// `J_i d (- t) <= hi`.
+    Hi(usize),
+    /// `-J_i d (- t) <= -lo`.
+    Lo(usize),
+    /// `d_j <= hi`.
+    BoundHi(usize),
+    /// `-d_j <= -lo`.
+    BoundLo(usize),
+    /// `-t <= 0` for an elastic variable.
+    Elastic,
+}
+
+/// Solves the QP with clarabel.
+pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
+    let n = qp.grad.len();
+    let m = qp.jac_rows.len();
+    let mut grad = qp.grad.to_vec();
+    let mut hess = qp.hess.to_vec();
+    convexify_terms(qp, &mut hess, &mut grad);
+
+    // Rows: the zero cone first, then the nonnegative cone.
+    let mut kinds: Vec<RowKind> = Vec::new();
+    for i in 0..m {
+        if finite(qp.c_lo[i]) && qp.c_lo[i] == qp.c_hi[i] {
+            kinds.push(RowKind::Eq(i));
+        }
+    }
+    let n_eq = kinds.len();
+    for i in 0..m {
+        if finite(qp.c_lo[i]) && qp.c_lo[i] == qp.c_hi[i] {
+            continue;
+        }
+        if finite(qp.c_hi[i]) {
+            kinds.push(RowKind::Hi(i));
+        }
+        if finite(qp.c_lo[i]) {
+            kinds.push(RowKind::Lo(i));
+        }
+    }
+    let n_general = kinds.len();
+    for j in 0..n {
+        if finite(qp.d_hi[j]) {
+            kinds.push(RowKind::BoundHi(j));
+        }
+        if finite(qp.d_lo[j]) {
+            kinds.push(RowKind::BoundLo(j));
+        }
+    }
+    // Elastic variables: two per equality row, one per inequality row.
+    let n_el = if qp.elastic.is_some() {
+        n_eq * 2 + (n_general - n_eq)
+    } else {
+        0
+    };
+    for _ in 0..n_el {
+        kinds.push(RowKind::Elastic);
+    }
+    let nv = n + n_el;
+
+    let mut a_trip: Vec<(usize, usize, f64)> = Vec::new();
+    let mut b = Vec::with_capacity(kinds.len());
+    let mut el = n; // next elastic column
+    for (r, kind) in kinds.iter().enumerate() {
+        match *kind {
+            RowKind::Eq(i) => {
+                a_trip.extend(qp.jac_rows[i].iter().map(|&(c, v)| (r, c, v)));
+                if qp.elastic.is_some() {
+                    a_trip.push((r, el, 1.0));
+                    a_trip.push((r, el + 1, -1.0));
+                    el += 2;
+                }
+                b.push(qp.c_hi[i]);
+            }
+            RowKind::Hi(i) => {
+                a_trip.extend(qp.jac_rows[i].iter().map(|&(c, v)| (r, c, v)));
+                if qp.elastic.is_some() {
+                    a_trip.push((r, el, -1.0));
+                    el += 1;
+                }
+                b.push(qp.c_hi[i]);
+            }
+            RowKind::Lo(i) => {
+                a_trip.extend(qp.jac_rows[i].iter().map(|&(c, v)| (r, c, -v)));
+                if qp.elastic.is_some() {
+                    a_trip.push((r, el, -1.0));
+                    el += 1;
+                }
+                b.push(-qp.c_lo[i]);
+            }
+            RowKind::BoundHi(j) => {
+                a_trip.push((r, j, 1.0));
+                b.push(qp.d_hi[j]);
+            }
+            RowKind::BoundLo(j) => {
+                a_trip.push((r, j, -1.0));
+                b.push(-qp.d_lo[j]);
+            }
+            RowKind::Elastic => {
+                let col = n + (r - (kinds.len() - n_el));
+                a_trip.push((r, col, -1.0));
+                b.push(0.0);
+            }
+        }
+    }
+    // Upper triangle of P from the lower triangle of B.
+    let p_trip: Vec<(usize, usize, f64)> = hess.iter().map(|&(i, j, v)| (j, i, v)).collect();
+    let p = csc(nv, nv, p_trip);
+    let a = csc(kinds.len(), nv, a_trip);
+    let mut q = grad;
+    q.resize(nv, qp.elastic.unwrap_or(0.0));
+
+    let mut cones = Vec::new();
+    if n_eq > 0 {
+        cones.push(SupportedConeT::ZeroConeT(n_eq));
+    }
+    if kinds.len() > n_eq {
+        cones.push(SupportedConeT::NonnegativeConeT(kinds.len() - n_eq));
+    }
+    let settings = match DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(200)
+        .tol_gap_abs(tol)
+        .tol_gap_rel(tol)
+        .tol_feas(tol)
+        .presolve_enable(false)
+        .build()
+    {
+        Ok(s) => s,
+        Err(e) => return QpOutcome::Failed(format!("clarabel settings: {e}")),
+    };
+    let mut solver = match DefaultSolver::new(&p, &q, &a, &b, &cones, settings) {
+        Ok(s) => s,
+        Err(e) => return QpOutcome::Failed(format!("clarabel setup: {e:?}")),
+    };
+    solver.solve();
+    let sol = &solver.solution;
+    match sol.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {}
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+            return QpOutcome::Infeasible
+        }
+        SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
+            return QpOutcome::Unbounded
+        }
+        s => return QpOutcome::Failed(format!("clarabel status {s:?}")),
+    }
+    if sol.x.iter().any(|v| !v.is_finite()) || sol.z.iter().any(|v| !v.is_finite()) {
+        return QpOutcome::Failed("clarabel returned a non-finite solution".into());
+    }
+
+    let mut out = QpSolution {
+        d: sol.x[..n].to_vec(),
+        lambda: vec![0.0; m],
+        z_l: vec![0.0; n],
+        z_u: vec![0.0; n],
+        lin_viol: sol.x[n..].iter().map(|t| t.max(0.0)).sum(),
+        active_rows: Vec::new(),
+        active_bounds: Vec::new(),
+    };
+    for (r, kind) in kinds.iter().enumerate() {
+        let (z, s) = (sol.z[r], sol.s[r]);
+        let active = z > s;
+        match *kind {
+            RowKind::Eq(i) => {
+                out.lambda[i] += z;
+                out.active_rows.push((i, Side::Both));
+            }
+            RowKind::Hi(i) => {
+                out.lambda[i] += z;
+                if active {
+                    out.active_rows.push((i, Side::Upper));
+                }
+            }
+            RowKind::Lo(i) => {
+                out.lambda[i] -= z;
+                if active {
+                    out.active_rows.push((i, Side::Lower));
+                }
+            }
+            RowKind::BoundHi(j) => {
+                out.z_u[j] = z;
+                if active {
+                    out.active_bounds.push((j, Side::Upper));
+                }
+            }
+            RowKind::BoundLo(j) => {
+                out.z_l[j] = z;
+                if active {
+                    out.active_bounds.push((j, Side::Lower));
+                }
+            }
+            RowKind::Elastic => {}
+        }
+    }
+    // Clamp the step into its bounds (clarabel is feasible only to its tolerance).
+    for j in 0..n {
+        out.d[j] = out.d[j].clamp(qp.d_lo[j], qp.d_hi[j]);
+    }
+    QpOutcome::Solved(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_qp_matches_hand_solution() {
+        // min 1/2 (d0^2 + d1^2) - d0 - d1  s.t. d0 + d1 = 1, d0 <= 0.2
+        let hess = [(0, 0, 1.0), (1, 1, 1.0)];
+        let grad = [-1.0, -1.0];
+        let jac_rows = vec![vec![(0, 1.0), (1, 1.0)]];
+        let qp = Qp {
+            hess: &hess,
+            grad: &grad,
+            jac_rows: &jac_rows,
+            c_lo: &[1.0],
+            c_hi: &[1.0],
+            d_lo: &[f64::NEG_INFINITY, f64::NEG_INFINITY],
+            d_hi: &[0.2, f64::INFINITY],
+            elastic: None,
+            rho: 0.0,
+            active_rows: &[],
+            active_bounds: &[],
+        };
+        let QpOutcome::Solved(s) = solve(&qp, 1e-10) else {
+            panic!("QP not solved")
+        };
+        assert!((s.d[0] - 0.2).abs() < 1e-7 && (s.d[1] - 0.8).abs() < 1e-7);
+        // stationarity: d1 - 1 + lambda = 0 -> lambda = 0.2; d0 - 1 + lambda + z_u = 0 -> z_u = 0.6
+        assert!((s.lambda[0] - 0.2).abs() < 1e-7, "{:?}", s.lambda);
+        assert!((s.z_u[0] - 0.6).abs() < 1e-7, "{:?}", s.z_u);
+        assert_eq!(s.active_bounds, vec![(0, Side::Upper)]);
+    }
+
+    #[test]
+    fn infeasible_linearisation_is_reported_and_elastic_mode_solves_it() {
+        // d0 >= 1 and d0 <= -1 (two rows), cannot both hold.
+        let hess = [(0, 0, 1.0)];
+        let grad = [0.0];
+        let jac_rows = vec![vec![(0, 1.0)], vec![(0, 1.0)]];
+        let mut qp = Qp {
+            hess: &hess,
+            grad: &grad,
+            jac_rows: &jac_rows,
+            c_lo: &[1.0, f64::NEG_INFINITY],
+            c_hi: &[f64::INFINITY, -1.0],
+            d_lo: &[f64::NEG_INFINITY],
+            d_hi: &[f64::INFINITY],
+            elastic: None,
+            rho: 0.0,
+            active_rows: &[],
+            active_bounds: &[],
+        };
+        assert!(matches!(solve(&qp, 1e-10), QpOutcome::Infeasible));
+        qp.elastic = Some(10.0);
+        let QpOutcome::Solved(s) = solve(&qp, 1e-10) else {
+            panic!("elastic QP not solved")
+        };
+        assert!((s.lin_viol - 2.0).abs() < 1e-6, "{}", s.lin_viol);
+        assert!(s.d[0].abs() < 1e-6);
+    }
+}
