@@ -11,6 +11,8 @@
 pub mod problem;
 pub mod result;
 pub mod sqp;
+pub mod symbolic;
 
 pub use problem::{EvalError, EvalResult, NlpProblem};
 pub use result::{Solution, Statistics, Status};
+pub use symbolic::{SymbolicNlp, SymbolicNlpError};
