@@ -71,3 +71,67 @@ fn published_solutions_are_feasible_and_attain_f_star() {
     }
     assert!(bad.is_empty(), "data errors:\n{}", bad.join("\n"));
 }
+
+#[test]
+#[ignore]
+fn explore_sqp() {
+    use ocp_nlp::sqp::{solve, SqpHessian, SqpSettings, SqpStart};
+    for h in [SqpHessian::Exact, SqpHessian::DampedBfgs] {
+        let mut fails = 0;
+        let mut total = 0;
+        for p in problems() {
+            let mut nlp = p.nlp().unwrap();
+            let s = SqpSettings {
+                hessian: h,
+                max_iter: 500,
+                ..SqpSettings::default()
+            };
+            let t = std::time::Instant::now();
+            let sol = solve(&mut nlp, &s, SqpStart::default()).unwrap();
+            let err = (sol.objective - p.f_star).abs() / p.f_star.abs().max(1.0);
+            let ok = sol.status.is_success() && err < 1e-6;
+            if !ok {
+                fails += 1;
+            }
+            total += sol.stats.iterations;
+            println!(
+                "{:?} {} {:?} it={} f={:.8e} f*={:.8e} err={:.1e} {:.1}ms {}",
+                h,
+                p.name(),
+                sol.status,
+                sol.stats.iterations,
+                sol.objective,
+                p.f_star,
+                err,
+                t.elapsed().as_secs_f64() * 1e3,
+                if ok { "" } else { "<<<<" }
+            );
+        }
+        println!("{h:?}: {fails} failures, {total} iterations");
+    }
+}
+
+#[test]
+#[ignore]
+fn explore_one() {
+    use ocp_nlp::sqp::{solve, SqpHessian, SqpSettings, SqpStart};
+    let num: u32 = std::env::var("HS").unwrap().parse().unwrap();
+    let bfgs = std::env::var_os("BFGS").is_some();
+    let p = problems().into_iter().find(|p| p.number == num).unwrap();
+    let mut nlp = p.nlp().unwrap();
+    let s = SqpSettings {
+        hessian: if bfgs {
+            SqpHessian::DampedBfgs
+        } else {
+            SqpHessian::Exact
+        },
+        max_iter: 60,
+        print_level: 5,
+        ..SqpSettings::default()
+    };
+    let sol = solve(&mut nlp, &s, SqpStart::default()).unwrap();
+    println!(
+        "{:?} {:?} f={} x={:?} lambda={:?}",
+        sol.status, sol.stats.iterations, sol.objective, sol.x, sol.lambda
+    );
+}

@@ -82,6 +82,10 @@ pub struct SqpSettings {
     pub penalty_max: f64,
     /// Second-order correction when the full step is rejected. Default true.
     pub second_order_correction: bool,
+    /// The start is moved at least this far inside its bounds, relative to
+    /// `max(1, |bound|)` (Ipopt's `bound_push` and `bound_frac`); 0 keeps the start as given
+    /// (projected onto the bounds). Default 1e-2.
+    pub bound_push: f64,
     /// `|x|` beyond this means the iterates diverge (Ipopt's `diverging_iterates_tol`).
     /// Default 1e20.
     pub diverging_iterates_tol: f64,
@@ -102,6 +106,7 @@ impl Default for SqpSettings {
             penalty_init: 1.0,
             penalty_max: 1e10,
             second_order_correction: true,
+            bound_push: 1e-2,
             diverging_iterates_tol: 1e20,
         }
     }
@@ -160,6 +165,12 @@ impl SqpSettings {
         positive("penalty_init", self.penalty_init)?;
         positive("penalty_max", self.penalty_max)?;
         positive("diverging_iterates_tol", self.diverging_iterates_tol)?;
+        if !(self.bound_push >= 0.0 && self.bound_push < 0.5) {
+            return Err(SqpError::InvalidSetting {
+                name: "bound_push",
+                reason: format!("must be in [0, 0.5), got {}", self.bound_push),
+            });
+        }
         if !(self.armijo > 0.0 && self.armijo < 0.5) {
             return Err(SqpError::InvalidSetting {
                 name: "armijo",
@@ -545,42 +556,50 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
         }
         // Without second derivatives (BFGS restoration) B is a pure proximal term.
         let no_curvature = h.is_empty();
+        let [c_lo, c_hi, d_lo, d_hi] = bounds;
+        let with_rho = |rho: f64| {
+            let probe = Qp {
+                hess: &h,
+                grad: &pt.grad,
+                jac_rows,
+                c_lo,
+                c_hi,
+                d_lo,
+                d_hi,
+                elastic: None,
+                rho,
+                active_rows,
+                active_bounds,
+            };
+            let mut hh = h.clone();
+            let mut gg = pt.grad.clone();
+            qp::convexify_terms(&probe, &mut hh, &mut gg);
+            hh
+        };
+        // The shift is applied on top of a moderate rho, so that it only has to fix the
+        // curvature the active constraints cannot (negative curvature in their null space).
+        let mut rho_shift = 0.0;
         if !no_curvature && (!active_rows.is_empty() || !active_bounds.is_empty()) {
             let hmax = h.iter().fold(1.0f64, |a, t| a.max(t.2.abs()));
-            let [c_lo, c_hi, d_lo, d_hi] = bounds;
             for k in 0..5 {
                 let rho = hmax * 10f64.powi(k);
-                let probe = Qp {
-                    hess: &h,
-                    grad: &pt.grad,
-                    jac_rows,
-                    c_lo,
-                    c_hi,
-                    d_lo,
-                    d_hi,
-                    elastic: None,
-                    rho,
-                    active_rows,
-                    active_bounds,
-                };
-                let mut hh = h.clone();
-                let mut gg = pt.grad.clone();
-                qp::convexify_terms(&probe, &mut hh, &mut gg);
-                if is_positive_definite(n, &hh) {
+                if is_positive_definite(n, &with_rho(rho)) {
                     return Ok((h, rho, 0.0));
                 }
             }
+            rho_shift = hmax * 10.0;
         }
+        let base = with_rho(rho_shift);
         let delta = shift
             .find(|dl| {
-                let mut t = h.clone();
+                let mut t = base.clone();
                 t.extend((0..n).map(|j| (j, j, dl)));
                 is_positive_definite(n, &t)
             })
             .ok_or_else(|| "no shift makes the Hessian definite".to_string())?;
         let mut h = h;
         h.extend((0..n).map(|j| (j, j, delta)));
-        Ok((h, 0.0, delta))
+        Ok((h, rho_shift, delta))
     }
 
     /// Solves the QP; an unbounded answer (numerical, from a tiny shift) is retried with a
@@ -608,8 +627,22 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
 
     fn run(&mut self, mut x0: Vec<f64>, start: SqpStart<'_>) -> Solution {
         let (n, m) = (self.data.n, self.data.m);
+        // Ipopt's start: inside the bounds by bound_push (breaks the symmetry of starts
+        // on a bound, and follows Ipopt into the same basin).
+        let kappa = self.settings.bound_push;
         for j in 0..n {
-            x0[j] = x0[j].clamp(self.data.x_l[j], self.data.x_u[j]);
+            let (lo, hi) = (self.data.x_l[j], self.data.x_u[j]);
+            let mut x = x0[j].clamp(lo, hi);
+            if kappa > 0.0 && lo > -INF_BOUND && hi < INF_BOUND {
+                let p_l = (kappa * lo.abs().max(1.0)).min(kappa * (hi - lo));
+                let p_u = (kappa * hi.abs().max(1.0)).min(kappa * (hi - lo));
+                x = x.clamp(lo + p_l, hi - p_u);
+            } else if kappa > 0.0 && lo > -INF_BOUND {
+                x = x.max(lo + kappa * lo.abs().max(1.0));
+            } else if kappa > 0.0 && hi < INF_BOUND {
+                x = x.min(hi - kappa * hi.abs().max(1.0));
+            }
+            x0[j] = x;
         }
         let mut lambda = start.lambda.map_or(vec![0.0; m], <[f64]>::to_vec);
         let mut z_l = start.z_l.map_or(vec![0.0; n], <[f64]>::to_vec);
@@ -634,9 +667,17 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
         // violation at entry.
         let mut resto: Option<(Vec<f64>, f64)> = None;
         let mut shift_r = Shift { last: 0.0 };
-        let mut active_rows: Vec<(usize, Side)> = Vec::new();
+        // Equalities are always active: they seed the convexification before any QP ran.
+        let equalities: Vec<(usize, Side)> = (0..m)
+            .filter(|&i| self.data.g_l[i] == self.data.g_u[i])
+            .map(|i| (i, Side::Both))
+            .collect();
+        let mut active_rows = equalities.clone();
         let mut active_bounds: Vec<(usize, Side)> = Vec::new();
         let mut acceptable_count = 0usize;
+        // Step lengths of the last two iterations: the acceptable level only counts while
+        // the steps do not grow (a flat plateau is not a solution).
+        let mut steps = [f64::INFINITY; 2];
         let mut unbounded_streak = 0usize;
         self.log(format_args!(
             "iter    objective    inf_pr   inf_du   ||d||    alpha    nu       shift    ls"
@@ -648,7 +689,7 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
                 if err[0] <= self.settings.tol {
                     return self.finish(Status::Solved, &pt, lambda, z_l, z_u, iter);
                 }
-                if err[0] <= self.settings.acceptable_tol {
+                if err[0] <= self.settings.acceptable_tol && steps[1] <= steps[0] {
                     acceptable_count += 1;
                     if acceptable_count >= self.settings.acceptable_iter {
                         let s = Status::SolvedToAcceptableLevel;
@@ -773,7 +814,7 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
                     z_l.fill(0.0);
                     z_u.fill(0.0);
                     nu = self.settings.penalty_init;
-                    active_rows.clear();
+                    active_rows.clone_from(&equalities);
                     active_bounds.clear();
                 }
                 pt = acc.pt;
@@ -918,6 +959,7 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
             }
             active_rows = s.active_rows;
             active_bounds = s.active_bounds;
+            steps = [steps[1], dnorm];
             self.log(format_args!(
                 "{iter:4} {:14.7e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:3}{}",
                 pt.f,

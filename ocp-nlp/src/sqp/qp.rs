@@ -42,7 +42,7 @@ pub(crate) struct Qp<'a> {
     /// `Some(nu)`: every row gets elastic variables with cost `nu` (Sl1QP), so the QP is
     /// always feasible.
     pub elastic: Option<f64>,
-    /// Augmented-Lagrangian convexification: adds `rho/2 (J_r d - target_r)^2` for the rows
+    /// Augmented-Lagrangian convexification: adds `rho/2 (J_r d - target_r)^2 / |J_r|^2` for the rows
     /// and bounds predicted active. Zero on the predicted active face, so it leaves the QP's
     /// solution unchanged when that prediction holds; it makes `B` convex on the whole space
     /// when the reduced Hessian is positive definite (Debreu's lemma).
@@ -93,9 +93,14 @@ pub(crate) fn convexify_terms(qp: &Qp<'_>, hess: &mut Vec<(usize, usize, f64)>, 
     if qp.rho == 0.0 {
         return;
     }
-    let rho = qp.rho;
     for &(r, side) in qp.active_rows {
         let row = &qp.jac_rows[r];
+        // Each row is normalised, so rho is relative to the Hessian whatever the row's scale.
+        let norm2: f64 = row.iter().map(|e| e.1 * e.1).sum();
+        if norm2 == 0.0 {
+            continue;
+        }
+        let rho = qp.rho / norm2;
         let t = target(qp.c_lo[r], qp.c_hi[r], side);
         for (a, &(ca, va)) in row.iter().enumerate() {
             grad[ca] -= rho * t * va;
@@ -105,6 +110,7 @@ pub(crate) fn convexify_terms(qp: &Qp<'_>, hess: &mut Vec<(usize, usize, f64)>, 
             }
         }
     }
+    let rho = qp.rho;
     for &(j, side) in qp.active_bounds {
         let t = target(qp.d_lo[j], qp.d_hi[j], side);
         hess.push((j, j, rho));
