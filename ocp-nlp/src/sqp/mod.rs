@@ -675,9 +675,12 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
         let mut active_rows = equalities.clone();
         let mut active_bounds: Vec<(usize, Side)> = Vec::new();
         let mut acceptable_count = 0usize;
-        // Step lengths of the last two iterations: the acceptable level only counts while
-        // the steps do not grow (a flat plateau is not a solution).
-        let mut steps = [f64::INFINITY; 2];
+        // Consecutive iterations whose step grew: the acceptable level does not count on
+        // a flat plateau, where the steps grow geometrically as the shift decreases.
+        let mut growing = 0usize;
+        let mut last_dnorm = f64::INFINITY;
+        // Consecutive iterations without a step (the QP returns d = 0 to its accuracy).
+        let mut stalled = 0usize;
         let mut unbounded_streak = 0usize;
         self.log(format_args!(
             "iter    objective    inf_pr   inf_du   ||d||    alpha    nu       shift    ls"
@@ -689,7 +692,7 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
                 if err[0] <= self.settings.tol {
                     return self.finish(Status::Solved, &pt, lambda, z_l, z_u, iter);
                 }
-                if err[0] <= self.settings.acceptable_tol && steps[1] <= steps[0] {
+                if err[0] <= self.settings.acceptable_tol && growing < 3 {
                     acceptable_count += 1;
                     if acceptable_count >= self.settings.acceptable_iter {
                         let s = Status::SolvedToAcceptableLevel;
@@ -910,7 +913,19 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
             let phi0 = pt.f + nu * l1_viol;
 
             let dnorm = norm_inf(&s.d);
-            let accepted = if dnorm <= 1e-14 * (1.0 + norm_inf(&pt.x)) || dphi >= 0.0 {
+            let no_step = dnorm <= 1e-14 * (1.0 + norm_inf(&pt.x)) || dphi >= 0.0;
+            stalled = if no_step { stalled + 1 } else { 0 };
+            if stalled >= 3 {
+                // The QP keeps answering d = 0: x is as stationary as the QP can tell.
+                let status = if err[0] <= self.settings.acceptable_tol {
+                    Status::SolvedToAcceptableLevel
+                } else {
+                    Status::Failed
+                };
+                self.log(format_args!("no progress: the QP step is zero"));
+                return self.finish(status, &pt, s.lambda, s.z_l, s.z_u, iter);
+            }
+            let accepted = if no_step {
                 // No descent left: x is stationary for the QP (to rounding); take the
                 // multipliers and let the convergence test decide.
                 Some(Accepted {
@@ -959,7 +974,8 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
             }
             active_rows = s.active_rows;
             active_bounds = s.active_bounds;
-            steps = [steps[1], dnorm];
+            growing = if dnorm > last_dnorm { growing + 1 } else { 0 };
+            last_dnorm = dnorm;
             self.log(format_args!(
                 "{iter:4} {:14.7e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:3}{}",
                 pt.f,
