@@ -1,7 +1,10 @@
 //! The SQP solver on hand-written problems with exact derivatives (no AD).
 
-use ocp_nlp::sqp::{self, SqpHessian, SqpSettings, SqpStart};
-use ocp_nlp::{EvalError, EvalResult, NlpProblem, Status};
+use ocp_nlp::sqp::{SqpHessian, SqpOptions};
+use ocp_nlp::{
+    solve, solve_warm, Algorithm, EvalError, EvalResult, NlpError, NlpProblem, Options, Status,
+    WarmStart,
+};
 
 type F = fn(&[f64]) -> EvalResult<f64>;
 type V = fn(&[f64], &mut [f64]) -> EvalResult;
@@ -149,15 +152,19 @@ fn rosenbrock() -> Dense {
     }
 }
 
-fn settings(hessian: SqpHessian) -> SqpSettings {
-    SqpSettings {
-        hessian,
+fn settings(hessian: SqpHessian) -> Options {
+    Options {
+        algorithm: Algorithm::Sqp,
+        sqp: SqpOptions {
+            hessian,
+            ..SqpOptions::default()
+        },
         print_level: if std::env::var_os("SQP_LOG").is_some() {
             5
         } else {
             0
         },
-        ..SqpSettings::default()
+        ..Options::default()
     }
 }
 
@@ -166,7 +173,7 @@ const BOTH: [SqpHessian; 2] = [SqpHessian::Exact, SqpHessian::DampedBfgs];
 #[test]
 fn hs071_reaches_the_published_optimum() {
     for h in BOTH {
-        let sol = sqp::solve(&mut hs071(), &settings(h), SqpStart::default()).unwrap();
+        let sol = solve(&mut hs071(), &settings(h)).unwrap();
         assert_eq!(sol.status, Status::Solved, "{h:?}");
         assert!(
             (sol.objective - 17.014_017_3).abs() < 1e-6,
@@ -198,7 +205,7 @@ fn hs071_reaches_the_published_optimum() {
 #[test]
 fn rosenbrock_from_the_classic_start() {
     for h in BOTH {
-        let sol = sqp::solve(&mut rosenbrock(), &settings(h), SqpStart::default()).unwrap();
+        let sol = solve(&mut rosenbrock(), &settings(h)).unwrap();
         assert_eq!(sol.status, Status::Solved, "{h:?}");
         assert!(sol.objective < 1e-14, "{h:?}: {}", sol.objective);
         assert!((sol.x[0] - 1.0).abs() < 1e-6 && (sol.x[1] - 1.0).abs() < 1e-6);
@@ -208,15 +215,15 @@ fn rosenbrock_from_the_classic_start() {
 #[test]
 fn warm_start_at_the_solution_takes_no_steps() {
     let mut p = hs071();
-    let cold = sqp::solve(&mut p, &settings(SqpHessian::Exact), SqpStart::default()).unwrap();
-    let warm = sqp::solve(
+    let cold = solve(&mut p, &settings(SqpHessian::Exact)).unwrap();
+    let warm = solve_warm(
         &mut p,
         &settings(SqpHessian::Exact),
-        SqpStart {
-            x: Some(&cold.x),
-            lambda: Some(&cold.lambda),
-            z_l: Some(&cold.z_l),
-            z_u: Some(&cold.z_u),
+        &WarmStart {
+            x: cold.x.clone(),
+            lambda: cold.lambda.clone(),
+            z_l: cold.z_l.clone(),
+            z_u: cold.z_u.clone(),
         },
     )
     .unwrap();
@@ -266,7 +273,7 @@ fn infeasible() -> Dense {
 #[test]
 fn infeasible_problem_is_locally_infeasible() {
     for h in BOTH {
-        let sol = sqp::solve(&mut infeasible(), &settings(h), SqpStart::default()).unwrap();
+        let sol = solve(&mut infeasible(), &settings(h)).unwrap();
         assert_eq!(sol.status, Status::LocallyInfeasible, "{h:?}: {:?}", sol.x);
         let l1 = (sol.g[0] - 1.0).max(0.0) + (2.0 - sol.g[1]).max(0.0);
         assert!(
@@ -309,7 +316,7 @@ fn unbounded_problem_diverges() {
         },
     };
     for h in BOTH {
-        let sol = sqp::solve(&mut p, &settings(h), SqpStart::default()).unwrap();
+        let sol = solve(&mut p, &settings(h)).unwrap();
         assert_eq!(sol.status, Status::Diverging, "{h:?}: {:?}", sol.x);
     }
 }
@@ -344,7 +351,7 @@ fn evaluation_error_at_a_trial_point_is_survived() {
         },
     };
     for h in BOTH {
-        let sol = sqp::solve(&mut p, &settings(h), SqpStart::default()).unwrap();
+        let sol = solve(&mut p, &settings(h)).unwrap();
         assert_eq!(sol.status, Status::Solved, "{h:?}");
         assert!((sol.x[0] - 2.0).abs() < 1e-7, "{h:?}: {:?}", sol.x);
     }
@@ -354,26 +361,103 @@ fn evaluation_error_at_a_trial_point_is_survived() {
 fn evaluation_error_at_the_start_is_reported() {
     let mut p = rosenbrock();
     p.f = |_| Err(EvalError("no".into()));
-    let sol = sqp::solve(&mut p, &settings(SqpHessian::Exact), SqpStart::default()).unwrap();
+    let sol = solve(&mut p, &settings(SqpHessian::Exact)).unwrap();
     assert_eq!(sol.status, Status::EvaluationError);
 }
 
 #[test]
 fn bad_data_is_a_typed_error() {
+    let opts = settings(SqpHessian::Exact);
     let mut p = hs071();
     p.x_l[2] = 6.0;
-    let err = sqp::solve(&mut p, &SqpSettings::default(), SqpStart::default()).unwrap_err();
-    assert!(err.to_string().contains("index 2"), "{err}");
-    let mut p = hs071();
-    let x = [1.0; 3];
-    let start = SqpStart {
-        x: Some(&x),
-        ..SqpStart::default()
+    let err = solve(&mut p, &opts).unwrap_err();
+    assert!(
+        matches!(err, NlpError::InconsistentBounds { index: 2, .. }),
+        "{err}"
+    );
+    let warm = WarmStart {
+        x: vec![1.0; 3],
+        lambda: vec![0.0; 2],
+        z_l: vec![0.0; 4],
+        z_u: vec![0.0; 4],
     };
-    assert!(sqp::solve(&mut p, &SqpSettings::default(), start).is_err());
-    let bad = SqpSettings {
-        tol: -1.0,
-        ..SqpSettings::default()
+    let err = solve_warm(&mut hs071(), &opts, &warm).unwrap_err();
+    assert!(
+        matches!(err, NlpError::DimensionMismatch { what: "x", .. }),
+        "{err}"
+    );
+    let bad = Options {
+        sqp: SqpOptions {
+            armijo: 0.7,
+            ..SqpOptions::default()
+        },
+        ..opts
     };
-    assert!(sqp::solve(&mut hs071(), &bad, SqpStart::default()).is_err());
+    let err = solve(&mut hs071(), &bad).unwrap_err();
+    assert!(err.to_string().contains("sqp.armijo"), "{err}");
+}
+
+/// Stops after two iterations through the callback.
+struct Stopper(Dense, usize);
+
+impl NlpProblem for Stopper {
+    fn n(&self) -> usize {
+        self.0.n()
+    }
+    fn m(&self) -> usize {
+        self.0.m()
+    }
+    fn bounds(&self, a: &mut [f64], b: &mut [f64], c: &mut [f64], d: &mut [f64]) {
+        self.0.bounds(a, b, c, d)
+    }
+    fn initial_point(&self, x: &mut [f64]) {
+        self.0.initial_point(x)
+    }
+    fn objective(&mut self, x: &[f64]) -> EvalResult<f64> {
+        self.0.objective(x)
+    }
+    fn gradient(&mut self, x: &[f64], g: &mut [f64]) -> EvalResult {
+        self.0.gradient(x, g)
+    }
+    fn constraints(&mut self, x: &[f64], g: &mut [f64]) -> EvalResult {
+        self.0.constraints(x, g)
+    }
+    fn jacobian_structure(&self) -> Vec<(usize, usize)> {
+        self.0.jacobian_structure()
+    }
+    fn jacobian_values(&mut self, x: &[f64], v: &mut [f64]) -> EvalResult {
+        self.0.jacobian_values(x, v)
+    }
+    fn hessian_structure(&self) -> Vec<(usize, usize)> {
+        self.0.hessian_structure()
+    }
+    fn hessian_values(&mut self, x: &[f64], s: f64, l: &[f64], v: &mut [f64]) -> EvalResult {
+        self.0.hessian_values(x, s, l, v)
+    }
+    fn intermediate(&mut self, _: &ocp_nlp::IterationInfo) -> bool {
+        self.1 += 1;
+        self.1 < 2
+    }
+}
+
+#[test]
+fn the_callback_stops_the_solve() {
+    let mut p = Stopper(rosenbrock(), 0);
+    let sol = solve(&mut p, &settings(SqpHessian::Exact)).unwrap();
+    assert_eq!(sol.status, Status::UserStop);
+    assert_eq!(sol.stats.iterations, 2);
+}
+
+#[test]
+fn the_log_goes_to_the_buffer() {
+    let buf = std::sync::Arc::new(std::sync::Mutex::new(String::new()));
+    let opts = Options {
+        print_level: 5,
+        output: ocp_nlp::Output::Buffer(buf.clone()),
+        ..settings(SqpHessian::Exact)
+    };
+    let sol = solve(&mut hs071(), &opts).unwrap();
+    let log = buf.lock().unwrap().clone();
+    assert!(log.lines().count() > sol.stats.iterations, "{log}");
+    assert!(log.contains("objective"));
 }

@@ -6,7 +6,9 @@
 use faer::sparse::{SparseColMat, Triplet};
 use faer::Side as FaerSide;
 
-/// True if the symmetric matrix whose lower triangle is `lower` is positive definite.
+/// True if the symmetric matrix `M` whose lower triangle is `lower` is positive definite with
+/// a margin: `M - tau I` with `tau = 1e-10 max(1, max |M_ij|)` has a Cholesky factor (a
+/// singular `M` can pass an exact test by rounding, and would make the QP unbounded).
 pub(crate) fn is_positive_definite(n: usize, lower: &[(usize, usize, f64)]) -> bool {
     if n == 0 {
         return true;
@@ -14,10 +16,11 @@ pub(crate) fn is_positive_definite(n: usize, lower: &[(usize, usize, f64)]) -> b
     if lower.iter().any(|t| !t.2.is_finite()) {
         return false;
     }
+    let tau = 1e-10 * lower.iter().fold(1.0f64, |a, t| a.max(t.2.abs()));
     let trip: Vec<Triplet<usize, usize, f64>> = lower
         .iter()
         .map(|&(i, j, v)| Triplet::new(i, j, v))
-        .chain((0..n).map(|j| Triplet::new(j, j, 0.0)))
+        .chain((0..n).map(|j| Triplet::new(j, j, -tau)))
         .collect();
     let Ok(mat) = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &trip) else {
         return false;

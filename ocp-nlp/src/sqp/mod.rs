@@ -35,10 +35,11 @@ mod qp;
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
 
-use crate::problem::NlpProblem;
+use crate::options::{Options, Output};
+use crate::problem::{IterationInfo, NlpProblem};
 use crate::result::{Solution, Statistics, Status};
+use crate::{NlpError, WarmStart};
 use hessian::{is_positive_definite, DampedBfgs, Shift};
 use qp::{Qp, QpOutcome, QpSolution, Side, INF_BOUND};
 
@@ -54,22 +55,12 @@ pub enum SqpHessian {
     DampedBfgs,
 }
 
-/// Settings of the SQP solver. Defaults follow Ipopt's where the meaning is the same.
+/// Settings of the SQP solver only (`Options::sqp`); the termination options of
+/// [`Options`] (`tol`, `acceptable_*`, `max_iter`, `max_wall_time`, `bound_push`,
+/// `diverging_iterates_tol`, `print_level`, `output`) apply to the SQP as well.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
-pub struct SqpSettings {
-    /// Tolerance on the scaled optimality error (Ipopt's `tol`). Default 1e-8.
-    pub tol: f64,
-    /// Acceptable tolerance (Ipopt's `acceptable_tol`). Default 1e-6.
-    pub acceptable_tol: f64,
-    /// Consecutive acceptable iterations to stop at the acceptable level. Default 15.
-    pub acceptable_iter: usize,
-    /// Iteration limit. Default 3000.
-    pub max_iter: usize,
-    /// Wall-time limit in seconds. Default 1e6.
-    pub max_wall_time: f64,
-    /// 0 silent (default); 5 an iteration log on stderr.
-    pub print_level: u8,
+pub struct SqpOptions {
     /// Exact (convexified) Hessian or damped BFGS. Default exact.
     pub hessian: SqpHessian,
     /// Tolerance handed to clarabel for the QP subproblems. Default 1e-10.
@@ -78,106 +69,93 @@ pub struct SqpSettings {
     pub armijo: f64,
     /// Initial l1 penalty parameter `nu`. Default 1.
     pub penalty_init: f64,
-    /// Largest penalty before declaring local infeasibility. Default 1e10.
+    /// Largest penalty parameter. Default 1e10.
     pub penalty_max: f64,
     /// Second-order correction when the full step is rejected. Default true.
     pub second_order_correction: bool,
-    /// The start is moved at least this far inside its bounds, relative to
-    /// `max(1, |bound|)` (Ipopt's `bound_push` and `bound_frac`); 0 keeps the start as given
-    /// (projected onto the bounds). Default 1e-2.
-    pub bound_push: f64,
-    /// `|x|` beyond this means the iterates diverge (Ipopt's `diverging_iterates_tol`).
-    /// Default 1e20.
-    pub diverging_iterates_tol: f64,
 }
 
-impl Default for SqpSettings {
+impl Default for SqpOptions {
     fn default() -> Self {
         Self {
-            tol: 1e-8,
-            acceptable_tol: 1e-6,
-            acceptable_iter: 15,
-            max_iter: 3000,
-            max_wall_time: 1e6,
-            print_level: 0,
             hessian: SqpHessian::Exact,
             qp_tol: 1e-10,
             armijo: 1e-4,
             penalty_init: 1.0,
             penalty_max: 1e10,
             second_order_correction: true,
-            bound_push: 1e-2,
-            diverging_iterates_tol: 1e20,
         }
     }
 }
 
-/// Invalid settings, problem data or start values (a solve that runs never errs: it returns
-/// a [`Solution`] with a [`Status`]).
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum SqpError {
-    /// A setting is out of range.
-    #[error("invalid SQP setting `{name}`: {reason}")]
-    InvalidSetting {
-        /// The setting.
-        name: &'static str,
-        /// What is wrong.
-        reason: String,
-    },
-    /// Inconsistent problem data (bounds, patterns).
-    #[error("invalid problem: {0}")]
-    InvalidProblem(String),
-    /// Start values of the wrong length or non-finite.
-    #[error("invalid start: {0}")]
-    InvalidStart(String),
-}
-
-/// Optional start values: primal `x` and multipliers (Ipopt's sign convention).
-#[derive(Debug, Clone, Copy, Default)]
-pub struct SqpStart<'a> {
-    /// Primal start (length `n`); `None` uses the problem's initial point.
-    pub x: Option<&'a [f64]>,
-    /// Constraint multipliers (length `m`).
-    pub lambda: Option<&'a [f64]>,
-    /// Lower-bound multipliers (length `n`).
-    pub z_l: Option<&'a [f64]>,
-    /// Upper-bound multipliers (length `n`).
-    pub z_u: Option<&'a [f64]>,
-}
-
-impl SqpSettings {
+impl SqpOptions {
     /// Checks the settings.
-    pub fn validate(&self) -> Result<(), SqpError> {
-        let positive = |name: &'static str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(SqpError::InvalidSetting {
-                    name,
-                    reason: format!("must be finite and > 0, got {v}"),
-                })
-            }
+    pub fn validate(&self) -> Result<(), NlpError> {
+        let bad = |name: &'static str, value: f64, reason: &'static str| {
+            Err(NlpError::InvalidOption {
+                name,
+                value: value.to_string(),
+                reason,
+            })
         };
-        positive("tol", self.tol)?;
-        positive("acceptable_tol", self.acceptable_tol)?;
-        positive("max_wall_time", self.max_wall_time)?;
-        positive("qp_tol", self.qp_tol)?;
-        positive("penalty_init", self.penalty_init)?;
-        positive("penalty_max", self.penalty_max)?;
-        positive("diverging_iterates_tol", self.diverging_iterates_tol)?;
-        if !(self.bound_push >= 0.0 && self.bound_push < 0.5) {
-            return Err(SqpError::InvalidSetting {
-                name: "bound_push",
-                reason: format!("must be in [0, 0.5), got {}", self.bound_push),
-            });
+        for (name, v) in [
+            ("sqp.qp_tol", self.qp_tol),
+            ("sqp.penalty_init", self.penalty_init),
+            ("sqp.penalty_max", self.penalty_max),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(name, v, "must be finite and > 0");
+            }
         }
         if !(self.armijo > 0.0 && self.armijo < 0.5) {
-            return Err(SqpError::InvalidSetting {
-                name: "armijo",
-                reason: format!("must be in (0, 0.5), got {}", self.armijo),
-            });
+            return bad("sqp.armijo", self.armijo, "must be in (0, 0.5)");
         }
         Ok(())
+    }
+}
+
+/// The settings the SQP reads, gathered from [`Options`].
+struct Settings {
+    tol: f64,
+    acceptable_tol: f64,
+    acceptable_iter: usize,
+    max_iter: usize,
+    max_wall_time: f64,
+    print_level: u8,
+    output: Output,
+    hessian: SqpHessian,
+    qp_tol: f64,
+    armijo: f64,
+    penalty_init: f64,
+    penalty_max: f64,
+    second_order_correction: bool,
+    bound_push: f64,
+    diverging_iterates_tol: f64,
+}
+
+impl Settings {
+    fn new(o: &Options) -> Self {
+        Self {
+            tol: o.tol,
+            acceptable_tol: o.acceptable_tol,
+            acceptable_iter: if o.acceptable_iter == 0 {
+                usize::MAX
+            } else {
+                o.acceptable_iter
+            },
+            max_iter: o.max_iter,
+            max_wall_time: o.max_wall_time,
+            print_level: o.print_level,
+            output: o.output.clone(),
+            hessian: o.sqp.hessian,
+            qp_tol: o.sqp.qp_tol,
+            armijo: o.sqp.armijo,
+            penalty_init: o.sqp.penalty_init,
+            penalty_max: o.sqp.penalty_max,
+            second_order_correction: o.sqp.second_order_correction,
+            bound_push: o.bound_push.min(0.49),
+            diverging_iterates_tol: o.diverging_iterates_tol,
+        }
     }
 }
 
@@ -193,7 +171,7 @@ struct Data {
     hess: Vec<(usize, usize)>,
 }
 
-fn read_data<P: NlpProblem + ?Sized>(p: &P) -> Result<Data, SqpError> {
+fn read_data<P: NlpProblem + ?Sized>(p: &P) -> Result<Data, NlpError> {
     let (n, m) = (p.n(), p.m());
     let mut d = Data {
         n,
@@ -206,27 +184,46 @@ fn read_data<P: NlpProblem + ?Sized>(p: &P) -> Result<Data, SqpError> {
         hess: p.hessian_structure(),
     };
     p.bounds(&mut d.x_l, &mut d.x_u, &mut d.g_l, &mut d.g_u);
-    let check = |what: &str, lo: &[f64], hi: &[f64]| {
-        for (i, (&l, &h)) in lo.iter().zip(hi).enumerate() {
+    let check = |kind: &'static str, lo: &[f64], hi: &[f64]| {
+        for (index, (&l, &h)) in lo.iter().zip(hi).enumerate() {
             if l.is_nan() || h.is_nan() || l > h || l >= INF_BOUND || h <= -INF_BOUND {
-                return Err(SqpError::InvalidProblem(format!(
-                    "{what} bounds of index {i} are inconsistent: [{l}, {h}]"
-                )));
+                return Err(NlpError::InconsistentBounds {
+                    kind,
+                    index,
+                    lower: l,
+                    upper: h,
+                });
             }
         }
         Ok(())
     };
     check("variable", &d.x_l, &d.x_u)?;
     check("constraint", &d.g_l, &d.g_u)?;
-    if let Some(&(r, c)) = d.jac.iter().find(|&&(r, c)| r >= m || c >= n) {
-        return Err(SqpError::InvalidProblem(format!(
-            "Jacobian entry ({r}, {c}) is outside {m} x {n}"
-        )));
+    if let Some((index, &(row, col))) = d
+        .jac
+        .iter()
+        .enumerate()
+        .find(|(_, &(r, c))| r >= m || c >= n)
+    {
+        return Err(NlpError::BadPattern {
+            what: "jacobian",
+            index,
+            row,
+            col,
+        });
     }
-    if let Some(&(r, c)) = d.hess.iter().find(|&&(r, c)| r >= n || c > r) {
-        return Err(SqpError::InvalidProblem(format!(
-            "Hessian entry ({r}, {c}) is not in the lower triangle of {n} x {n}"
-        )));
+    if let Some((index, &(row, col))) = d
+        .hess
+        .iter()
+        .enumerate()
+        .find(|(_, &(r, c))| r >= n || c > r)
+    {
+        return Err(NlpError::BadPattern {
+            what: "hessian",
+            index,
+            row,
+            col,
+        });
     }
     Ok(d)
 }
@@ -379,41 +376,48 @@ fn kkt_error(d: &Data, pt: &Point, lambda: &[f64], z_l: &[f64], z_u: &[f64]) -> 
     ]
 }
 
-/// Solves the NLP with the SQP method.
+/// Solves the NLP with the SQP method (the `Algorithm::Sqp` arm of [`crate::solve`]).
 ///
-/// Returns `Err` only for invalid settings, problem data or start values; every solve that
+/// Returns `Err` only for invalid options, problem data or start values; every solve that
 /// runs returns a [`Solution`] whose [`Status`] says how it ended.
 pub fn solve<P: NlpProblem + ?Sized>(
     problem: &mut P,
-    settings: &SqpSettings,
-    start: SqpStart<'_>,
-) -> Result<Solution, SqpError> {
-    settings.validate()?;
+    opts: &Options,
+    warm: Option<&WarmStart>,
+) -> Result<Solution, NlpError> {
+    opts.validate()?;
+    opts.sqp.validate()?;
     let data = read_data(problem)?;
     let (n, m) = (data.n, data.m);
-    let len_check = |what: &str, v: Option<&[f64]>, len: usize| match v {
-        Some(v) if v.len() != len || !all_finite(v) => Err(SqpError::InvalidStart(format!(
-            "{what} must have {len} finite entries, got {}",
-            v.len()
-        ))),
-        _ => Ok(()),
-    };
-    len_check("x", start.x, n)?;
-    len_check("lambda", start.lambda, m)?;
-    len_check("z_l", start.z_l, n)?;
-    len_check("z_u", start.z_u, n)?;
     let mut x0 = vec![0.0; n];
-    match start.x {
-        Some(x) => x0.copy_from_slice(x),
+    match warm {
+        Some(ws) => {
+            for (what, v, len) in [
+                ("x", &ws.x, n),
+                ("lambda", &ws.lambda, m),
+                ("z_l", &ws.z_l, n),
+                ("z_u", &ws.z_u, n),
+            ] {
+                if v.len() != len {
+                    return Err(NlpError::DimensionMismatch {
+                        what,
+                        expected: len,
+                        got: v.len(),
+                    });
+                }
+                if let Some(index) = v.iter().position(|x| !x.is_finite()) {
+                    return Err(NlpError::NonFiniteStart { what, index });
+                }
+            }
+            x0.copy_from_slice(&ws.x);
+        }
         None => problem.initial_point(&mut x0),
     }
-    if !all_finite(&x0) {
-        return Err(SqpError::InvalidStart(
-            "the initial point is not finite".into(),
-        ));
+    if let Some(index) = x0.iter().position(|x| !x.is_finite()) {
+        return Err(NlpError::NonFiniteStart { what: "x", index });
     }
     let mut sqp = Sqp {
-        settings,
+        settings: Settings::new(opts),
         started: Instant::now(),
         oracle: Oracle {
             p: problem,
@@ -421,11 +425,11 @@ pub fn solve<P: NlpProblem + ?Sized>(
         },
         data,
     };
-    Ok(sqp.run(x0, start))
+    Ok(sqp.run(x0, warm))
 }
 
-struct Sqp<'a, 'p, P: ?Sized> {
-    settings: &'a SqpSettings,
+struct Sqp<'p, P: ?Sized> {
+    settings: Settings,
     started: Instant,
     oracle: Oracle<'p, P>,
     data: Data,
@@ -438,7 +442,7 @@ struct Accepted {
     trials: usize,
 }
 
-impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
+impl<P: NlpProblem + ?Sized> Sqp<'_, P> {
     /// Evaluates f, g (and, if `derivs`, grad and J) at `x`.
     fn eval(&mut self, x: Vec<f64>, derivs: bool) -> Option<Point> {
         let d = &self.data;
@@ -510,7 +514,15 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
 
     fn log(&self, line: std::fmt::Arguments<'_>) {
         if self.settings.print_level >= 5 {
-            eprintln!("{line}");
+            match &self.settings.output {
+                Output::Stderr => eprintln!("{line}"),
+                Output::Buffer(buf) => {
+                    if let Ok(mut b) = buf.lock() {
+                        b.push_str(&line.to_string());
+                        b.push('\n');
+                    }
+                }
+            }
         }
     }
 
@@ -625,11 +637,17 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
         (QpOutcome::Unbounded, h, first_unbounded)
     }
 
-    fn run(&mut self, mut x0: Vec<f64>, start: SqpStart<'_>) -> Solution {
+    fn run(&mut self, mut x0: Vec<f64>, warm: Option<&WarmStart>) -> Solution {
         let (n, m) = (self.data.n, self.data.m);
         // Ipopt's start: inside the bounds by bound_push (breaks the symmetry of starts
         // on a bound, and follows Ipopt into the same basin).
-        let kappa = self.settings.bound_push;
+        // A warm start is kept as given (projected): an active-set method re-solves best
+        // from the previous active face.
+        let kappa = if warm.is_some() {
+            0.0
+        } else {
+            self.settings.bound_push
+        };
         for j in 0..n {
             let (lo, hi) = (self.data.x_l[j], self.data.x_u[j]);
             let mut x = x0[j].clamp(lo, hi);
@@ -644,9 +662,9 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
             }
             x0[j] = x;
         }
-        let mut lambda = start.lambda.map_or(vec![0.0; m], <[f64]>::to_vec);
-        let mut z_l = start.z_l.map_or(vec![0.0; n], <[f64]>::to_vec);
-        let mut z_u = start.z_u.map_or(vec![0.0; n], <[f64]>::to_vec);
+        let mut lambda = warm.map_or(vec![0.0; m], |w| w.lambda.clone());
+        let mut z_l = warm.map_or(vec![0.0; n], |w| w.z_l.clone());
+        let mut z_u = warm.map_or(vec![0.0; n], |w| w.z_u.clone());
         let Some(mut pt) = self.eval(x0.clone(), true) else {
             let pt = Point {
                 f: f64::NAN,
@@ -657,6 +675,7 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
             };
             return self.finish(Status::EvaluationError, &pt, lambda, z_l, z_u, 0);
         };
+        let f_start = pt.f;
         let mut nu = self.settings.penalty_init.max(norm_inf(&lambda) * 1.1);
         let mut shift = Shift { last: 0.0 };
         let mut bfgs = match self.settings.hessian {
@@ -708,7 +727,11 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
                 Some(Status::MaxTime)
             } else if norm_inf(&pt.x) > self.settings.diverging_iterates_tol
                 || pt.f < -self.settings.diverging_iterates_tol
+                || (norm_inf(&pt.x) > 1e10 && pt.f < f_start - 1e10 * f_start.abs().max(1.0))
             {
+                // Huge iterates along which the objective fell by orders of magnitude: the
+                // problem is unbounded below (the shift keeps each step finite, so the
+                // iterates may grow only linearly and never reach diverging_iterates_tol).
                 Some(Status::Diverging)
             } else {
                 None
@@ -810,6 +833,22 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
                     delta.max(rho),
                     acc.trials,
                 ));
+                let info = IterationInfo {
+                    iter,
+                    restoration: true,
+                    objective: l1_viol,
+                    inf_pr: err[2],
+                    inf_du: err[1],
+                    mu: 0.0,
+                    d_norm: dnorm,
+                    regularization: delta.max(rho),
+                    alpha_du: acc.alpha,
+                    alpha_pr: acc.alpha,
+                    ls_trials: acc.trials,
+                };
+                if !self.oracle.p.intermediate(&info) {
+                    return self.finish(Status::UserStop, &acc.pt, lambda, z_l, z_u, iter + 1);
+                }
                 if viol_new <= 0.5 * *viol_entry || viol_new <= self.settings.tol {
                     // Back to the optimality phase with fresh multipliers and penalty.
                     resto = None;
@@ -988,6 +1027,22 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, '_, P> {
                 accepted.trials,
                 if elastic { " elastic" } else { "" }
             ));
+            let info = IterationInfo {
+                iter,
+                restoration: false,
+                objective: pt.f,
+                inf_pr: err[2],
+                inf_du: err[1],
+                mu: 0.0,
+                d_norm: dnorm,
+                regularization: delta.max(rho),
+                alpha_du: alpha,
+                alpha_pr: alpha,
+                ls_trials: accepted.trials,
+            };
+            if !self.oracle.p.intermediate(&info) {
+                return self.finish(Status::UserStop, &new_pt, lambda, z_l, z_u, iter + 1);
+            }
             // Tiny steps while infeasible: the linearisation misleads; restore feasibility.
             if alpha < 1e-6 && infeasible {
                 resto = Some((vec![0.0; m], l1_viol));
