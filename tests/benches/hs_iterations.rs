@@ -74,7 +74,9 @@ fn main() {
     for p in problems() {
         let reference = &ipopt["problems"][p.name()];
         let ipopt_it = reference["iterations"].as_u64().unwrap_or(0) as usize;
-        let ipopt_t = reference["time_per_iteration_s"].as_f64().unwrap_or(f64::NAN);
+        let ipopt_t = reference["time_per_iteration_s"]
+            .as_f64()
+            .unwrap_or(f64::NAN);
         let (s_ipm, t_ipm) = run(&p, &ipm);
         let (s_sqp, t_sqp) = run(&p, &sqp);
         let (s_bfgs, t_bfgs) = run(&p, &bfgs);

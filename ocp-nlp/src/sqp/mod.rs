@@ -945,9 +945,14 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, P> {
             if reduction > 0.0 && gd + 0.5 * dbd > 0.0 {
                 nu_req = nu_req.max((gd + 0.5 * dbd) / (0.9 * reduction));
             }
-            if nu < nu_req {
-                nu = (1.1 * nu_req).min(self.settings.penalty_max.max(nu));
-            }
+            // Raised to the requirement at once, lowered towards it gradually (Powell's
+            // rule): a penalty inflated early on would otherwise throttle every later step.
+            let target = (1.1 * nu_req).max(self.settings.penalty_init);
+            nu = if nu < target {
+                target.min(self.settings.penalty_max.max(nu))
+            } else {
+                0.5 * (nu + target)
+            };
             let dphi = gd - nu * reduction;
             let phi0 = pt.f + nu * l1_viol;
 
