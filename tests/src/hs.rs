@@ -12,6 +12,9 @@
 //! with its published start `x0`, optimal value `f*` and solution `x*` (as printed, so
 //! to the printed digits; where the book gives a closed form it is used here).
 
+// Data are written as printed in the books, digit groups included.
+#![allow(clippy::inconsistent_digit_grouping, clippy::unreadable_literal)]
+
 use std::f64::consts::{PI, SQRT_2};
 
 use ocp_ad::Expr;
@@ -576,7 +579,7 @@ pub fn problems() -> Vec<HsProblem> {
         })
         .opt(
             0.241_505_128_5,
-            &[1.166_172_, 1.182_111, 1.380_257, 1.506_036, 0.610_920_3],
+            &[1.166_172, 1.182_111, 1.380_257, 1.506_036, 0.610_920_3],
         )
         .tol(1e-5),
         HsProblem::new(78, &[-2.0, 1.5, 2.0, -1.0, -1.0], |x| {

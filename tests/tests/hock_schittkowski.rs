@@ -1,6 +1,9 @@
 //! The Hock–Schittkowski collection: the transcribed data (f(x*) = f*, x* feasible) and both
 //! solvers from the published starts.
 
+// Index loops read like the KKT formulas.
+#![allow(clippy::needless_range_loop)]
+
 use tests::hs::{evaluate, problems, HsProblem, Kind};
 
 /// The worst constraint and bound violation of `x`, relative to the size of the terms.
