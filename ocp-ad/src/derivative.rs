@@ -7,7 +7,7 @@
 //! expressions built with the folding constructors, so derivatives of any order follow and
 //! structural zeros vanish.
 
-use std::collections::{HashMap, HashSet};
+use crate::fx::{FxMap as HashMap, FxSet as HashSet};
 
 use crate::expr::{BinOp, Kind, UnOp};
 use crate::function::Sparsity;
@@ -61,13 +61,18 @@ impl SparseExpr {
     }
 }
 
-/// Local partial derivatives `∂e/∂child` of one node (children may repeat, e.g. `a * a`).
-fn partials(e: &Expr) -> Vec<(Expr, Expr)> {
+/// Local partial derivatives `∂e/∂child` of one node, for the children where `need` holds
+/// (children may repeat, e.g. `a * a`). Skipping the others avoids building expressions that
+/// would be thrown away.
+fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Vec<(Expr, Expr)> {
     let one = || Expr::constant(1.0);
     let zero = || Expr::constant(0.0);
     match e.kind() {
         Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => vec![],
         Kind::Unary(op, a) => {
+            if !need(a) {
+                return vec![];
+            }
             let d = match op {
                 UnOp::Neg => Expr::constant(-1.0),
                 UnOp::Sin => a.cos(),
@@ -88,45 +93,92 @@ fn partials(e: &Expr) -> Vec<(Expr, Expr)> {
             vec![(a.clone(), d)]
         }
         Kind::Powi(a, n) => {
+            if !need(a) {
+                return vec![];
+            }
             let d = f64::from(*n) * a.powi(n - 1);
             vec![(a.clone(), d)]
         }
-        Kind::Binary(op, a, b) => match op {
-            BinOp::Add => vec![(a.clone(), one()), (b.clone(), one())],
-            BinOp::Sub => vec![(a.clone(), one()), (b.clone(), Expr::constant(-1.0))],
-            BinOp::Mul => vec![(a.clone(), b.clone()), (b.clone(), a.clone())],
-            BinOp::Div => vec![(a.clone(), 1.0 / b), (b.clone(), -(e / b))],
-            BinOp::Pow => {
-                let mut v = vec![(a.clone(), b * a.pow(&(b - 1.0)))];
-                if b.as_constant().is_none() {
-                    v.push((b.clone(), e * a.ln()));
+        Kind::Binary(op, a, b) => {
+            let (na, nb) = (need(a), need(b));
+            let mut v = Vec::with_capacity(2);
+            match op {
+                BinOp::Add | BinOp::Sub => {
+                    if na {
+                        v.push((a.clone(), one()));
+                    }
+                    if nb {
+                        let s = if *op == BinOp::Add { 1.0 } else { -1.0 };
+                        v.push((b.clone(), Expr::constant(s)));
+                    }
                 }
-                v
+                BinOp::Mul => {
+                    if na {
+                        v.push((a.clone(), b.clone()));
+                    }
+                    if nb {
+                        v.push((b.clone(), a.clone()));
+                    }
+                }
+                BinOp::Div => {
+                    if na {
+                        v.push((a.clone(), 1.0 / b));
+                    }
+                    if nb {
+                        v.push((b.clone(), -(e / b)));
+                    }
+                }
+                BinOp::Pow => {
+                    if na {
+                        v.push((a.clone(), b * a.pow(&(b - 1.0))));
+                    }
+                    if nb && b.as_constant().is_none() {
+                        v.push((b.clone(), e * a.ln()));
+                    }
+                }
+                BinOp::Atan2 => {
+                    // e = atan2(a = y, b = x)
+                    if na || nb {
+                        let r2 = a.square() + b.square();
+                        if na {
+                            v.push((a.clone(), b / &r2));
+                        }
+                        if nb {
+                            v.push((b.clone(), -(a / &r2)));
+                        }
+                    }
+                }
+                BinOp::Min | BinOp::Max => {
+                    // min: a if a < b, i.e. b - a > 0; max: a if a - b > 0.
+                    if na || nb {
+                        let c = if *op == BinOp::Min { b - a } else { a - b };
+                        if na {
+                            v.push((a.clone(), Expr::select(&c, &one(), &zero())));
+                        }
+                        if nb {
+                            v.push((b.clone(), Expr::select(&c, &zero(), &one())));
+                        }
+                    }
+                }
             }
-            BinOp::Atan2 => {
-                // e = atan2(a = y, b = x)
-                let r2 = a.square() + b.square();
-                vec![(a.clone(), b / &r2), (b.clone(), -(a / &r2))]
+            v
+        }
+        Kind::Select(c, a, b) => {
+            let mut v = Vec::with_capacity(2);
+            if need(a) {
+                v.push((a.clone(), Expr::select(c, &one(), &zero())));
             }
-            BinOp::Min | BinOp::Max => {
-                // min: a if a < b, i.e. b - a > 0; max: a if a - b > 0.
-                let c = if *op == BinOp::Min { b - a } else { a - b };
-                vec![
-                    (a.clone(), Expr::select(&c, &one(), &zero())),
-                    (b.clone(), Expr::select(&c, &zero(), &one())),
-                ]
+            if need(b) {
+                v.push((b.clone(), Expr::select(c, &zero(), &one())));
             }
-        },
-        Kind::Select(c, a, b) => vec![
-            (a.clone(), Expr::select(c, &one(), &zero())),
-            (b.clone(), Expr::select(c, &zero(), &one())),
-        ],
+            v
+        }
     }
 }
 
 /// Nodes of `order` (topological) that depend on some node of `wrt`.
 fn active_set(order: &[Expr], wrt: &HashSet<u64>) -> HashSet<u64> {
-    let mut active = HashSet::new();
+    let mut active = HashSet::default();
     for e in order {
         if wrt.contains(&e.id()) || e.children().any(|c| active.contains(&c.id())) {
             active.insert(e.id());
@@ -141,7 +193,7 @@ fn reverse_sweep(
     seeds: &[(Expr, Expr)],
     active: &HashSet<u64>,
 ) -> HashMap<u64, Expr> {
-    let mut adj: HashMap<u64, Expr> = HashMap::new();
+    let mut adj: HashMap<u64, Expr> = HashMap::default();
     for (node, s) in seeds {
         if active.contains(&node.id()) {
             accumulate(&mut adj, node.id(), s.clone());
@@ -154,7 +206,7 @@ fn reverse_sweep(
         if a.is_zero() {
             continue;
         }
-        for (child, p) in partials(e) {
+        for (child, p) in partials(e, |c| active.contains(&c.id())) {
             if active.contains(&child.id()) {
                 accumulate(&mut adj, child.id(), &a * &p);
             }
@@ -198,7 +250,7 @@ pub fn vjp(outputs: &[Expr], wrt: &[Expr], w: &[Expr]) -> Vec<Expr> {
 pub fn jvp(outputs: &[Expr], wrt: &[Expr], v: &[Expr]) -> Vec<Expr> {
     let order = Expr::topo_order(outputs);
     let active = active_set(&order, &id_set(wrt));
-    let mut tan: HashMap<u64, Expr> = HashMap::new();
+    let mut tan: HashMap<u64, Expr> = HashMap::default();
     for (x, vx) in wrt.iter().zip(v) {
         let t = tan.remove(&x.id()).map_or(vx.clone(), |t| t + vx);
         tan.insert(x.id(), t);
@@ -208,7 +260,7 @@ pub fn jvp(outputs: &[Expr], wrt: &[Expr], v: &[Expr]) -> Vec<Expr> {
             continue;
         }
         let mut t = Expr::constant(0.0);
-        for (child, p) in partials(e) {
+        for (child, p) in partials(e, |c| tan.contains_key(&c.id())) {
             if let Some(tc) = tan.get(&child.id()) {
                 t += &p * tc;
             }
@@ -237,6 +289,11 @@ fn jacobian_filtered(
     keep: impl Fn(usize, usize) -> bool,
 ) -> SparseExpr {
     let wrt_ids = id_set(wrt);
+    let mut cols_of: HashMap<u64, Vec<usize>> =
+        HashMap::with_capacity_and_hasher(wrt.len(), Default::default());
+    for (j, x) in wrt.iter().enumerate() {
+        cols_of.entry(x.id()).or_default().push(j);
+    }
     let mut entries = Vec::new();
     for (i, y) in outputs.iter().enumerate() {
         let order = Expr::topo_order(std::slice::from_ref(y));
@@ -245,12 +302,19 @@ fn jacobian_filtered(
             continue;
         }
         let adj = reverse_sweep(&order, &[(y.clone(), Expr::constant(1.0))], &active);
-        for (j, x) in wrt.iter().enumerate() {
-            if !keep(i, j) {
+        // Only the variables this row depends on (no pass over all of `wrt` per row).
+        for e in &order {
+            let Some(cols) = cols_of.get(&e.id()) else {
+                continue;
+            };
+            let Some(d) = adj.get(&e.id()) else {
+                continue;
+            };
+            if d.is_zero() {
                 continue;
             }
-            if let Some(d) = adj.get(&x.id()) {
-                if !d.is_zero() {
+            for &j in cols {
+                if keep(i, j) {
                     entries.push((i, j, d.clone()));
                 }
             }
@@ -265,12 +329,126 @@ fn jacobian_filtered(
 }
 
 /// The Jacobian `∂y/∂x` with exact structural sparsity (column-major triplets).
+///
+/// Reverse mode (one sweep per row) when there are at least as many columns as rows, forward
+/// mode (one sweep per column) otherwise; both give the same structural pattern.
 pub fn jacobian(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
-    jacobian_filtered(outputs, wrt, |_, _| true)
+    if wrt.len() < outputs.len() {
+        jacobian_forward(outputs, wrt)
+    } else {
+        jacobian_filtered(outputs, wrt, |_, _| true)
+    }
+}
+
+/// Columns of `∂y/∂x`, one forward sweep per variable over the nodes that depend on it (its
+/// forward cone, found through parent links, so the cost is the size of the cone).
+fn jacobian_forward(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
+    let order = Expr::topo_order(outputs);
+    let pos: HashMap<u64, usize> = order.iter().enumerate().map(|(k, e)| (e.id(), k)).collect();
+    let mut parents: Vec<Vec<usize>> = vec![Vec::new(); order.len()];
+    for (k, e) in order.iter().enumerate() {
+        for c in e.children() {
+            let pc = pos[&c.id()];
+            if parents[pc].last() != Some(&k) {
+                parents[pc].push(k);
+            }
+        }
+    }
+    let mut rows_of: HashMap<u64, Vec<usize>> = HashMap::default();
+    for (i, y) in outputs.iter().enumerate() {
+        rows_of.entry(y.id()).or_default().push(i);
+    }
+    let mut entries = Vec::new();
+    let mut in_cone = vec![false; order.len()];
+    for (j, x) in wrt.iter().enumerate() {
+        let Some(&start) = pos.get(&x.id()) else {
+            continue;
+        };
+        let mut cone = vec![start];
+        in_cone[start] = true;
+        let mut k = 0;
+        while k < cone.len() {
+            for &p in &parents[cone[k]] {
+                if !in_cone[p] {
+                    in_cone[p] = true;
+                    cone.push(p);
+                }
+            }
+            k += 1;
+        }
+        cone.sort_unstable();
+        let mut tan: HashMap<u64, Expr> = HashMap::default();
+        tan.insert(x.id(), Expr::constant(1.0));
+        for &k in &cone {
+            in_cone[k] = false;
+            let e = &order[k];
+            if k != start {
+                let mut t = Expr::constant(0.0);
+                for (child, p) in partials(e, |c| tan.contains_key(&c.id())) {
+                    if let Some(tc) = tan.get(&child.id()) {
+                        t += &p * tc;
+                    }
+                }
+                if !t.is_zero() {
+                    tan.insert(e.id(), t);
+                }
+            }
+            if let (Some(rows), Some(t)) = (rows_of.get(&e.id()), tan.get(&e.id())) {
+                for &i in rows {
+                    entries.push((i, j, t.clone()));
+                }
+            }
+        }
+    }
+    entries.sort_by_key(|e| (e.1, e.0));
+    SparseExpr {
+        nrows: outputs.len(),
+        ncols: wrt.len(),
+        entries,
+    }
 }
 
 /// The lower triangle (`row >= col`) of the Hessian `∇²f`: the Jacobian of the gradient graph.
 pub fn hessian(f: &Expr, wrt: &[Expr]) -> SparseExpr {
     let g = gradient(f, wrt);
     jacobian_filtered(&g, wrt, |i, j| i >= j)
+}
+
+/// Replace the nodes `from[i]` (usually symbols) by `to[i]` in `exprs`, rebuilding the graph
+/// with the folding constructors (so `x * y` with `y -> 0` becomes `0`). Sharing is kept: each
+/// node is rebuilt once. Errors if `from` and `to` differ in length.
+pub fn substitute(exprs: &[Expr], from: &[Expr], to: &[Expr]) -> Result<Vec<Expr>, crate::AdError> {
+    if from.len() != to.len() {
+        return Err(crate::AdError::DimensionMismatch {
+            op: "substitute",
+            lhs: (from.len(), 1),
+            rhs: (to.len(), 1),
+        });
+    }
+    let mut new: HashMap<u64, Expr> = HashMap::default();
+    for (f, t) in from.iter().zip(to) {
+        new.insert(f.id(), t.clone());
+    }
+    for e in Expr::topo_order(exprs) {
+        if new.contains_key(&e.id()) {
+            continue;
+        }
+        let m = |c: &Expr| new.get(&c.id()).cloned().unwrap_or_else(|| c.clone());
+        let changed = e.children().any(|c| new.contains_key(&c.id()));
+        if !changed {
+            continue;
+        }
+        let r = match e.kind() {
+            Kind::Unary(op, a) => Expr::unary(*op, &m(a)),
+            Kind::Binary(op, a, b) => Expr::binary(*op, &m(a), &m(b)),
+            Kind::Powi(a, n) => m(a).powi(*n),
+            Kind::Select(c, a, b) => Expr::select(&m(c), &m(a), &m(b)),
+            Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => continue,
+        };
+        new.insert(e.id(), r);
+    }
+    Ok(exprs
+        .iter()
+        .map(|e| new.get(&e.id()).cloned().unwrap_or_else(|| e.clone()))
+        .collect())
 }

@@ -149,7 +149,7 @@ impl Ipm<'_> {
         };
         let e = (dual / s_d).max(primal).max(compl / s_c);
         let (unscaled_du, unscaled_pr, unscaled_co) =
-            self.prob.unscaled_errors(&rd, &self.c, compl0);
+            self.prob.unscaled_errors(&self.it.w, &rd, &self.c, compl0);
         Errors {
             dual,
             e,
@@ -157,6 +157,23 @@ impl Ipm<'_> {
             unscaled_pr,
             unscaled_co,
         }
+    }
+
+    /// The primal-dual error of the barrier problem used by the soft restoration phase: the
+    /// mean absolute entry of (dual residual, c, S z - mu).
+    pub(crate) fn primal_dual_error(&self) -> f64 {
+        let rd = self.dual_residual();
+        let mut sum: f64 = rd.iter().map(|v| v.abs()).sum::<f64>();
+        sum += self.c.iter().map(|v| v.abs()).sum::<f64>();
+        for i in 0..self.n {
+            if self.b.has_l[i] {
+                sum += (self.sl[i] * self.it.zl[i] - self.mu).abs();
+            }
+            if self.b.has_u[i] {
+                sum += (self.su[i] * self.it.zu[i] - self.mu).abs();
+            }
+        }
+        sum / (self.n + self.m + self.b.n_l + self.b.n_u).max(1) as f64
     }
 
     /// Average complementarity `(s_L'z_L + s_U'z_U) / (n_L + n_U)` and its smallest product.
