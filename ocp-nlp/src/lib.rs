@@ -43,10 +43,13 @@ pub mod linalg;
 pub mod options;
 pub mod problem;
 pub mod result;
+pub mod sqp;
+pub mod symbolic;
 
 pub use options::{Algorithm, LinearSolverChoice, MuStrategy, Options, Output, ScalingMethod};
 pub use problem::{EvalError, EvalResult, IterationInfo, NlpProblem};
 pub use result::{Solution, Statistics, Status};
+pub use symbolic::{SymbolicNlp, SymbolicNlpError};
 
 use thiserror::Error;
 
@@ -135,10 +138,7 @@ pub fn solve<P: NlpProblem + ?Sized>(
     opts.validate()?;
     match opts.algorithm {
         Algorithm::InteriorPoint => ipm::solve(problem, opts, None),
-        // SQP dispatch: replaced by helper "sqp" when the SQP solver is linked in.
-        Algorithm::Sqp => Err(NlpError::AlgorithmUnavailable(
-            "sqp (the SQP solver is not linked in yet)",
-        )),
+        Algorithm::Sqp => sqp::solve(problem, opts, None),
     }
 }
 
@@ -154,9 +154,6 @@ pub fn solve_warm<P: NlpProblem + ?Sized>(
     opts.validate()?;
     match opts.algorithm {
         Algorithm::InteriorPoint => ipm::solve(problem, opts, Some(warm)),
-        // SQP dispatch: replaced by helper "sqp" when the SQP solver is linked in.
-        Algorithm::Sqp => Err(NlpError::AlgorithmUnavailable(
-            "sqp (the SQP solver is not linked in yet)",
-        )),
+        Algorithm::Sqp => sqp::solve(problem, opts, Some(warm)),
     }
 }
