@@ -753,7 +753,7 @@ impl Model {
             check(
                 &format!("path constraint {}", c.name),
                 &path_in,
-                &[c.expr.clone()],
+                std::slice::from_ref(&c.expr),
             )?;
         }
         for (k, d) in self.derivatives.iter().enumerate() {
@@ -766,19 +766,23 @@ impl Model {
             check(
                 &format!("der of {}", self.der_vars[k].name),
                 &earlier,
-                &[d.of.clone()],
+                std::slice::from_ref(&d.of),
             )?;
         }
-        check("Lagrange cost", &path_in, &[self.lagrange.clone()])?;
+        check(
+            "Lagrange cost",
+            &path_in,
+            std::slice::from_ref(&self.lagrange),
+        )?;
         let bnd_in = self.boundary_symbols();
         for c in &self.boundary {
             check(
                 &format!("boundary constraint {}", c.name),
                 &bnd_in,
-                &[c.expr.clone()],
+                std::slice::from_ref(&c.expr),
             )?;
         }
-        check("Mayer cost", &bnd_in, &[self.mayer.clone()])?;
+        check("Mayer cost", &bnd_in, std::slice::from_ref(&self.mayer))?;
         Ok(())
     }
 

@@ -430,7 +430,7 @@ mod tests {
     }
 
     fn eval(e: &Expr, syms: &[Expr], at: &[f64]) -> f64 {
-        Function::new("e", syms, &[e.clone()])
+        Function::new("e", syms, std::slice::from_ref(e))
             .unwrap()
             .eval(at)
             .unwrap()[0]

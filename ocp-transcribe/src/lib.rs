@@ -6,6 +6,8 @@
 //! solution ([`OcpSolution`]) is interpolated between knots, verified densely and by
 //! re-simulation, and can be refined with check points and more knots ([`solve`]).
 #![warn(missing_docs)]
+// Index loops over grid points and states mirror the equations (5.28)-(5.32).
+#![allow(clippy::needless_range_loop)]
 
 pub mod chebyshev;
 pub mod error;

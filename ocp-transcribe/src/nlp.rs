@@ -33,6 +33,9 @@ impl Affine {
     }
 }
 
+/// Per output of an instance, where it goes and with which coefficient.
+type Targets = Vec<Vec<(Target, f64)>>;
+
 /// Where an output of an instance goes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Target {
@@ -420,7 +423,7 @@ impl TranscribedNlp {
         let mut g_l = Vec::new();
         let mut g_u = Vec::new();
         let mut linear = Vec::new();
-        let mut instances: Vec<(usize, Vec<Affine>, Vec<Vec<(Target, f64)>>)> = Vec::new();
+        let mut instances: Vec<(usize, Vec<Affine>, Targets)> = Vec::new();
         let mut push_row = |rows: &mut Vec<RowKind>, kind: RowKind, b: Bounds| -> usize {
             rows.push(kind);
             g_l.push(b.lo);
