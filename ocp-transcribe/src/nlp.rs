@@ -44,6 +44,7 @@ enum Target {
 }
 
 /// A compiled knot function with its derivatives.
+#[derive(Clone)]
 struct KnotFn {
     name: String,
     f: Function,
@@ -241,11 +242,136 @@ pub fn point_symbols(model: &Model) -> Vec<Expr> {
     s
 }
 
+/// The knot functions of a model, compiled once with their sparse Jacobians and Lagrangian
+/// Hessians: dynamics, path constraints (with the `der` definitions), start/end constraints,
+/// Lagrange integrand, boundary function (with the Mayer cost).
+#[derive(Clone)]
+pub struct KnotFunctions {
+    funcs: Vec<KnotFn>,
+    dyn_fn: Option<usize>,
+    path_fn: Option<usize>,
+    start_fn: Option<usize>,
+    end_fn: Option<usize>,
+    lag_fn: Option<usize>,
+    bnd_fn: Option<usize>,
+    path_c: Vec<usize>,
+    start_c: Vec<usize>,
+    end_c: Vec<usize>,
+    mayer: bool,
+    n_path_out: usize,
+    /// Seconds spent building the symbolic knot expressions.
+    pub build_s: f64,
+    /// Seconds spent compiling them and their derivatives.
+    pub derivatives_s: f64,
+}
+
+impl KnotFunctions {
+    /// Builds and compiles the knot functions of `model`.
+    pub fn new(model: &Model) -> Result<KnotFunctions, TranscribeError> {
+        let t_build = Instant::now();
+        // Symbolic knot functions (compiled below, timed separately).
+        let syms = point_symbols(model);
+        let (t0s, tfs) = (&model.t0, &model.tf);
+        let dt = tfs - t0s;
+        let mut dyn_out: Vec<Expr> = model.dynamics.iter().map(|f| &dt * f).collect();
+        dyn_out.extend(model.der_vars.iter().map(|d| &dt * &d.symbol));
+        let path_c: Vec<usize> = (0..model.path.len())
+            .filter(|&c| model.path[c].at == At::Path)
+            .collect();
+        let mut path_out: Vec<Expr> = path_c.iter().map(|&c| model.path[c].expr.clone()).collect();
+        path_out.extend(model.derivatives.iter().map(|d| &d.value - &d.of));
+        let start_c: Vec<usize> = (0..model.path.len())
+            .filter(|&c| model.path[c].at == At::Start)
+            .collect();
+        let end_c: Vec<usize> = (0..model.path.len())
+            .filter(|&c| model.path[c].at == At::End)
+            .collect();
+        let lagr = model.lagrange.as_constant() != Some(0.0);
+        let mayer = model.mayer.as_constant() != Some(0.0);
+        let mut bnd_in: Vec<Expr> = model.endpoints.iter().map(|e| e.symbol.clone()).collect();
+        bnd_in.extend(model.parameters.iter().map(|v| v.symbol.clone()));
+        bnd_in.extend([t0s.clone(), tfs.clone()]);
+        let mut bnd_out: Vec<Expr> = model.boundary.iter().map(|b| b.expr.clone()).collect();
+        if mayer {
+            bnd_out.push(model.mayer.clone());
+        }
+        let build_s = t_build.elapsed().as_secs_f64();
+
+        let t_der = Instant::now();
+        let mut funcs = Vec::new();
+        let mut add =
+            |name: &str, ins: &[Expr], outs: &[Expr]| -> Result<Option<usize>, TranscribeError> {
+                if outs.is_empty() {
+                    return Ok(None);
+                }
+                funcs.push(compile(name, ins, outs)?);
+                Ok(Some(funcs.len() - 1))
+            };
+        let dyn_fn = add("dynamics", &syms, &dyn_out)?;
+        let path_fn = add("path", &syms, &path_out)?;
+        let start_fn = add(
+            "path_start",
+            &syms,
+            &start_c
+                .iter()
+                .map(|&c| model.path[c].expr.clone())
+                .collect::<Vec<_>>(),
+        )?;
+        let end_fn = add(
+            "path_end",
+            &syms,
+            &end_c
+                .iter()
+                .map(|&c| model.path[c].expr.clone())
+                .collect::<Vec<_>>(),
+        )?;
+        let lag_fn = if lagr {
+            add("lagrange", &syms, &[&dt * &model.lagrange])?
+        } else {
+            None
+        };
+        let bnd_fn = add("boundary", &bnd_in, &bnd_out)?;
+        let derivatives_s = t_der.elapsed().as_secs_f64();
+        Ok(KnotFunctions {
+            funcs,
+            dyn_fn,
+            path_fn,
+            start_fn,
+            end_fn,
+            lag_fn,
+            bnd_fn,
+            n_path_out: path_out.len(),
+            path_c,
+            start_c,
+            end_c,
+            mayer,
+            build_s,
+            derivatives_s,
+        })
+    }
+}
+
 impl TranscribedNlp {
     /// Transcribes `model` on `grid` with the given check points and initial guess (`x0` in
     /// physical units at the grid, or `None` for the model's guesses).
     pub fn new(
         model: &Model,
+        grid: Grid,
+        check_points: &[CheckPoint],
+        start: Option<&[f64]>,
+    ) -> Result<TranscribedNlp, TranscribeError> {
+        let kf = KnotFunctions::new(model)?;
+        let mut nlp = Self::with_functions(model, &kf, grid, check_points, start)?;
+        nlp.times.build_s += kf.build_s;
+        nlp.times.derivatives_s += kf.derivatives_s;
+        Ok(nlp)
+    }
+
+    /// [`TranscribedNlp::new`] with knot functions compiled earlier (the refinement loop
+    /// compiles them once per model, not once per round).
+    pub fn with_functions(
+        model: &Model,
+        kf: &KnotFunctions,
         grid: Grid,
         check_points: &[CheckPoint],
         start: Option<&[f64]>,
@@ -288,69 +414,23 @@ impl TranscribedNlp {
             scale[layout.p_col(i)] = p.scale;
         }
 
-        // Symbolic knot functions (compiled below, timed separately).
-        let syms = point_symbols(model);
-        let (t0s, tfs) = (&model.t0, &model.tf);
-        let dt = tfs - t0s;
-        let mut dyn_out: Vec<Expr> = model.dynamics.iter().map(|f| &dt * f).collect();
-        dyn_out.extend(model.der_vars.iter().map(|d| &dt * &d.symbol));
-        let path_c: Vec<usize> = (0..model.path.len())
-            .filter(|&c| model.path[c].at == At::Path)
-            .collect();
-        let mut path_out: Vec<Expr> = path_c.iter().map(|&c| model.path[c].expr.clone()).collect();
-        path_out.extend(model.derivatives.iter().map(|d| &d.value - &d.of));
-        let start_c: Vec<usize> = (0..model.path.len())
-            .filter(|&c| model.path[c].at == At::Start)
-            .collect();
-        let end_c: Vec<usize> = (0..model.path.len())
-            .filter(|&c| model.path[c].at == At::End)
-            .collect();
-        let lagr = model.lagrange.as_constant() != Some(0.0);
-        let mayer = model.mayer.as_constant() != Some(0.0);
-        let mut bnd_in: Vec<Expr> = model.endpoints.iter().map(|e| e.symbol.clone()).collect();
-        bnd_in.extend(model.parameters.iter().map(|v| v.symbol.clone()));
-        bnd_in.extend([t0s.clone(), tfs.clone()]);
-        let mut bnd_out: Vec<Expr> = model.boundary.iter().map(|b| b.expr.clone()).collect();
-        if mayer {
-            bnd_out.push(model.mayer.clone());
-        }
+        let KnotFunctions {
+            funcs,
+            dyn_fn,
+            path_fn,
+            start_fn,
+            end_fn,
+            lag_fn,
+            bnd_fn,
+            path_c,
+            start_c,
+            end_c,
+            mayer,
+            n_path_out,
+            ..
+        } = kf.clone();
         let build_a = t_build.elapsed().as_secs_f64();
-
-        let t_der = Instant::now();
-        let mut funcs = Vec::new();
-        let mut add =
-            |name: &str, ins: &[Expr], outs: &[Expr]| -> Result<Option<usize>, TranscribeError> {
-                if outs.is_empty() {
-                    return Ok(None);
-                }
-                funcs.push(compile(name, ins, outs)?);
-                Ok(Some(funcs.len() - 1))
-            };
-        let dyn_fn = add("dynamics", &syms, &dyn_out)?;
-        let path_fn = add("path", &syms, &path_out)?;
-        let start_fn = add(
-            "path_start",
-            &syms,
-            &start_c
-                .iter()
-                .map(|&c| model.path[c].expr.clone())
-                .collect::<Vec<_>>(),
-        )?;
-        let end_fn = add(
-            "path_end",
-            &syms,
-            &end_c
-                .iter()
-                .map(|&c| model.path[c].expr.clone())
-                .collect::<Vec<_>>(),
-        )?;
-        let lag_fn = if lagr {
-            add("lagrange", &syms, &[&dt * &model.lagrange])?
-        } else {
-            None
-        };
-        let bnd_fn = add("boundary", &bnd_in, &bnd_out)?;
-        let derivatives_s = t_der.elapsed().as_secs_f64();
+        let derivatives_s = 0.0;
         let t_build2 = Instant::now();
 
         // Affine inputs of a point (grid point j, or an interpolation row at s).
@@ -519,7 +599,7 @@ impl TranscribedNlp {
                     )));
                 };
                 let Some(f) = path_fn else { continue };
-                let mut targets = vec![Vec::new(); path_out.len()];
+                let mut targets = vec![Vec::new(); n_path_out];
                 let row = push_row(
                     &mut rows,
                     RowKind::Check { c: cp.c, s: cp.s },

@@ -136,6 +136,10 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
         "time [s]           build {:.4}, derivatives {:.4}, solve {:.4}, total {:.4}",
         sol.timings.build_s, sol.timings.derivatives_s, sol.timings.solve_s, sol.timings.total_s
     );
+    println!(
+        "solver time [s]    callbacks {:.4}, linear algebra {:.4} (last solve)",
+        sol.stats.time_eval_s, sol.stats.time_linalg_s
+    );
     println!("violation knots    {:.3e}", v.max_violation_knots);
     println!(
         "violation dense    {:.3e} ({} samples)",
