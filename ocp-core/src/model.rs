@@ -749,12 +749,17 @@ impl Model {
         dyn_in.extend([self.t.clone(), self.t0.clone(), self.tf.clone()]);
         check("dynamics", &dyn_in, &self.dynamics)?;
         let path_in = self.path_symbols();
-        for c in &self.path {
-            check(
-                &format!("path constraint {}", c.name),
-                &path_in,
-                std::slice::from_ref(&c.expr),
-            )?;
+        // All path constraints in one pass (they share sub-expressions such as kinematics);
+        // one by one only to name the culprit.
+        let all: Vec<Expr> = self.path.iter().map(|c| c.expr.clone()).collect();
+        if check("path constraints", &path_in, &all).is_err() {
+            for c in &self.path {
+                check(
+                    &format!("path constraint {}", c.name),
+                    &path_in,
+                    std::slice::from_ref(&c.expr),
+                )?;
+            }
         }
         for (k, d) in self.derivatives.iter().enumerate() {
             // A derivative may use earlier derivatives only.

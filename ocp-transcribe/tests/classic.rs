@@ -166,3 +166,53 @@ fn builder_api_matches_the_issue_snippet() {
     assert!((sol.tf - 2.0).abs() < 2e-2, "tf = {}", sol.tf);
     assert!(sol.timings.total_s >= sol.timings.solve_s);
 }
+
+#[test]
+fn der_of_a_nonlinear_torque_expression() {
+    // A pendulum driven by its acceleration a: q'' = a, torque tau = a + sin(q). The torque rate
+    // der(tau) is bounded and zero at both ends. The der values must be the time derivative of
+    // the torque along the solution, for every transcription.
+    let mut ocp = Ocp::new("torque_rate");
+    let [q, w] = ocp.states(["q", "w"]);
+    let a = ocp.control("a");
+    let tf = ocp.free_final_time(0.5..=10.0, 3.0);
+    ocp.dynamics([&w, &a]);
+    let tau = &a + q.sin();
+    let dtau = ocp.der(&tau);
+    ocp.bounds(&dtau, -4.0..=4.0);
+    ocp.bounds(&a, -2.0..=2.0);
+    ocp.initial([(&q, 0.0), (&w, 0.0), (&dtau, 0.0)]);
+    ocp.final_([(&q, 1.0), (&w, 0.0), (&dtau, 0.0)]);
+    ocp.minimize(tf.clone());
+    let m = ocp.build().unwrap();
+    for (method, knots) in ALL {
+        let sol = run(&m, tr(method, knots));
+        let d = &sol.derivatives[0].values;
+        assert!(
+            d[0].abs() < 1e-6 && d[d.len() - 1].abs() < 1e-6,
+            "{method:?}"
+        );
+        assert!(d.iter().all(|v| v.abs() <= 4.0 + 1e-6));
+        // Compare with a central difference of tau(t) = a(t) + sin(q(t)) along the solution.
+        let tau_at = |t: f64| sol.value("a", t).unwrap() + sol.value("q", t).unwrap().sin();
+        let h = 1e-4 * sol.tf;
+        let mut worst = 0.0f64;
+        for (j, &t) in sol.times.iter().enumerate() {
+            // Hermite-Simpson: at the midpoints, where the interpolant is smooth.
+            let kink = method == Method::HermiteSimpson && j % 2 == 0;
+            if t - h < 0.0 || t + h > sol.tf || kink {
+                continue;
+            }
+            let fd = (tau_at(t + h) - tau_at(t - h)) / (2.0 * h);
+            worst = worst.max((fd - d[j]).abs());
+        }
+        // Measured: 4.7e-5 (CGL), 9.1e-4 (trapezoidal), 6.7e-4 (Hermite-Simpson midpoints).
+        let tol = if method == Method::ChebyshevLobatto {
+            1e-3
+        } else {
+            1e-2
+        };
+        assert!(worst < tol, "{method:?}: der(tau) off by {worst}");
+        assert!(sol.tf > 1.0 && sol.tf < 6.0, "{method:?}: tf = {}", sol.tf);
+    }
+}
