@@ -4,6 +4,8 @@
 //! the same problem and method.
 //!
 //! `cargo bench -p ocp-transcribe --bench classic` (add `-- quick` for N + 1 <= 20 only).
+//! `python3 scripts/casadi_cgl.py` runs the same CGL transcription in CasADi + Ipopt for
+//! comparison (not in CI).
 
 use std::path::Path;
 
