@@ -691,6 +691,12 @@ impl TranscribedNlp {
             }
             let mut hess_map = Vec::new();
             let used: Vec<bool> = outputs.iter().map(|o| !o.is_empty()).collect();
+            // Inputs that some used output depends on: Hessian entries outside them are zero
+            // for this instance (e.g. a check point that imposes one path constraint of many).
+            let mut deps = vec![false; kf.n_in];
+            for (&r, &k) in kf.jac.pattern.rows.iter().zip(&kf.jac.pattern.cols) {
+                deps[k] |= used[r];
+            }
             if used.iter().any(|&u| u) {
                 let mut hidx = |p: usize, q: usize| -> usize {
                     *hess_index.entry((p, q)).or_insert_with(|| {
@@ -706,6 +712,9 @@ impl TranscribedNlp {
                     .zip(&kf.hess.pattern.cols)
                     .enumerate()
                 {
+                    if !(deps[k1] && deps[k2]) {
+                        continue;
+                    }
                     for &(ca, a) in &inputs[k1].terms {
                         for &(cb, b) in &inputs[k2].terms {
                             if ca >= cb {
