@@ -154,3 +154,33 @@ fn multipliers_and_timings_are_reported() {
     assert!(t.build_s > 0.0 && t.derivatives_s > 0.0 && t.solve_s > 0.0);
     assert!(t.total_s >= t.build_s + t.derivatives_s + t.solve_s - 1e-9);
 }
+
+#[test]
+fn mesh_refinement_is_the_second_lever() {
+    // Without check points the loop raises the number of segments until the dense check passes.
+    let m = model("bryson_denham.toml");
+    let opts = SolverOptions {
+        refine: true,
+        tolerance: 1e-3,
+        points_per_round: 0,
+        ..SolverOptions::default()
+    };
+    let sol = solve(&m, &Transcription::trapezoidal(6), &opts).unwrap();
+    let knots: Vec<usize> = sol.rounds.iter().map(|r| r.knots).collect();
+    assert!(
+        knots.len() > 1 && knots.windows(2).all(|w| w[1] > w[0]),
+        "{knots:?}"
+    );
+    assert!(
+        sol.verification.max_violation_dense <= 1e-3,
+        "{:?}",
+        sol.rounds
+    );
+    assert_eq!(sol.times.len(), *knots.last().unwrap());
+    // Feasible between the knots is not yet accurate: J approaches 4 from above (4.84 at 8).
+    assert!(
+        sol.objective > 4.0 && sol.objective < 5.0,
+        "{:?}",
+        sol.rounds
+    );
+}
