@@ -389,11 +389,10 @@ pub fn load_str(text: &str, file: &str) -> Result<ProblemFile, FileError> {
     // Dynamics: one entry per state, by name.
     let dyn_table = raw.dynamics.get_ref();
     let mut f = Vec::new();
-    for (name, s, kind, at) in &declared {
+    for (name, _, kind, at) in &declared {
         if *kind != 0 {
             continue;
         }
-        let _ = s;
         let Some(value) = dyn_table.get(name) else {
             return Err(l.err_at(*at, format!("state `{name}` has no entry in [dynamics]")));
         };
@@ -529,7 +528,6 @@ fn find_key_value(text: &str, from: usize, key: &str) -> Option<usize> {
         let end = offset + line.len();
         if end > from {
             let trimmed = line.trim_start();
-            let indent = line.len() - trimmed.len();
             let k = trimmed
                 .strip_prefix('"')
                 .and_then(|r| r.strip_prefix(key))
@@ -538,7 +536,6 @@ fn find_key_value(text: &str, from: usize, key: &str) -> Option<usize> {
             if let Some(rest) = k {
                 if let Some(v) = rest.trim_start().strip_prefix('=') {
                     let val = v.trim_start();
-                    let _ = indent;
                     return Some(offset + line.len() - val.len());
                 }
             }
@@ -610,6 +607,27 @@ mayer = "tf"
         let e = err(&DI.replace("name = \"u\"", "name = \"u\"\ncolour = 3"));
         assert_eq!(e.line, 18, "{e}");
         assert!(e.message.contains("colour"), "{e}");
+    }
+
+    #[test]
+    fn special_functions_are_checked_where_they_are_used() {
+        let with = |extra: &str| format!("{DI}{extra}");
+        let e = err(&with("\n[[boundary]]\nexpr = \"der(x)\"\nequal = 0.0\n"));
+        assert_eq!((e.line, e.column), (29, 9), "{e}");
+        assert!(e.message.contains("path expression"), "{e}");
+        let e = err(&with(
+            "\n[[constraints]]\nexpr = \"final(x)\"\nupper = 1.0\n",
+        ));
+        assert!(e.message.contains("boundary constraints"), "{e}");
+        let e = err(&with(
+            "\n[[boundary]]\nexpr = \"final(x + v)\"\nequal = 0.0\n",
+        ));
+        assert!(e.message.contains("one variable name"), "{e}");
+        // And used properly they load.
+        let ok = with("\n[[define]]\nname = \"jerk\"\nexpr = \"der(u)\"\n\n[[constraints]]\nexpr = \"jerk\"\nequal = 0.0\nat = \"start\"\n\n[[boundary]]\nexpr = \"final(x) - initial(x)\"\nequal = 1.0\n");
+        let m = load_str(&ok, "ok.toml").unwrap().ocp.build().unwrap();
+        assert_eq!(m.der_vars.len(), 1);
+        assert_eq!(m.boundary.len(), 1);
     }
 
     #[test]

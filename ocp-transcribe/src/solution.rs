@@ -313,9 +313,7 @@ pub fn rk45(
             for i in 0..n {
                 y[i] = x[i] + h * (0..s).map(|j| A[s][j] * k[j][i]).sum::<f64>();
             }
-            let (head, tail) = k.split_at_mut(s);
-            let _ = head;
-            f(t + C[s] * h, &y, &mut tail[0]);
+            f(t + C[s] * h, &y, &mut k[s]);
         }
         // y holds the 5th-order solution (FSAL: stage 7 evaluated at it).
         let mut err = 0.0f64;

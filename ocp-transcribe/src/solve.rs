@@ -232,7 +232,7 @@ fn solve_from(
         } else {
             stalled += 1;
         }
-        let new = worst_samples(model, &sol, &nlp, &res.x, &sim, opts);
+        let new = worst_samples(model, &sol, &sim, opts);
         let before = check_points.len();
         check_points.extend(new);
         dedup_check_points(&mut check_points);
@@ -289,8 +289,7 @@ fn start_from(model: &Model, grid: &Grid, p: &OcpSolution) -> Vec<f64> {
         for (v, name) in names.iter().enumerate() {
             x[j * nz + v] = p.value_on(&old, name, t).unwrap_or(0.0);
         }
-        // Pseudo-states w: left 0, the solver's first iterations fix them (they are linear).
-        let _ = nd;
+        // The pseudo-states w (and d) are made consistent by the transcription.
     }
     for (i, (_, v)) in p.parameters.iter().enumerate().take(np) {
         x[grid.len() * nz + i] = *v;
@@ -646,8 +645,6 @@ pub fn verify(
 fn worst_samples(
     model: &Model,
     sol: &OcpSolution,
-    _nlp: &TranscribedNlp,
-    _x: &[f64],
     sim: &Simulator,
     opts: &SolverOptions,
 ) -> Vec<CheckPoint> {
