@@ -703,3 +703,37 @@ fn worst_samples(
     }
     out
 }
+
+impl OcpSolution {
+    /// Values of a state, control or derivative at the knots.
+    pub fn values(&self, name: &str) -> Option<&[f64]> {
+        self.states
+            .iter()
+            .chain(&self.controls)
+            .chain(&self.derivatives)
+            .find(|t| t.name == name)
+            .map(|t| t.values.as_slice())
+    }
+
+    /// Evaluates path expressions of `model` (e.g. torques, sphere distances) along the solution
+    /// at the given times, through the interpolants: `out[k][i]` is `exprs[i]` at `times[k]`.
+    pub fn evaluate(
+        &self,
+        model: &Model,
+        exprs: &[Expr],
+        times: &[f64],
+    ) -> Result<Vec<Vec<f64>>, TranscribeError> {
+        let syms = point_symbols(model);
+        let f = Function::new("evaluate", &syms, exprs)
+            .map_err(|e| TranscribeError::Ad(e.to_string()))?;
+        let grid = self.grid();
+        times
+            .iter()
+            .map(|&t| {
+                let input = point_input(model, self, &grid, t, None, syms.len());
+                f.eval(&input)
+                    .map_err(|e| TranscribeError::Ad(e.to_string()))
+            })
+            .collect()
+    }
+}

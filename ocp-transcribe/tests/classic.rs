@@ -216,3 +216,27 @@ fn der_of_a_nonlinear_torque_expression() {
         assert!(sol.tf > 1.0 && sol.tf < 6.0, "{method:?}: tf = {}", sol.tf);
     }
 }
+
+#[test]
+fn path_expressions_evaluate_along_the_solution() {
+    let mut ocp = Ocp::new("di");
+    let [x, v] = ocp.states(["x", "v"]);
+    let u = ocp.control("u");
+    let tf = ocp.free_final_time(0.1..=10.0, 2.0);
+    ocp.dynamics([&v, &u]);
+    ocp.bounds(&u, -1.0..=1.0);
+    ocp.initial([(&x, 0.0), (&v, 0.0)]);
+    ocp.final_([(&x, 1.0), (&v, 0.0)]);
+    ocp.minimize(tf.clone());
+    let m = ocp.build().unwrap();
+    let sol = run(&m, Transcription::hermite_simpson(21));
+    // Energy-like expression: x + v^2 / 2 at the knots equals the knot values.
+    let e = &x + 0.5 * v.square();
+    let vals = sol.evaluate(&m, &[e], &sol.times).unwrap();
+    let xs = sol.values("x").unwrap();
+    let vs = sol.values("v").unwrap();
+    for (j, row) in vals.iter().enumerate() {
+        assert!((row[0] - (xs[j] + 0.5 * vs[j] * vs[j])).abs() < 1e-6);
+    }
+    assert!(sol.values("nope").is_none());
+}
