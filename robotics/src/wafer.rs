@@ -9,6 +9,8 @@
 
 use ocp_ad::Expr;
 use ocp_core::{Guess, Ocp};
+use ocp_transcribe::OcpSolution;
+use serde::Serialize;
 
 use crate::error::RoboticsError;
 use crate::models::{
@@ -112,4 +114,114 @@ pub fn wafer_ocp(q0: [f64; 3], qf: [f64; 3], margin: f64) -> Result<WaferOcp, Ro
         qdd,
         jerk,
     })
+}
+
+/// Peak ratios `max |value| / limit` over a dense sampling (Table 5.1 limits).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Peaks {
+    /// Joint speed.
+    pub joint_velocity_ratio: f64,
+    /// Joint acceleration.
+    pub joint_acceleration_ratio: f64,
+    /// Joint jerk.
+    pub joint_jerk_ratio: f64,
+    /// Wafer-centre acceleration (x or y).
+    pub wafer_acceleration_ratio: f64,
+}
+
+/// A wafer-robot motion sampled densely and checked with this crate's own functions.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DenseCheck {
+    /// Peak ratios against Table 5.1.
+    pub peak: Peaks,
+    /// Smallest surface distance between a robot sphere and a corner sphere or a wall (m).
+    pub min_clearance_m: f64,
+    /// Sample times.
+    pub t: Vec<f64>,
+    /// Joint positions, velocities, accelerations and jerks at the samples (`[k][i]`).
+    pub q: Vec<[f64; 3]>,
+    /// Joint speeds.
+    pub qd: Vec<[f64; 3]>,
+    /// Joint accelerations.
+    pub qdd: Vec<[f64; 3]>,
+    /// Joint jerks.
+    pub jerk: Vec<[f64; 3]>,
+    /// Wafer-centre position (x, y).
+    pub wafer: Vec<[f64; 2]>,
+    /// Wafer-centre acceleration (x, y).
+    pub wafer_acceleration: Vec<[f64; 2]>,
+}
+
+/// Samples `f(t) -> (q, q̇, q̈, q⃛)` at `n + 1` equally spaced times on `[0, tf]` and checks
+/// the limits and clearances.
+pub fn check_dense(
+    tf: f64,
+    n: usize,
+    f: &dyn Fn(f64) -> [[f64; 3]; 4],
+) -> Result<DenseCheck, RoboticsError> {
+    let chain = wafer_robot();
+    let spheres = wafer_spheres();
+    let lim = WAFER_LIMITS;
+    let mut c = DenseCheck {
+        peak: Peaks::default(),
+        min_clearance_m: f64::INFINITY,
+        t: Vec::new(),
+        q: Vec::new(),
+        qd: Vec::new(),
+        qdd: Vec::new(),
+        jerk: Vec::new(),
+        wafer: Vec::new(),
+        wafer_acceleration: Vec::new(),
+    };
+    for k in 0..=n {
+        let t = tf * k as f64 / n as f64;
+        let [q, qd, qdd, jerk] = f(t);
+        for i in 0..3 {
+            let p = &mut c.peak;
+            p.joint_velocity_ratio = p.joint_velocity_ratio.max(qd[i].abs() / lim.velocity[i]);
+            p.joint_acceleration_ratio = p
+                .joint_acceleration_ratio
+                .max(qdd[i].abs() / lim.acceleration[i]);
+            p.joint_jerk_ratio = p.joint_jerk_ratio.max(jerk[i].abs() / lim.jerk[i]);
+        }
+        let a = wafer_acceleration(&q, &qd, &qdd)?;
+        c.peak.wafer_acceleration_ratio = c
+            .peak
+            .wafer_acceleration_ratio
+            .max(a.x.abs().max(a.y.abs()) / lim.wafer_acceleration);
+        c.min_clearance_m = c.min_clearance_m.min(spheres.clearances(&chain, &q)?.min());
+        let w = crate::models::wafer_centre(&q)?;
+        c.t.push(t);
+        c.q.push(q);
+        c.qd.push(qd);
+        c.qdd.push(qdd);
+        c.jerk.push(jerk);
+        c.wafer.push([w.x, w.y]);
+        c.wafer_acceleration.push([a.x, a.y]);
+    }
+    Ok(c)
+}
+
+/// [`check_dense`] of a solution of [`wafer_ocp`] (its interpolants).
+pub fn check_solution(sol: &OcpSolution, n: usize) -> Result<DenseCheck, RoboticsError> {
+    let get = |name: String, t: f64| -> Result<f64, RoboticsError> {
+        sol.value(&name, t)
+            .ok_or_else(|| RoboticsError::InvalidModel(format!("solution has no `{name}`")))
+    };
+    // Probe once so that a wrong solution is an error, not a panic inside the closure.
+    for v in ["q", "qd", "qdd", "jerk"] {
+        for i in 1..=3 {
+            get(format!("{v}{i}"), 0.0)?;
+        }
+    }
+    let f = |t: f64| -> [[f64; 3]; 4] {
+        let mut out = [[0.0; 3]; 4];
+        for (k, v) in ["q", "qd", "qdd", "jerk"].iter().enumerate() {
+            for i in 0..3 {
+                out[k][i] = sol.value(&format!("{v}{}", i + 1), t).unwrap_or(f64::NAN);
+            }
+        }
+        out
+    };
+    check_dense(sol.tf, n, &f)
 }

@@ -1,0 +1,549 @@
+//! `thesis`: runs the thesis examples of the robotics crate and writes a report.
+//!
+//! - `thesis wafer --case 1|2 [--knots 20] [--margin M] [--no-refine] [--json OUT] [--plot DIR]`
+//! - `thesis all --out DIR`: every example, a progress line each, a summary table, and
+//!   `DIR/index.md` with the tables and the SVG plots.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Parser, Subcommand};
+use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
+use robotics::models::{wafer_robot, wafer_spheres, WAFER_LIMITS, WAFER_LINKS};
+use robotics::pvd::wafer_baseline;
+use robotics::wafer::{check_dense, check_solution, wafer_case, wafer_ocp, DenseCheck, Peaks};
+use serde::Serialize;
+
+#[derive(Parser)]
+#[command(
+    name = "thesis",
+    about = "The examples of Zhao (2018), solved with ocp"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The wafer-handling robot of Section 5.4 (5.33)-(5.36).
+    Wafer {
+        /// Test case: 1 (to the right port) or 2 (to the left port).
+        #[arg(long, default_value_t = 1)]
+        case: u8,
+        /// Chebyshev–Gauss–Lobatto knots N + 1.
+        #[arg(long, default_value_t = 20)]
+        knots: usize,
+        /// Tighten every limit to (1 - margin) of Table 5.1.
+        #[arg(long, default_value_t = 0.0)]
+        margin: f64,
+        /// The raw knot setting of the thesis: no check points, no refinement.
+        #[arg(long)]
+        no_refine: bool,
+        /// Write the JSON result here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Write the SVG plots into this directory.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// Every example; writes OUT/index.md with tables and plots.
+    All {
+        /// Output directory.
+        #[arg(long, default_value = "report")]
+        out: PathBuf,
+    },
+}
+
+#[derive(Serialize)]
+struct WaferResult {
+    case: u8,
+    status: String,
+    objective: f64,
+    tf: f64,
+    iterations: usize,
+    solve_time_s: f64,
+    total_time_s: f64,
+    max_violation_knots: f64,
+    max_violation_dense: f64,
+    min_clearance_dense_m: f64,
+    peak: Peaks,
+    baseline_tf: f64,
+    baseline_peak: Peaks,
+    knots: usize,
+    check_points: usize,
+    times: Vec<f64>,
+    q: Vec<Vec<f64>>,
+}
+
+struct WaferRun {
+    result: WaferResult,
+    sol: OcpSolution,
+    dense: DenseCheck,
+    guess: Vec<[f64; 2]>,
+    baseline: DenseCheck,
+}
+
+fn run_wafer(case: u8, knots: usize, margin: f64, refine: bool) -> Result<WaferRun, String> {
+    let t = Instant::now();
+    let (q0, qf) = wafer_case(case).map_err(|e| e.to_string())?;
+    let w = wafer_ocp(q0, qf, margin).map_err(|e| e.to_string())?;
+    // Verified safe by default: check points until the dense violation is at most 1e-3 in the
+    // constraint's units (0.01 % of the jerk limit, 0.1 % of the wafer limit, about 1 mm of
+    // squared distance, inside the clearance ε = 5 mm).
+    let opts = SolverOptions {
+        refine,
+        tolerance: 1e-3,
+        ..Default::default()
+    };
+    let sol = w
+        .ocp
+        .solve(&Transcription::chebyshev_lobatto(knots), &opts)
+        .map_err(|e| e.to_string())?;
+    let total = t.elapsed().as_secs_f64();
+    let dense = check_solution(&sol, 4000).map_err(|e| e.to_string())?;
+    let base = wafer_baseline(&q0, &qf).map_err(|e| e.to_string())?;
+    let baseline = check_dense(base.tf, 4000, &|t| {
+        let s = base.sample(t);
+        let a = |v: &Vec<f64>| [v[0], v[1], v[2]];
+        [a(&s[0]), a(&s[1]), a(&s[2]), a(&s[3])]
+    })
+    .map_err(|e| e.to_string())?;
+    let guess = (0..=200)
+        .map(|k| {
+            let s = k as f64 / 200.0;
+            let q: Vec<f64> = (0..3).map(|i| q0[i] + s * (qf[i] - q0[i])).collect();
+            let c = robotics::models::wafer_centre(&q).map(|c| [c.x, c.y]);
+            c.unwrap_or([f64::NAN; 2])
+        })
+        .collect();
+    let q = (0..sol.times.len())
+        .map(|j| (0..3).map(|i| sol.states[i].values[j]).collect())
+        .collect();
+    let result = WaferResult {
+        case,
+        status: format!("{:?}", sol.status),
+        objective: sol.objective,
+        tf: sol.tf,
+        iterations: sol.iterations,
+        solve_time_s: sol.timings.solve_s,
+        total_time_s: total,
+        max_violation_knots: sol.verification.max_violation_knots,
+        max_violation_dense: sol.verification.max_violation_dense,
+        min_clearance_dense_m: dense.min_clearance_m,
+        peak: dense.peak,
+        baseline_tf: base.tf,
+        baseline_peak: baseline.peak,
+        knots: sol.times.len(),
+        check_points: sol.check_points.len(),
+        times: sol.times.clone(),
+        q,
+    };
+    Ok(WaferRun {
+        result,
+        sol,
+        dense,
+        guess,
+        baseline,
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// SVG plots
+
+const COLORS: [&str; 4] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"];
+
+/// A line plot of several series with optional ± limits and knot markers.
+fn line_plot(
+    title: &str,
+    ylabel: &str,
+    series: &[(String, Vec<f64>, Vec<f64>)],
+    limits: &[f64],
+    knots: &[f64],
+) -> String {
+    let (w, h, m) = (720.0, 360.0, 60.0);
+    let t_max = series
+        .iter()
+        .flat_map(|s| s.1.iter())
+        .fold(0.0f64, |a, &b| a.max(b))
+        .max(1e-9);
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for s in series {
+        for &v in &s.2 {
+            if v.is_finite() {
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        }
+    }
+    for &l in limits {
+        lo = lo.min(-l);
+        hi = hi.max(l);
+    }
+    if hi.is_nan() || lo.is_nan() || hi <= lo {
+        lo -= 1.0;
+        hi += 1.0;
+    }
+    let pad = 0.05 * (hi - lo);
+    let (lo, hi) = (lo - pad, hi + pad);
+    let px = |t: f64| m + (w - 1.4 * m) * t / t_max;
+    let py = |v: f64| h - m - (h - 1.7 * m) * (v - lo) / (hi - lo);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="20" text-anchor="middle" font-size="14">{title}</text>"#,
+        w / 2.0
+    );
+    let _ = writeln!(
+        s,
+        r#"<line x1="{m}" y1="{}" x2="{}" y2="{}" stroke="black"/>"#,
+        h - m,
+        w - 0.4 * m,
+        h - m
+    );
+    let _ = writeln!(
+        s,
+        r#"<line x1="{m}" y1="{}" x2="{m}" y2="{}" stroke="black"/>"#,
+        h - m,
+        0.7 * m
+    );
+    for k in 0..=4 {
+        let v = lo + (hi - lo) * k as f64 / 4.0;
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="{}" text-anchor="end">{v:.3}</text>"#,
+            m - 4.0,
+            py(v) + 4.0
+        );
+        let t = t_max * k as f64 / 4.0;
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="{}" text-anchor="middle">{t:.2}</text>"#,
+            px(t),
+            h - m + 16.0
+        );
+    }
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="{}" text-anchor="middle">t (s)</text>"#,
+        w / 2.0,
+        h - 18.0
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="14" y="{}" transform="rotate(-90 14 {})" text-anchor="middle">{ylabel}</text>"#,
+        h / 2.0,
+        h / 2.0
+    );
+    for &l in limits {
+        for v in [l, -l] {
+            let _ = writeln!(
+                s,
+                r#"<line x1="{m}" y1="{y}" x2="{}" y2="{y}" stroke="gray" stroke-dasharray="5,4"/>"#,
+                w - 0.4 * m,
+                y = py(v)
+            );
+        }
+    }
+    for (k, (name, ts, vs)) in series.iter().enumerate() {
+        let c = COLORS[k % COLORS.len()];
+        let pts: Vec<String> = ts
+            .iter()
+            .zip(vs)
+            .map(|(t, v)| format!("{:.2},{:.2}", px(*t), py(*v)))
+            .collect();
+        let _ = writeln!(
+            s,
+            r#"<polyline fill="none" stroke="{c}" stroke-width="1.5" points="{}"/>"#,
+            pts.join(" ")
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="{}" fill="{c}">{name}</text>"#,
+            w - 1.3 * m,
+            0.7 * m + 14.0 * (k as f64 + 1.0)
+        );
+        // Knot markers on the interpolant.
+        for &tk in knots {
+            let j = ts
+                .partition_point(|&t| t < tk)
+                .min(ts.len().saturating_sub(1));
+            if let Some(v) = vs.get(j) {
+                let _ = writeln!(
+                    s,
+                    r#"<circle cx="{:.2}" cy="{:.2}" r="2.5" fill="{c}"/>"#,
+                    px(tk),
+                    py(*v)
+                );
+            }
+        }
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The workspace (box, corner spheres) with wafer-centre paths and the robot's spheres at a few
+/// instants of the optimal motion.
+fn workspace_plot(title: &str, paths: &[(&str, &[[f64; 2]])], snapshots: &[[f64; 3]]) -> String {
+    let (w, h) = (700.0, 460.0);
+    let scale = 420.0; // px per m
+    let px = |x: f64| w / 2.0 + scale * x;
+    let py = |y: f64| h / 2.0 + 10.0 - scale * y;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="18" text-anchor="middle" font-size="14">{title}</text>"#,
+        w / 2.0
+    );
+    let model = wafer_spheres();
+    if let Some(b) = &model.workspace {
+        let _ = writeln!(
+            s,
+            r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="black"/>"#,
+            px(b.lower[0]),
+            py(b.upper[1]),
+            scale * (b.upper[0] - b.lower[0]),
+            scale * (b.upper[1] - b.lower[1])
+        );
+    }
+    for o in &model.obstacles {
+        let _ = writeln!(
+            s,
+            r##"<circle cx="{}" cy="{}" r="{}" fill="#ddd" stroke="gray"/>"##,
+            px(o.center[0]),
+            py(o.center[1]),
+            scale * o.radius
+        );
+    }
+    let chain = wafer_robot();
+    for q in snapshots {
+        if let Ok(poses) = robotics::kinematics::link_poses(&chain, q) {
+            for (c, sp) in model.centres(&poses).iter().zip(&model.robot) {
+                let _ = writeln!(
+                    s,
+                    r##"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" fill="none" stroke="#999" stroke-width="0.8"/>"##,
+                    px(c.x),
+                    py(c.y),
+                    scale * sp.radius
+                );
+            }
+            let mut pts = vec![format!("{:.1},{:.1}", px(0.0), py(0.0))];
+            for (i, p) in poses.iter().enumerate() {
+                let tip = if i == 2 {
+                    p.apply(&robotics::spatial::Vec3::new(WAFER_LINKS[2], 0.0, 0.0))
+                } else {
+                    poses[i + 1].pos.clone()
+                };
+                pts.push(format!("{:.1},{:.1}", px(tip.x), py(tip.y)));
+            }
+            let _ = writeln!(
+                s,
+                r#"<polyline fill="none" stroke="black" stroke-width="2" points="{}"/>"#,
+                pts.join(" ")
+            );
+        }
+    }
+    for (k, (name, path)) in paths.iter().enumerate() {
+        let c = COLORS[k % COLORS.len()];
+        let pts: Vec<String> = path
+            .iter()
+            .map(|p| format!("{:.1},{:.1}", px(p[0]), py(p[1])))
+            .collect();
+        let dash = if k == 0 {
+            r#" stroke-dasharray="6,4""#
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            s,
+            r#"<polyline fill="none" stroke="{c}" stroke-width="2"{dash} points="{}"/>"#,
+            pts.join(" ")
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="12" y="{}" fill="{c}">{name}</text>"#,
+            40.0 + 16.0 * k as f64
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+fn write(path: &Path, text: &str) -> Result<(), String> {
+    std::fs::write(path, text).map_err(|e| format!("writing {}: {e}", path.display()))
+}
+
+/// Writes the Fig. 5.8-5.12 analogues; returns the file names.
+fn wafer_plots(run: &WaferRun, dir: &Path) -> Result<Vec<String>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+    let case = run.result.case;
+    let d = &run.dense;
+    let lim = WAFER_LIMITS;
+    let knots = &run.sol.times;
+    let mut files = Vec::new();
+    let snaps: Vec<[f64; 3]> = (0..=4).map(|k| d.q[(d.q.len() - 1) * k / 4]).collect();
+    let name = format!("wafer{case}_path.svg");
+    let base_path = &run.baseline.wafer;
+    write(
+        &dir.join(&name),
+        &workspace_plot(
+            &format!("Wafer robot, test case {case}: wafer-centre paths"),
+            &[
+                ("initial guess (straight joint line)", &run.guess),
+                ("optimal", &d.wafer),
+                ("PVD baseline", base_path),
+            ],
+            &snaps,
+        ),
+    )?;
+    files.push(name);
+    for (key, label, unit, rows, limit) in [
+        ("velocity", "joint velocity", "rad/s", &d.qd, lim.velocity),
+        (
+            "acceleration",
+            "joint acceleration",
+            "rad/s²",
+            &d.qdd,
+            lim.acceleration,
+        ),
+        ("jerk", "joint jerk", "rad/s³", &d.jerk, lim.jerk),
+    ] {
+        let series: Vec<(String, Vec<f64>, Vec<f64>)> = (0..3)
+            .map(|i| {
+                (
+                    format!("joint {} (limit ±{})", i + 1, limit[i]),
+                    d.t.clone(),
+                    rows.iter().map(|r| r[i]).collect(),
+                )
+            })
+            .collect();
+        let mut ls: Vec<f64> = limit.to_vec();
+        ls.dedup();
+        let name = format!("wafer{case}_{key}.svg");
+        write(
+            &dir.join(&name),
+            &line_plot(
+                &format!("Test case {case}: {label}"),
+                unit,
+                &series,
+                &ls,
+                knots,
+            ),
+        )?;
+        files.push(name);
+    }
+    let series: Vec<(String, Vec<f64>, Vec<f64>)> = ["x", "y"]
+        .iter()
+        .enumerate()
+        .map(|(k, a)| {
+            (
+                format!("wafer {a}''"),
+                d.t.clone(),
+                d.wafer_acceleration.iter().map(|r| r[k]).collect(),
+            )
+        })
+        .collect();
+    let name = format!("wafer{case}_wafer_acceleration.svg");
+    write(
+        &dir.join(&name),
+        &line_plot(
+            &format!("Test case {case}: wafer-centre acceleration"),
+            "m/s²",
+            &series,
+            &[lim.wafer_acceleration],
+            knots,
+        ),
+    )?;
+    files.push(name);
+    Ok(files)
+}
+
+fn summary_line(r: &WaferResult) -> String {
+    format!(
+        "wafer case {}: {} t_f = {:.4} s (baseline {:.4} s), {} iterations, {} check points, total {:.3} s, dense violation {:.2e}, clearance {:.4} m, peaks v {:.3} a {:.3} j {:.3} wafer {:.3}",
+        r.case, r.status, r.tf, r.baseline_tf, r.iterations, r.check_points, r.total_time_s, r.max_violation_dense,
+        r.min_clearance_dense_m, r.peak.joint_velocity_ratio, r.peak.joint_acceleration_ratio, r.peak.joint_jerk_ratio, r.peak.wafer_acceleration_ratio
+    )
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let res: Result<(), String> = match cli.command {
+        Command::Wafer {
+            case,
+            knots,
+            margin,
+            no_refine,
+            json,
+            plot,
+        } => (|| -> Result<(), String> {
+            let run = run_wafer(case, knots, margin, !no_refine)?;
+            println!("{}", summary_line(&run.result));
+            if let Some(p) = json {
+                let text = serde_json::to_string_pretty(&run.result).map_err(|e| e.to_string())?;
+                write(&p, &text)?;
+            }
+            if let Some(dir) = plot {
+                wafer_plots(&run, &dir)?;
+            }
+            Ok(())
+        })(),
+        Command::All { out } => (|| -> Result<(), String> {
+            std::fs::create_dir_all(&out)
+                .map_err(|e| format!("creating {}: {e}", out.display()))?;
+            let mut md = String::from("# Thesis examples (Zhao 2018), solved with ocp\n\n");
+            md.push_str("## Wafer-handling robot (Section 5.4)\n\n");
+            md.push_str("Our stand-in geometry (robot-models.md); limits of Table 5.1. Verified: check points until the dense violation is at most 1e-3 in each constraint's units. Raw: N + 1 = 20 knots only, as the thesis.\n\n");
+            md.push_str("| case | setting | status | t_f (s) | PVD baseline t_f (s) | iterations | check points | total (s) | dense violation | min clearance (m) | peak v | peak a | peak jerk | peak wafer acc |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+            let mut plots = Vec::new();
+            for case in [1u8, 2] {
+                for refine in [true, false] {
+                    let run = run_wafer(case, 20, 0.0, refine)?;
+                    let r = &run.result;
+                    println!("{}{}", summary_line(r), if refine { "" } else { " [raw]" });
+                    let _ = writeln!(md, "| {} | {} | {} | {:.4} | {:.4} | {} | {} | {:.3} | {:.2e} | {:.4} | {:.3} | {:.3} | {:.3} | {:.3} |",
+                        case, if refine { "verified" } else { "raw (20 knots)" }, r.status, r.tf, r.baseline_tf, r.iterations, r.check_points, r.total_time_s, r.max_violation_dense, r.min_clearance_dense_m,
+                        r.peak.joint_velocity_ratio, r.peak.joint_acceleration_ratio, r.peak.joint_jerk_ratio, r.peak.wafer_acceleration_ratio);
+                    let text = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
+                    write(
+                        &out.join(format!(
+                            "wafer{case}{}.json",
+                            if refine { "" } else { "_raw" }
+                        )),
+                        &text,
+                    )?;
+                    if refine {
+                        plots.extend(wafer_plots(&run, &out)?);
+                    }
+                }
+            }
+            md.push_str("\nThe thesis reports t_f ≈ 2.8 s (case 1) and 2.1 s (case 2) for its own (unpublished) geometry; the numbers above are for our stand-in robot, so compare the shape of the result, not t_f. Peaks are max |value| / limit over 4001 samples; the PVD baseline is the straight joint path bent through one via point, timed optimally within the 7-phase S-curve family.\n\n");
+            for p in &plots {
+                let _ = writeln!(md, "![{p}]({p})\n");
+            }
+            write(&out.join("index.md"), &md)?;
+            println!("wrote {}", out.join("index.md").display());
+            Ok(())
+        })(),
+    };
+    match res {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
