@@ -84,3 +84,50 @@ fn wafer_problem_solves_at_20_knots_and_beats_the_baseline() {
         );
     }
 }
+
+/// The default (verified) setting: check points until the dense violation is small; then this
+/// crate's own dense sampling finds every limit met within 2 % and the spheres clear by ε
+/// (the issue asks for at most 1 mm into a sphere).
+#[test]
+fn verified_wafer_solution_is_safe_between_knots() {
+    use ocp_transcribe::{Solve, SolverOptions, Transcription};
+    use robotics::wafer::check_solution;
+    let (q0, qf) = wafer_case(1).unwrap();
+    let w = wafer_ocp(q0, qf, 0.0).unwrap();
+    let opts = SolverOptions {
+        refine: true,
+        tolerance: 1e-3,
+        ..Default::default()
+    };
+    let sol = w
+        .ocp
+        .solve(&Transcription::chebyshev_lobatto(20), &opts)
+        .unwrap();
+    assert!(sol.status.is_success(), "{:?}", sol.status);
+    let raw = {
+        let opts = SolverOptions::default();
+        w.ocp
+            .solve(&Transcription::chebyshev_lobatto(20), &opts)
+            .unwrap()
+    };
+    let c = check_solution(&sol, 4000).unwrap();
+    let r = check_solution(&raw, 4000).unwrap();
+    println!(
+        "verified: tf {:.4} peaks {:?} clearance {:.4}; raw: tf {:.4} peaks {:?}",
+        sol.tf, c.peak, c.min_clearance_m, raw.tf, r.peak
+    );
+    let p = c.peak;
+    for v in [
+        p.joint_velocity_ratio,
+        p.joint_acceleration_ratio,
+        p.joint_jerk_ratio,
+        p.wafer_acceleration_ratio,
+    ] {
+        assert!(v <= 1.02, "{p:?}");
+    }
+    assert!(c.min_clearance_m >= -1e-3);
+    // The raw knot solution overshoots the jerk limit between knots (bang-bang jerk), and the
+    // verified one pays for safety with a slightly longer motion.
+    assert!(r.peak.joint_jerk_ratio > 1.05, "{:?}", r.peak);
+    assert!(sol.tf >= raw.tf - 1e-9);
+}
