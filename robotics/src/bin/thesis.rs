@@ -268,8 +268,8 @@ fn line_plot(
         let _ = writeln!(
             s,
             r#"<text x="{}" y="{}" fill="{c}">{name}</text>"#,
-            w - 1.3 * m,
-            0.7 * m + 14.0 * (k as f64 + 1.0)
+            m + 10.0 + 200.0 * k as f64,
+            0.7 * m - 6.0
         );
         // Knot markers on the interpolant.
         for &tk in knots {
@@ -374,8 +374,8 @@ fn workspace_plot(title: &str, paths: &[(&str, &[[f64; 2]])], snapshots: &[[f64;
         );
         let _ = writeln!(
             s,
-            r#"<text x="12" y="{}" fill="{c}">{name}</text>"#,
-            40.0 + 16.0 * k as f64
+            r#"<text x="{}" y="40" text-anchor="middle" fill="{c}">{name}</text>"#,
+            w / 2.0 - 220.0 + 220.0 * k as f64
         );
     }
     s.push_str("</svg>\n");

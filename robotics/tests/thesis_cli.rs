@@ -1,0 +1,74 @@
+//! The `thesis` command: `wafer --no-refine` writes the JSON the issue specifies and the plots;
+//! bad arguments fail with a message instead of a panic.
+
+use std::process::Command;
+
+#[test]
+fn thesis_wafer_writes_json_and_plots() {
+    let dir = std::env::temp_dir().join(format!("thesis_cli_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("w.json");
+    let out = Command::new(env!("CARGO_BIN_EXE_thesis"))
+        .args(["wafer", "--case", "2", "--no-refine", "--json"])
+        .arg(&json)
+        .arg("--plot")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    for key in [
+        "status",
+        "objective",
+        "tf",
+        "iterations",
+        "solve_time_s",
+        "total_time_s",
+        "max_violation_knots",
+        "max_violation_dense",
+        "min_clearance_dense_m",
+        "peak",
+        "baseline_tf",
+        "knots",
+        "times",
+        "q",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    for key in [
+        "joint_velocity_ratio",
+        "joint_acceleration_ratio",
+        "joint_jerk_ratio",
+        "wafer_acceleration_ratio",
+    ] {
+        assert!(v["peak"][key].as_f64().unwrap() > 0.0);
+    }
+    assert_eq!(v["knots"].as_u64(), Some(20));
+    assert_eq!(v["q"].as_array().unwrap().len(), 20);
+    assert!(v["tf"].as_f64().unwrap() < v["baseline_tf"].as_f64().unwrap());
+    for f in [
+        "wafer2_path.svg",
+        "wafer2_velocity.svg",
+        "wafer2_acceleration.svg",
+        "wafer2_jerk.svg",
+        "wafer2_wafer_acceleration.svg",
+    ] {
+        let text = std::fs::read_to_string(dir.join(f)).unwrap();
+        assert!(
+            text.starts_with("<svg") && text.trim_end().ends_with("</svg>"),
+            "{f}"
+        );
+    }
+    let bad = Command::new(env!("CARGO_BIN_EXE_thesis"))
+        .args(["wafer", "--case", "7"])
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("case 7"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
