@@ -164,10 +164,12 @@ def opcodes():
 
 def rosen_chain(n=2000):
     """The chained Rosenbrock function with one named Expression per term (V segments):
-    f = sum 100 e_i^2 + (1 - x_i)^2, e_i = x_{i+1} - x_i^2; f* = 0 at x = 1."""
+    f = sum 100 e_i^2 + (1 - x_i)^2, e_i = x_{i+1} - x_i^2; f* = 0 at x = 1. Started at
+    x_i = (i + 1) / (n + 1) as CUTEst's GENROSE (the alternating -1.2, 1 start of the decoupled
+    extended Rosenbrock leads to the chained function's other local minimum, f = 3.98662)."""
     m = pe.ConcreteModel()
     m.I = pe.RangeSet(0, n - 1)
-    m.x = pe.Var(m.I, initialize=lambda m, i: -1.2 if i % 2 == 0 else 1.0, bounds=(-5, 5))
+    m.x = pe.Var(m.I, initialize=lambda m, i: (i + 1) / (n + 1), bounds=(-5, 5))
     m.e = pe.Expression(pe.RangeSet(0, n - 2), rule=lambda m, i: m.x[i + 1] - m.x[i] ** 2)
     m.obj = pe.Objective(expr=sum(100 * m.e[i] ** 2 + (1 - m.x[i]) ** 2 for i in range(n - 1)))
     return m, 0.0
