@@ -159,6 +159,13 @@ def opcodes():
     m.c1 = pe.Constraint(expr=g1 == v1)
     m.c2 = pe.Constraint(expr=g2 >= v2 - 1.0)
     m.c3 = pe.Constraint(expr=pe.inequality(-1.0, x[0] + x[1] - x[4], 5.0))
+    # Exported suffixes (S segments; the reader skips them): integer on variables, real on
+    # constraints.
+    m.priority = pe.Suffix(direction=pe.Suffix.EXPORT, datatype=pe.Suffix.INT)
+    m.priority[x[0]] = 3
+    m.priority[x[4]] = 1
+    m.weight = pe.Suffix(direction=pe.Suffix.EXPORT, datatype=pe.Suffix.FLOAT)
+    m.weight[m.c1] = 0.5
     return m, 0.0
 
 

@@ -8,6 +8,11 @@ g3 1 1 0	# problem unknown
  13 6 	# nonzeros in Jacobian, obj. gradient
  3 4	# max name lengths: constraints, variables
  0 0 0 0 0	# common exprs: b,c,o,c1,o1
+S0 2 priority
+0 3
+4 1
+S5 1 weight
+0 0.5
 C0	#c1
 o54	# sumlist
 3	# (n)
