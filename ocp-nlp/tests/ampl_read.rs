@@ -184,3 +184,26 @@ fn jacobian_sparsity_matches_the_k_segment() {
         assert_eq!(jac.pattern.nnz(), m.header.nzc, "{name}");
     }
 }
+
+#[test]
+fn crlf_line_ends_and_short_header_lines_read_alike() {
+    let text = std::fs::read_to_string(data("hs071.nl")).unwrap();
+    // AMPL itself writes header line 3 with two numbers only.
+    let variant = text
+        .replacen(" 2 1 0 0 0 0\t#", " 2 1\t#", 1)
+        .replace('\n', "\r\n");
+    let a = read("hs071", false);
+    let b = ocp_nlp::ampl::read_nl(variant.as_bytes(), &ReadOptions::default()).unwrap();
+    assert_eq!(a.x_lower, b.x_lower);
+    assert_eq!(a.g_upper, b.g_upper);
+    assert_eq!(a.x0, b.x0);
+    let outs = |m: &NlModel| {
+        let mut o = vec![m.objectives[0].expr.clone()];
+        o.extend(m.constraints.iter().cloned());
+        Function::new("f", &m.x, &o)
+            .unwrap()
+            .eval(&[1.5, 2.5, 3.5, 4.5])
+            .unwrap()
+    };
+    assert_eq!(outs(&a), outs(&b));
+}
