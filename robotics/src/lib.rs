@@ -32,6 +32,7 @@ pub mod model;
 pub mod models;
 pub mod pvd;
 pub mod scalar;
+pub mod shaping;
 pub mod sixaxis;
 pub mod spatial;
 pub mod urdf;
