@@ -26,6 +26,7 @@ pub mod collision;
 pub mod drives;
 pub mod dynamics;
 pub mod error;
+pub mod flexible;
 pub mod ik;
 pub mod kinematics;
 pub mod model;
