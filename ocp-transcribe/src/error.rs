@@ -32,6 +32,9 @@ pub enum TranscribeError {
         /// Given.
         got: usize,
     },
+    /// A previous solution that cannot seed a warm start.
+    #[error("invalid warm start: {0}")]
+    InvalidWarmStart(String),
     /// The transcribed problem is infeasible by construction.
     #[error("infeasible: {0}")]
     Infeasible(String),

@@ -227,9 +227,51 @@ impl OcpSolution {
         serde_json::to_string_pretty(self)
     }
 
-    /// Reads a solution written by [`OcpSolution::to_json`].
-    pub fn from_json(text: &str) -> Result<OcpSolution, serde_json::Error> {
-        serde_json::from_str(text)
+    /// Reads a solution written by [`OcpSolution::to_json`] and checks that its grid and
+    /// trajectories are consistent (so that interpolating it cannot fail).
+    pub fn from_json(text: &str) -> Result<OcpSolution, String> {
+        let sol: OcpSolution = serde_json::from_str(text).map_err(|e| e.to_string())?;
+        sol.check()?;
+        Ok(sol)
+    }
+
+    /// Consistency of grid, mesh and trajectory lengths.
+    pub fn check(&self) -> Result<(), String> {
+        let n = self.s.len();
+        if n < 2 || self.times.len() != n {
+            return Err(format!(
+                "a solution needs at least 2 grid points and their times, got {n}"
+            ));
+        }
+        let mesh_ok = match self.method {
+            Method::ChebyshevLobatto => true,
+            Method::Trapezoidal => self.mesh.len() == n,
+            Method::HermiteSimpson => self.mesh.len() >= 2 && 2 * self.mesh.len() - 1 == n,
+        };
+        if !mesh_ok {
+            return Err(format!(
+                "mesh of {} points does not fit {n} grid points",
+                self.mesh.len()
+            ));
+        }
+        for t in self
+            .states
+            .iter()
+            .chain(&self.controls)
+            .chain(&self.derivatives)
+        {
+            if t.values.len() != n || !(t.rates.is_empty() || t.rates.len() == n) {
+                return Err(format!(
+                    "trajectory {} has {} values for {n} grid points",
+                    t.name,
+                    t.values.len()
+                ));
+            }
+        }
+        if !(self.t0.is_finite() && self.tf.is_finite() && self.tf > self.t0) {
+            return Err(format!("invalid time interval [{}, {}]", self.t0, self.tf));
+        }
+        Ok(())
     }
 }
 

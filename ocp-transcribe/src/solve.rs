@@ -157,6 +157,9 @@ pub fn solve_warm(
     opts: &SolverOptions,
     previous: &OcpSolution,
 ) -> Result<OcpSolution, TranscribeError> {
+    previous
+        .check()
+        .map_err(TranscribeError::InvalidWarmStart)?;
     solve_from(model, tr, opts, Some(previous))
 }
 
@@ -311,7 +314,7 @@ fn start_from(model: &Model, grid: &Grid, p: &OcpSolution) -> Vec<f64> {
 
 /// Multipliers carried over row by row (new rows start at 0) when the grid is unchanged.
 fn warm_start(nlp: &TranscribedNlp, p: &OcpSolution) -> Option<WarmStart> {
-    if p.nlp.x.len() != nlp.n() || p.s.len() != nlp.grid.len() {
+    if p.nlp.x.len() != nlp.n() || p.s.len() != nlp.grid.len() || p.method != nlp.grid.method {
         return None;
     }
     // Scaled x: the solution stores physical values in `x`; convert.

@@ -184,3 +184,29 @@ fn mesh_refinement_is_the_second_lever() {
         sol.rounds
     );
 }
+
+#[test]
+fn inconsistent_solution_files_are_rejected_not_panicked_on() {
+    let m = model("double_integrator.toml");
+    let sol = solve(
+        &m,
+        &Transcription::trapezoidal(11),
+        &SolverOptions::default(),
+    )
+    .unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&sol.to_json().unwrap()).unwrap();
+    v["states"][0]["values"] = serde_json::json!([0.0, 1.0]);
+    assert!(OcpSolution::from_json(&v.to_string())
+        .unwrap_err()
+        .contains("trajectory x"));
+    assert!(OcpSolution::from_json("{").is_err());
+    let mut bad = sol.clone();
+    bad.mesh.clear();
+    assert!(solve_warm(
+        &m,
+        &Transcription::trapezoidal(11),
+        &SolverOptions::default(),
+        &bad
+    )
+    .is_err());
+}
