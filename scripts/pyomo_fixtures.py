@@ -159,15 +159,24 @@ def opcodes():
     m.c1 = pe.Constraint(expr=g1 == v1)
     m.c2 = pe.Constraint(expr=g2 >= v2 - 1.0)
     m.c3 = pe.Constraint(expr=pe.inequality(-1.0, x[0] + x[1] - x[4], 5.0))
+    # Exported suffixes (S segments; the reader skips them): integer on variables, real on
+    # constraints.
+    m.priority = pe.Suffix(direction=pe.Suffix.EXPORT, datatype=pe.Suffix.INT)
+    m.priority[x[0]] = 3
+    m.priority[x[4]] = 1
+    m.weight = pe.Suffix(direction=pe.Suffix.EXPORT, datatype=pe.Suffix.FLOAT)
+    m.weight[m.c1] = 0.5
     return m, 0.0
 
 
 def rosen_chain(n=2000):
     """The chained Rosenbrock function with one named Expression per term (V segments):
-    f = sum 100 e_i^2 + (1 - x_i)^2, e_i = x_{i+1} - x_i^2; f* = 0 at x = 1."""
+    f = sum 100 e_i^2 + (1 - x_i)^2, e_i = x_{i+1} - x_i^2; f* = 0 at x = 1. Started at
+    x_i = (i + 1) / (n + 1) as CUTEst's GENROSE (the alternating -1.2, 1 start of the decoupled
+    extended Rosenbrock leads to the chained function's other local minimum, f = 3.98662)."""
     m = pe.ConcreteModel()
     m.I = pe.RangeSet(0, n - 1)
-    m.x = pe.Var(m.I, initialize=lambda m, i: -1.2 if i % 2 == 0 else 1.0, bounds=(-5, 5))
+    m.x = pe.Var(m.I, initialize=lambda m, i: (i + 1) / (n + 1), bounds=(-5, 5))
     m.e = pe.Expression(pe.RangeSet(0, n - 2), rule=lambda m, i: m.x[i + 1] - m.x[i] ** 2)
     m.obj = pe.Objective(expr=sum(100 * m.e[i] ** 2 + (1 - m.x[i]) ** 2 for i in range(n - 1)))
     return m, 0.0
