@@ -631,6 +631,24 @@ mayer = "tf"
     }
 
     #[test]
+    fn documented_variable_keys_load() {
+        let text = DI
+            .replace("initial = 0.0\nfinal = 1.0", "initial = 0.0\nfinal = [0.9, 1.1]\nguess = [0.0, 1.0]\nscale = 2.0")
+            .replace("name = \"v\"\ninitial = 0.0", "name = \"v\"\nguess = { via = [[0.0, 0.0], [0.5, 1.0], [1.0, 0.0]] }\ninitial = 0.0")
+            .replace("upper = 1.0\n", "upper = 1.0\nguess = 0.25\n");
+        let m = load_str(&text, "keys.toml").unwrap().ocp.build().unwrap();
+        let x = m.variable("x").unwrap();
+        assert_eq!(x.final_, Bounds::new(0.9, 1.1));
+        assert_eq!(x.guess, Some(Guess::Linear(0.0, 1.0)));
+        assert_eq!(x.scale, 2.0);
+        assert_eq!(
+            m.variable("v").unwrap().guess,
+            Some(Guess::Via(vec![(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)]))
+        );
+        assert_eq!(m.variable("u").unwrap().guess, Some(Guess::Constant(0.25)));
+    }
+
+    #[test]
     fn semantic_errors_are_typed() {
         let e = err(&DI.replace("lower = -1.0", "lower = 2.0"));
         assert!(e.message.contains("lower = 2 > upper = 1"), "{e}");
