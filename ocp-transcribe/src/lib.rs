@@ -47,4 +47,4 @@ pub use error::TranscribeError;
 pub use grid::{Grid, Method};
 pub use nlp::{CheckPoint, TranscribedNlp};
 pub use solution::{OcpSolution, Timings, Verification};
-pub use solve::{solve, solve_warm, Solve, SolverOptions, Transcription};
+pub use solve::{solve, solve_warm, RunningCost, Solve, SolverOptions, Transcription};

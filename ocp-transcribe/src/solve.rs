@@ -78,6 +78,21 @@ pub struct SolverOptions {
     pub max_knots: usize,
     /// Dense samples per grid point in the verification.
     pub dense_factor: usize,
+    /// How the running cost `int L dt` is discretised.
+    pub running_cost: RunningCost,
+}
+
+/// Discretisation of the running (Lagrange) cost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RunningCost {
+    /// The method's quadrature, e.g. Clenshaw–Curtis (5.22) for pseudospectral (the default).
+    #[default]
+    Quadrature,
+    /// An extra state `c' = L`, `c(t0) = 0`, with `c(tf)` added to the Mayer cost. With
+    /// pseudospectral collocation this keeps spectral accuracy where Clenshaw–Curtis (exact to
+    /// degree N only) limits it; the state appears in the solution as `running_cost`.
+    State,
 }
 
 impl Default for SolverOptions {
@@ -92,6 +107,7 @@ impl Default for SolverOptions {
             mesh_refinement: true,
             max_knots: 200,
             dense_factor: 20,
+            running_cost: RunningCost::Quadrature,
         }
     }
 }
@@ -149,6 +165,44 @@ pub fn solve(
     solve_from(model, tr, opts, None)
 }
 
+/// The model with its running cost moved into an extra state (see [`RunningCost::State`]).
+pub fn running_cost_as_state(model: &Model) -> Model {
+    if model.lagrange.as_constant() == Some(0.0) {
+        return model.clone();
+    }
+    let mut m = model.clone();
+    let mut name = "running_cost".to_string();
+    while m.variable(&name).is_some() {
+        name.push('_');
+    }
+    let ns = m.states.len();
+    m.states.push(ocp_core::Variable {
+        name: name.clone(),
+        symbol: Expr::symbol(&name),
+        kind: ocp_core::Kind::State,
+        bounds: ocp_core::Bounds::FREE,
+        initial: ocp_core::Bounds::fixed(0.0),
+        final_: ocp_core::Bounds::FREE,
+        scale: 1.0,
+        guess: None,
+    });
+    m.dynamics.push(m.lagrange.clone());
+    for e in &mut m.endpoints {
+        if e.grid_index >= ns {
+            e.grid_index += 1;
+        }
+    }
+    let end = Expr::symbol(&format!("final({name})"));
+    m.endpoints.push(ocp_core::model::Endpoint {
+        symbol: end.clone(),
+        grid_index: ns,
+        at_final: true,
+    });
+    m.mayer = &m.mayer + &end;
+    m.lagrange = Expr::constant(0.0);
+    m
+}
+
 /// [`solve`] warm-started from a previous solution (same transcription: its NLP iterate and
 /// multipliers; otherwise its interpolated trajectories).
 pub fn solve_warm(
@@ -170,6 +224,14 @@ fn solve_from(
     previous: Option<&OcpSolution>,
 ) -> Result<OcpSolution, TranscribeError> {
     let t_total = Instant::now();
+    let transformed;
+    let model = match opts.running_cost {
+        RunningCost::Quadrature => model,
+        RunningCost::State => {
+            transformed = running_cost_as_state(model);
+            &transformed
+        }
+    };
     let mut timings = Timings::default();
     let mut tr = *tr;
     let mut check_points = uniform_check_points(model, opts.check_points);

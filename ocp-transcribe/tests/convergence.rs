@@ -89,3 +89,26 @@ fn hermite_simpson_is_fourth_order() {
         assert!((order - 4.0).abs() < 0.4, "order {order}: {e:?}");
     }
 }
+
+#[test]
+fn pseudospectral_with_the_running_cost_as_a_state_converges_exponentially() {
+    let m = model();
+    let e: Vec<f64> = [3, 5, 7, 9]
+        .iter()
+        .map(|&n| {
+            let mut opts = SolverOptions {
+                running_cost: ocp_transcribe::RunningCost::State,
+                ..SolverOptions::default()
+            };
+            opts.nlp.tol = 1e-12;
+            let sol = solve(&m, &Transcription::chebyshev_lobatto(n), &opts).unwrap();
+            assert!(sol.status.is_success());
+            assert_eq!(sol.states.last().unwrap().name, "running_cost");
+            (sol.objective - 1f64.tanh() / 2.0).abs()
+        })
+        .collect();
+    for w in e.windows(2) {
+        assert!(w[1] < 1e-2 * w[0], "{e:?}");
+    }
+    assert!(e[3] < 1e-10, "{e:?}");
+}

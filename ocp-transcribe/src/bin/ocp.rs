@@ -3,7 +3,7 @@
 //! ```text
 //! ocp solve FILE.toml [--knots N] [--method chebyshev-lobatto|trapezoidal|hermite-simpson]
 //!     [--check-points K] [--refine] [--tolerance TOL] [--json OUT.json] [--csv OUT.csv]
-//!     [--plot DIR] [--verbose]
+//!     [--plot DIR] [--cost-state] [--verbose]
 //! ```
 //!
 //! Exit status: 0 solved (or solved to the acceptable level), 1 the solver did not succeed,
@@ -57,6 +57,9 @@ enum Command {
         /// Write one SVG plot per state and control into this directory.
         #[arg(long)]
         plot: Option<PathBuf>,
+        /// Integrate the running cost as an extra state instead of by quadrature.
+        #[arg(long)]
+        cost_state: bool,
         /// Print the solver's iteration log.
         #[arg(long)]
         verbose: bool,
@@ -85,6 +88,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
         json,
         csv: csv_out,
         plot,
+        cost_state,
         verbose,
     } = cli.command;
     let problem = ocp_core::load(&file).map_err(|e| e.to_string())?;
@@ -114,6 +118,9 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
     }
     if verbose {
         opts.nlp.print_level = 5;
+    }
+    if cost_state {
+        opts.running_cost = ocp_transcribe::RunningCost::State;
     }
     let sol = solve(&model, &tr, &opts).map_err(|e| e.to_string())?;
 
