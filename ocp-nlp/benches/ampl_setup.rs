@@ -1,14 +1,14 @@
 //! Read + derivative setup time of the largest .nl fixtures (text and binary).
 //!
 //! Measures, per fixture: reading the text file, reading the binary file (ratio to text), and
-//! compiling the NLP's derivatives (objective gradient, Jacobian and Lagrangian Hessian, as the
-//! solver's problem adapter does), as a ratio to the text read. Median of 5 runs.
+//! the derivative setup `NlModel::to_nlp` (ocp_nlp::SymbolicNlp: objective, gradient,
+//! constraints, sparse Jacobian and Lagrangian Hessian derived and compiled once), as a ratio
+//! to the text read; then one solve with the interior-point solver. Median of 5 runs.
 
 use std::path::PathBuf;
 use std::time::Instant;
 
-use ocp_ad::Function;
-use ocp_nlp::ampl::{read_nl_file, NlModel, ReadOptions};
+use ocp_nlp::ampl::{read_nl_file, ReadOptions};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -27,21 +27,6 @@ fn time<T>(f: impl Fn() -> T) -> f64 {
     )
 }
 
-fn setup(m: &NlModel) {
-    let f = m.objective_to_minimize(1).expect("an objective");
-    let fg = Function::new("f", &m.x, &[&f]).expect("f");
-    let grad = ocp_ad::gradient(&f, &m.x);
-    let _ = Function::new("grad", &m.x, &grad).expect("grad");
-    let g = Function::new("g", &m.x, &m.constraints).expect("g");
-    let _ = g.jacobian().expect("jacobian");
-    // Lagrangian Hessian: sigma f + lambda' g, one weighted-sum Hessian of (f, g).
-    let mut outs = vec![f];
-    outs.extend(m.constraints.iter().cloned());
-    let fg_all = Function::new("fg", &m.x, &outs).expect("fg");
-    let _ = fg_all.hessian_of_weighted_sum().expect("hessian");
-    std::hint::black_box(fg);
-}
-
 fn main() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/nl");
     let opts = ReadOptions::default();
@@ -51,7 +36,11 @@ fn main() {
         let m = read_nl_file(&text, &opts).expect("reads");
         let t_text = time(|| read_nl_file(&text, &opts).expect("reads"));
         let t_bin = time(|| read_nl_file(&bin, &opts).expect("reads"));
-        let t_setup = time(|| setup(&m));
+        let t_setup = time(|| m.to_nlp(1).expect("compiles"));
+        let mut nlp = m.to_nlp(1).expect("compiles");
+        let t = Instant::now();
+        let sol = ocp_nlp::solve(&mut nlp, &ocp_nlp::Options::default()).expect("solves");
+        let t_solve = t.elapsed().as_secs_f64();
         let bytes = std::fs::metadata(&text).map(|md| md.len()).unwrap_or(0);
         println!(
             "{name}: n = {}, m = {}, {} defined variables, {} KiB text",
@@ -70,6 +59,13 @@ fn main() {
             "  derivatives   {:8.2} ms  ({:.2} x text read)",
             t_setup * 1e3,
             t_setup / t_text
+        );
+        println!(
+            "  ipm solve     {:8.2} ms  ({:?}, {} iterations, f = {:.6e})",
+            t_solve * 1e3,
+            sol.status,
+            sol.stats.iterations,
+            sol.objective
         );
     }
 }

@@ -26,6 +26,7 @@ mod error;
 mod header;
 mod lexer;
 mod model;
+mod nlp;
 mod reader;
 mod sol;
 

@@ -1,0 +1,298 @@
+//! `ocp-nlp`: the AMPL solver executable of ocp-nlp.
+//!
+//! ```text
+//! ocp-nlp STUB[.nl] [-AMPL] [key=value ...] [--solver ipm|sqp] [--json OUT.json]
+//! ```
+//!
+//! Reads `STUB.nl` (text or binary), solves it, prints a summary and, with `-AMPL` (as AMPL
+//! and Pyomo call solvers), writes `STUB.sol`. Options are `key=value` words, first from the
+//! environment variable `ocp_nlp_options` (or `ocp-nlp_options`, the name Pyomo derives from
+//! the executable), then from the command line. Keys are the fields of `ocp_nlp::Options`
+//! (`tol`, `max_iter`, `print_level`, `mu_strategy`, ...), the AMPL-style aliases `outlev`
+//! (print_level), `maxit` (max_iter), `max_cpu_time` (max_wall_time), and the driver's own
+//! `objno` (1-based objective, 0 for none), `relax_integrality` (yes/no) and `solver` or
+//! `algorithm` (ipm/sqp; Pyomo does not pass an option named `solver`, so use `algorithm`
+//! there).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use ocp_nlp::ampl::{read_nl_file, solve_result_num, write_sol, NlModel, ReadOptions, SolFile};
+use ocp_nlp::{Algorithm, Options, Solution, Status};
+use serde_json::{json, Map, Value};
+
+const USAGE: &str = "usage: ocp-nlp STUB[.nl] [-AMPL] [key=value ...] [--solver ipm|sqp] \
+                     [--json OUT.json]\n       ocp-nlp -v | --version | -h | --help";
+
+/// Everything the command line and the environment ask for.
+struct Invocation {
+    nl: PathBuf,
+    stub: PathBuf,
+    ampl: bool,
+    json: Option<PathBuf>,
+    options: Options,
+    read: ReadOptions,
+    objno: Option<usize>,
+}
+
+fn version() -> String {
+    format!(
+        "ocp-nlp {} (AMPL solver interface; interior-point and SQP NLP solvers)",
+        env!("CARGO_PKG_VERSION")
+    )
+}
+
+fn parse_bool(key: &str, v: &str) -> Result<bool, String> {
+    match v.to_ascii_lowercase().as_str() {
+        "yes" | "true" | "1" | "on" => Ok(true),
+        "no" | "false" | "0" | "off" => Ok(false),
+        _ => Err(format!("option {key}={v}: expected yes or no")),
+    }
+}
+
+fn algorithm(v: &str) -> Result<Algorithm, String> {
+    match v {
+        "ipm" | "interior_point" => Ok(Algorithm::InteriorPoint),
+        "sqp" => Ok(Algorithm::Sqp),
+        _ => Err(format!("solver {v}: expected ipm or sqp")),
+    }
+}
+
+/// Applies `key=value` words to the options (by their serde names) and the driver settings.
+fn apply_options(words: &[String], inv: &mut Invocation) -> Result<(), String> {
+    let mut fields = match serde_json::to_value(&inv.options) {
+        Ok(Value::Object(m)) => m,
+        _ => return Err("internal: options do not serialise to an object".into()),
+    };
+    for w in words {
+        let (key, value) = w
+            .split_once('=')
+            .ok_or_else(|| format!("option `{w}`: expected key=value"))?;
+        let key = match key {
+            "outlev" => "print_level",
+            "maxit" => "max_iter",
+            "max_cpu_time" => "max_wall_time",
+            k => k,
+        };
+        match key {
+            "objno" => {
+                inv.objno = Some(
+                    value
+                        .parse()
+                        .map_err(|_| format!("objno={value}: expected an integer >= 0"))?,
+                )
+            }
+            "relax_integrality" => inv.read.relax_integrality = parse_bool(key, value)?,
+            "solver" | "algorithm" => {
+                fields.insert(
+                    "algorithm".into(),
+                    serde_json::to_value(algorithm(value)?).map_err(|e| e.to_string())?,
+                );
+            }
+            _ => set_field(&mut fields, key, value)?,
+        }
+    }
+    inv.options = serde_json::from_value(Value::Object(fields))
+        .map_err(|e| format!("invalid option value: {e}"))?;
+    Ok(())
+}
+
+/// Sets one option field, parsing `value` as the type the field already has.
+fn set_field(fields: &mut Map<String, Value>, key: &str, value: &str) -> Result<(), String> {
+    let old = fields.get(key).ok_or_else(|| {
+        let mut known: Vec<&str> = fields.keys().map(String::as_str).collect();
+        known.extend(["objno", "relax_integrality", "solver", "outlev", "maxit"]);
+        format!("unknown option `{key}`; known options: {}", known.join(" "))
+    })?;
+    let new = match old {
+        Value::Bool(_) => Value::Bool(parse_bool(key, value)?),
+        Value::Number(_) => {
+            if let Ok(i) = value.parse::<i64>() {
+                json!(i)
+            } else {
+                let f: f64 = value
+                    .parse()
+                    .map_err(|_| format!("option {key}={value}: expected a number"))?;
+                json!(f)
+            }
+        }
+        _ => Value::String(value.to_string()),
+    };
+    fields.insert(key.to_string(), new);
+    Ok(())
+}
+
+fn parse_args(args: &[String]) -> Result<Option<Invocation>, String> {
+    let mut file = None;
+    let mut ampl = false;
+    let mut json = None;
+    let mut solver = None;
+    let mut words = Vec::new();
+    if let Ok(env) = std::env::var("ocp_nlp_options").or_else(|_| std::env::var("ocp-nlp_options"))
+    {
+        words.extend(env.split_whitespace().map(str::to_string));
+    }
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "-v" | "--version" | "-h" | "--help" => return Ok(None),
+            "-AMPL" => ampl = true,
+            "--json" => json = Some(PathBuf::from(it.next().ok_or("--json needs a file")?)),
+            "--solver" => solver = Some(algorithm(it.next().ok_or("--solver needs ipm or sqp")?)?),
+            s if s.contains('=') && !s.starts_with('-') => words.push(s.to_string()),
+            s if s.starts_with('-') => return Err(format!("unknown flag `{s}`\n{USAGE}")),
+            s if file.is_none() => file = Some(s.to_string()),
+            s => return Err(format!("unexpected argument `{s}`\n{USAGE}")),
+        }
+    }
+    let file = file.ok_or_else(|| USAGE.to_string())?;
+    let (nl, stub) = match file.strip_suffix(".nl") {
+        Some(stub) => (PathBuf::from(&file), PathBuf::from(stub)),
+        None => {
+            let with = PathBuf::from(format!("{file}.nl"));
+            if with.exists() || !Path::new(&file).exists() {
+                (with, PathBuf::from(&file))
+            } else {
+                (PathBuf::from(&file), PathBuf::from(&file))
+            }
+        }
+    };
+    let mut inv = Invocation {
+        nl,
+        stub,
+        ampl,
+        json,
+        options: Options::default(),
+        read: ReadOptions::default(),
+        objno: None,
+    };
+    apply_options(&words, &mut inv)?;
+    if let Some(a) = solver {
+        inv.options.algorithm = a;
+    }
+    Ok(Some(inv))
+}
+
+fn status_name(s: Status) -> &'static str {
+    match s {
+        Status::Solved => "solved",
+        Status::SolvedToAcceptableLevel => "acceptable",
+        Status::LocallyInfeasible => "infeasible",
+        Status::MaxIterations => "max_iterations",
+        Status::MaxTime => "max_time",
+        Status::Diverging => "diverging",
+        Status::EvaluationError => "evaluation_error",
+        Status::UserStop | Status::Failed => "failed",
+    }
+}
+
+fn status_message(s: Status) -> &'static str {
+    match s {
+        Status::Solved => "Optimal Solution Found",
+        Status::SolvedToAcceptableLevel => "Solved To Acceptable Level",
+        Status::LocallyInfeasible => {
+            "Converged to a locally infeasible point. Problem may be infeasible"
+        }
+        Status::MaxIterations => "Maximum Number of Iterations Exceeded",
+        Status::MaxTime => "Maximum Wall Time Exceeded",
+        Status::Diverging => "Iterates diverging; problem might be unbounded",
+        Status::EvaluationError => {
+            "Function evaluation failed at a point the solver could not avoid"
+        }
+        Status::UserStop => "Stopped by the user",
+        Status::Failed => "Solver failure",
+    }
+}
+
+fn write_outputs(
+    inv: &Invocation,
+    model: &NlModel,
+    objno: usize,
+    sol: &Solution,
+    solve_s: f64,
+) -> Result<(), String> {
+    let objective = model.ampl_objective(objno, sol);
+    let message = format!(
+        "ocp-nlp {}: {}\n{} iterations, objective {objective:.16e}",
+        env!("CARGO_PKG_VERSION"),
+        status_message(sol.status),
+        sol.stats.iterations
+    );
+    println!("{message}");
+    if inv.ampl {
+        let duals = model.ampl_duals(objno, sol);
+        let sol_path = PathBuf::from(format!("{}.sol", inv.stub.display()));
+        let mut buf = Vec::new();
+        write_sol(
+            &mut buf,
+            &SolFile {
+                message: &message,
+                options: &model.header.options,
+                vbtol: model.header.vbtol,
+                n_cons: model.m(),
+                duals: Some(&duals),
+                n_vars: model.n(),
+                primals: Some(&sol.x),
+                objno,
+                solve_result_num: solve_result_num(sol.status),
+            },
+        )
+        .map_err(|e| e.to_string())?;
+        std::fs::write(&sol_path, buf).map_err(|e| format!("{}: {e}", sol_path.display()))?;
+    }
+    if let Some(path) = &inv.json {
+        let v = json!({
+            "status": status_name(sol.status),
+            "objective": objective,
+            "iterations": sol.stats.iterations,
+            "solve_time_s": solve_s,
+            "x": sol.x,
+        });
+        let text = serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?;
+        std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(())
+}
+
+fn run(inv: &Invocation) -> Result<(), String> {
+    let t0 = Instant::now();
+    let model =
+        read_nl_file(&inv.nl, &inv.read).map_err(|e| format!("{}: {e}", inv.nl.display()))?;
+    let objno = inv.objno.unwrap_or_else(|| model.default_objno());
+    let t_read = t0.elapsed().as_secs_f64();
+    let mut nlp = model.to_nlp(objno).map_err(|e| e.to_string())?;
+    let t_setup = t0.elapsed().as_secs_f64() - t_read;
+    if inv.options.print_level > 0 {
+        eprintln!(
+            "ocp-nlp: {} variables, {} constraints; read {t_read:.3} s, derivative setup {t_setup:.3} s",
+            model.n(),
+            model.m()
+        );
+    }
+    let t1 = Instant::now();
+    let sol = ocp_nlp::solve(&mut nlp, &inv.options).map_err(|e| e.to_string())?;
+    let solve_s = t1.elapsed().as_secs_f64();
+    write_outputs(inv, &model, objno, &sol, solve_s)
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match parse_args(&args) {
+        Ok(None) => {
+            println!("{}", version());
+            ExitCode::SUCCESS
+        }
+        Ok(Some(inv)) => match run(&inv) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("ocp-nlp: {e}");
+                ExitCode::FAILURE
+            }
+        },
+        Err(e) => {
+            eprintln!("ocp-nlp: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,145 @@
+//! The `ocp-nlp` executable as AMPL and Pyomo call it: `STUB -AMPL key=value`, options from
+//! the environment, `.sol` and `--json` outputs, errors with a nonzero exit code.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use serde_json::Value;
+
+fn fixture(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/nl")
+        .join(name)
+}
+
+/// A scratch directory of this test binary (cleaned at the start of each test that uses it).
+fn scratch(test: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("ampl_cli_{test}"));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn ocp_nlp() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_ocp-nlp"));
+    c.env_remove("ocp_nlp_options")
+        .env_remove("ocp-nlp_options");
+    c
+}
+
+fn sol_lines(p: &Path) -> Vec<String> {
+    std::fs::read_to_string(p)
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn ampl_mode_writes_the_sol_file_next_to_the_stub() {
+    let dir = scratch("ampl");
+    std::fs::copy(fixture("hs071.nl"), dir.join("hs071.nl")).unwrap();
+    let stub = dir.join("hs071");
+    let out = ocp_nlp()
+        .arg(&stub)
+        .arg("-AMPL")
+        .arg("tol=1e-9")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lines = sol_lines(&dir.join("hs071.sol"));
+    let k = lines.iter().position(|l| l == "Options").unwrap();
+    assert!(lines[0].contains("Optimal Solution Found"));
+    assert_eq!(&lines[k + 1..k + 5], ["3", "1", "1", "0"]);
+    assert_eq!(&lines[k + 5..k + 9], ["2", "2", "4", "4"]);
+    let nums: Vec<f64> = lines[k + 9..k + 15]
+        .iter()
+        .map(|l| l.parse().unwrap())
+        .collect();
+    let x_star = [1.0, 4.742_999_63, 3.821_149_98, 1.379_408_29];
+    for (x, want) in nums[2..].iter().zip(x_star) {
+        assert!((x - want).abs() < 1e-6, "{x} vs {want}");
+    }
+    assert!(
+        (nums[0] - 0.552_293_66).abs() < 1e-6,
+        "AMPL dual of c1: {}",
+        nums[0]
+    );
+    assert_eq!(lines[k + 15], "objno 1 0");
+}
+
+#[test]
+fn json_output_options_from_the_environment_and_both_solvers() {
+    let dir = scratch("json");
+    for (solver, env) in [("ipm", "max_iter=200"), ("sqp", "tol=1e-9")] {
+        let json = dir.join(format!("{solver}.json"));
+        let out = ocp_nlp()
+            .arg(fixture("hs100.bin.nl"))
+            .args(["--solver", solver, "--json"])
+            .arg(&json)
+            .env("ocp_nlp_options", env)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        assert_eq!(v["status"], "solved", "{solver}");
+        let f = v["objective"].as_f64().unwrap();
+        assert!((f - 680.630_057_374_402).abs() < 1e-4, "{solver}: {f}");
+        assert!(v["iterations"].as_u64().unwrap() > 0);
+        assert!(v["solve_time_s"].as_f64().unwrap() >= 0.0);
+        assert_eq!(v["x"].as_array().unwrap().len(), 7);
+    }
+    // An iteration limit is reported as such, with solve_result_num in AMPL's 400 range.
+    std::fs::copy(fixture("hs113.nl"), dir.join("hs113.nl")).unwrap();
+    let json = dir.join("limit.json");
+    let out = ocp_nlp()
+        .arg(dir.join("hs113.nl"))
+        .args(["-AMPL", "max_iter=2", "--json"])
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["status"], "max_iterations");
+    let lines = sol_lines(&dir.join("hs113.sol"));
+    assert_eq!(lines.last().unwrap(), "objno 1 400");
+}
+
+#[test]
+fn errors_exit_nonzero_with_a_message() {
+    let dir = scratch("errors");
+    let bad = dir.join("bad.nl");
+    let text = std::fs::read_to_string(fixture("hs071.nl")).unwrap();
+    std::fs::write(&bad, text.replacen("o2\t", "o99\t", 1)).unwrap();
+    let out = ocp_nlp().arg(&bad).arg("-AMPL").output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("unknown opcode 99") && err.contains("byte"),
+        "{err}"
+    );
+    let out = ocp_nlp()
+        .arg(fixture("hs071.nl"))
+        .arg("no_such_option=1")
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown option `no_such_option`"));
+    let out = ocp_nlp()
+        .arg(fixture("hs071.nl"))
+        .arg("tol=abc")
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let out = ocp_nlp().arg("-v").output().unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains(env!("CARGO_PKG_VERSION")));
+}
