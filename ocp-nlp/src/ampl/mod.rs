@@ -10,8 +10,22 @@
 //! variables, in AMPL's prefix opcodes), linear parts (`J`, `G`), bounds (`b`, `r`), starting
 //! values (`x`, `d`) and Jacobian column counts (`k`). [`read_nl`] reads both the text (`g`) and
 //! the binary (`b`) encoding into an [`NlModel`] whose functions are ocp-ad expressions, so
-//! derivatives and their sparsity come from ocp-ad. [`write_sol`] writes the `.sol` file AMPL and
-//! Pyomo read back.
+//! derivatives and their sparsity come from ocp-ad. [`NlModel::to_nlp`] turns the model into an
+//! [`crate::SymbolicNlp`] (a maximisation becomes the minimisation of `-f`), and
+//! [`NlModel::ampl_objective`] / [`NlModel::ampl_duals`] map a [`crate::Solution`] back to the
+//! model's sense and AMPL's dual signs. [`write_sol`] writes the `.sol` file AMPL and Pyomo read
+//! back. The `ocp-nlp` executable (`src/bin/ocp-nlp.rs`) puts these together as AMPL and Pyomo
+//! call solvers: `ocp-nlp STUB -AMPL key=value ...`.
+//!
+//! ```no_run
+//! use ocp_nlp::ampl::{read_nl_file, ReadOptions};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let model = read_nl_file("hs071.nl".as_ref(), &ReadOptions::default())?;
+//! let mut nlp = model.to_nlp(model.default_objno())?;
+//! let sol = ocp_nlp::solve(&mut nlp, &ocp_nlp::Options::default())?;
+//! println!("f = {}", model.ampl_objective(1, &sol));
+//! # Ok(()) }
+//! ```
 //!
 //! Supported: all arithmetic (`+ - * /`, unary minus, `^` including the `x^c`, `x^2` and `c^x`
 //! forms), `abs`, `min`/`max` lists, `less`, every elementary function AMPL has (exp, log,

@@ -14,6 +14,7 @@
 //! `algorithm` (ipm/sqp; Pyomo does not pass an option named `solver`, so use `algorithm`
 //! there).
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -219,7 +220,8 @@ fn write_outputs(
         status_message(sol.status),
         sol.stats.iterations
     );
-    println!("{message}");
+    // A closed stdout (e.g. a pipe) must not stop the .sol file from being written.
+    let _ = writeln!(std::io::stdout(), "{message}");
     if inv.ampl {
         let duals = model.ampl_duals(objno, sol);
         let sol_path = PathBuf::from(format!("{}.sol", inv.stub.display()));
@@ -280,7 +282,7 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match parse_args(&args) {
         Ok(None) => {
-            println!("{}", version());
+            let _ = writeln!(std::io::stdout(), "{}\n{USAGE}", version());
             ExitCode::SUCCESS
         }
         Ok(Some(inv)) => match run(&inv) {
