@@ -214,6 +214,27 @@ MODELS = {
 }
 
 
+def constants_into_bodies(text):
+    """The same problem with every constraint's bound constant moved back into its body
+    (`body >= b` becomes `body - b >= 0`), the form the problem is usually written in; .nl
+    writers move constants the other way. Text .nl only; ranges are left alone."""
+    lines = text.split("\n")
+    r = next(i for i, l in enumerate(lines) if l.startswith("r"))
+    ncons = int(lines[1].split()[1])
+    shift = {}
+    for k in range(ncons):
+        t = lines[r + 1 + k].split("#")[0].split()
+        if t[0] in "124":
+            shift[k] = float(t[1])
+            lines[r + 1 + k] = f"{t[0]} 0"
+    out = []
+    for l in lines:
+        out.append(l)
+        if l.startswith("C") and int(l[1:].split()[0]) in shift:
+            out[-1:] = [l, "o0", f"n{-shift[int(l[1:].split()[0])]!r}"]
+    return "\n".join(out)
+
+
 def names(path):
     with open(path) as f:
         return [l.strip() for l in f if l.strip()]
@@ -263,6 +284,9 @@ def main():
             text = f.read()
         with open(base + ".bin.nl", "wb") as f:
             f.write(convert(text))
+        if name == "hs106":
+            with open(os.path.join(OUT, "hs106_body_constants.nl"), "w") as f:
+                f.write(constants_into_bodies(text))
         obj = next(m.component_data_objects(pe.Objective, active=True))
         expected[name] = {
             "f_opt": f_opt,

@@ -143,3 +143,41 @@ fn duals_follow_the_ampl_convention() {
         }
     }
 }
+
+/// The regression guard for the HS106 failure above: the same problem with the constants in
+/// the bodies (scripts/pyomo_fixtures.py `constants_into_bodies`) is solved by the
+/// interior-point solver. First check it is the same problem: `g - bound` agrees with Pyomo's
+/// values recorded for hs106.
+#[test]
+fn hs106_with_constants_in_the_bodies() {
+    let text = std::fs::read_to_string(data("expected.json")).unwrap();
+    let exp: Value = serde_json::from_str(&text).unwrap();
+    let m = read("hs106_body_constants.nl");
+    let mut outs = vec![m.objectives[0].expr.clone()];
+    outs.extend(m.constraints.iter().cloned());
+    let fun = Function::new("hs106", &m.x, &outs).unwrap();
+    for p in exp["hs106"]["points"].as_array().unwrap() {
+        let x: Vec<f64> = p["x"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        let v = fun.eval(&x).unwrap();
+        for (i, g) in p["g_minus_bound"].as_array().unwrap().iter().enumerate() {
+            let (ours, want) = (v[1 + i] - m.g_lower[i], g.as_f64().unwrap());
+            assert!(
+                (ours - want).abs() <= 1e-9 * (1.0 + want.abs()),
+                "g{i}: {ours} vs {want}"
+            );
+        }
+    }
+    assert!(m.g_lower.iter().all(|&l| l == 0.0));
+    let it = check_optimum(
+        "hs106",
+        "hs106_body_constants.nl",
+        Algorithm::InteriorPoint,
+        1e-7,
+    );
+    eprintln!("hs106_body_constants.nl: ipm {it} iterations");
+}
