@@ -181,3 +181,21 @@ fn hs106_with_constants_in_the_bodies() {
     );
     eprintln!("hs106_body_constants.nl: ipm {it} iterations");
 }
+
+/// `objno = 0` (AMPL's "no objective") gives the feasibility problem; an objective number past
+/// the file's is an error naming the count.
+#[test]
+fn objno_zero_is_a_feasibility_problem() {
+    let m = read("hs071.nl");
+    let mut nlp = m.to_nlp(0).unwrap();
+    let sol = ocp_nlp::solve(&mut nlp, &Options::default()).unwrap();
+    assert_eq!(sol.status, Status::Solved);
+    assert_eq!(sol.objective, 0.0);
+    assert!(
+        sol.g[0] >= 25.0 - 1e-7 && (sol.g[1] - 40.0).abs() < 1e-7,
+        "{:?}",
+        sol.g
+    );
+    let e = m.to_nlp(2).unwrap_err();
+    assert!(e.to_string().contains("1 objectives"), "{e}");
+}
