@@ -211,6 +211,8 @@ MODELS = {
     "opcodes": opcodes,
     "rosen_chain": rosen_chain,
     "circle_points": circle_points,
+    # A small model with defined variables, for the fuzz test.
+    "circle_small": lambda: circle_points(5),
 }
 
 

@@ -80,19 +80,19 @@ proptest! {
 
     #[test]
     fn mutated_text_fixtures_never_panic(
-        which in 0usize..3,
+        which in 0usize..4,
         muts in prop::collection::vec(mutation(), 1..6),
     ) {
-        let name = ["hs071.nl", "opcodes.nl", "hs113.nl"][which];
+        let name = ["hs071.nl", "opcodes.nl", "hs113.nl", "circle_small.nl"][which];
         exercise(&apply(fixture(name), &muts));
     }
 
     #[test]
     fn mutated_binary_fixtures_never_panic(
-        which in 0usize..3,
+        which in 0usize..4,
         muts in prop::collection::vec(mutation(), 1..6),
     ) {
-        let name = ["hs071.bin.nl", "opcodes.bin.nl", "hs113.bin.nl"][which];
+        let name = ["hs071.bin.nl", "opcodes.bin.nl", "hs113.bin.nl", "circle_small.bin.nl"][which];
         exercise(&apply(fixture(name), &muts));
     }
 }

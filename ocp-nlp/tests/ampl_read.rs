@@ -19,7 +19,7 @@ fn expected() -> Value {
     serde_json::from_str(&text).expect("valid JSON")
 }
 
-const FIXTURES: [&str; 9] = [
+const FIXTURES: [&str; 10] = [
     "hs071",
     "hs071_max",
     "hs035",
@@ -29,6 +29,7 @@ const FIXTURES: [&str; 9] = [
     "opcodes",
     "rosen_chain",
     "circle_points",
+    "circle_small",
 ];
 
 fn read(name: &str, binary: bool) -> NlModel {

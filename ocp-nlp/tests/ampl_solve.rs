@@ -95,7 +95,7 @@ fn larger_fixtures_with_sqp() {
 
 #[test]
 fn larger_fixtures_reach_their_constructed_optima() {
-    for name in ["opcodes", "circle_points"] {
+    for name in ["opcodes", "circle_points", "circle_small"] {
         for file in [format!("{name}.nl"), format!("{name}.bin.nl")] {
             let it = check_optimum(name, &file, Algorithm::InteriorPoint, 1e-7);
             eprintln!("{file}: ipm {it} iterations");
