@@ -52,8 +52,8 @@ pub(crate) trait Inner {
     }
     /// Unscaled (dual infeasibility, constraint violation, complementarity) at `w` from the
     /// scaled dual residual `r_d`, residuals `c` and the largest complementarity product.
-    /// The constraint violation is that of the original constraints (for an inequality row,
-    /// the distance of `g_i(x)` to `[g_L, g_U]`), as Ipopt reports it.
+    /// The constraint violation is that of the constraints (for an inequality row, the
+    /// distance of `g_i(x)` to its relaxed `[g_L, g_U]`), as Ipopt reports it.
     fn unscaled_errors(&self, w: &[f64], r_d: &[f64], c: &[f64], compl: f64) -> (f64, f64, f64) {
         let _ = w;
         (max_abs(r_d), max_abs(c), compl)
@@ -450,8 +450,12 @@ impl<P: NlpProblem + ?Sized> Inner for Reformulated<'_, P> {
             let sg = self.scaling.g[i];
             match self.slack_of_row[i] {
                 Some(k) => {
-                    let g = (c[i] + w[k]) / sg;
-                    pr = pr.max(self.g_l[i] - g).max(g - self.g_u[i]);
+                    // Against the relaxed bounds, as Ipopt: with bound_relax_factor the
+                    // iterates may legitimately sit 1e-8 |g_L| outside the original ones.
+                    let g = c[i] + w[k];
+                    pr = pr
+                        .max((self.lower[k] - g) / sg)
+                        .max((g - self.upper[k]) / sg);
                     du = du.max(r_d[k].abs() * sg / sf);
                 }
                 None => pr = pr.max(c[i].abs() / sg),
