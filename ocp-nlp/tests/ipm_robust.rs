@@ -623,3 +623,32 @@ fn duplicate_pattern_entries_are_summed() {
     assert!((sol.objective - 17.014017289).abs() < 1e-7);
     assert_eq!(sol.stats.iterations, 8);
 }
+
+#[test]
+fn empty_problem_after_removing_fixed_variables() {
+    // One fixed variable, no constraints: the interior-point problem has dimension zero.
+    let mut p = rosenbrock();
+    p.x_l = vec![1.0, 2.0];
+    p.x_u = vec![1.0, 2.0];
+    for choice in [
+        ocp_nlp::LinearSolverChoice::SparseLdlt,
+        ocp_nlp::LinearSolverChoice::DenseBunchKaufman,
+    ] {
+        let opts = Options {
+            linear_solver: choice,
+            ..Options::default()
+        };
+        let sol = ocp_nlp::solve(&mut p, &opts).unwrap();
+        assert_eq!(sol.status, Status::Solved, "{choice:?}");
+        assert_eq!(sol.x, vec![1.0, 2.0]);
+        assert!((sol.objective - 100.0).abs() < 1e-12);
+        // The fixed variables' multipliers balance grad f = (-400, 200) at (1, 2):
+        // z_u[0] = 400, z_l[1] = 200.
+        assert!(
+            (sol.z_u[0] - 400.0).abs() < 1e-9 && (sol.z_l[1] - 200.0).abs() < 1e-9,
+            "{:?} {:?}",
+            sol.z_l,
+            sol.z_u
+        );
+    }
+}
