@@ -145,7 +145,10 @@ pub fn solve<P: NlpProblem + ?Sized>(
 /// Solves the NLP from a given primal-dual point (e.g. the solution of a nearby problem).
 ///
 /// The interior-point solver pushes the start into the interior by `warm_start_bound_push`
-/// and the bound multipliers above `warm_start_mult_bound_push`.
+/// and the bound multipliers above `warm_start_mult_bound_push`; the constraint multipliers
+/// are taken as given (no least-squares estimate). A warm start pays off with a small
+/// `mu_init` (e.g. 1e-6 near a solution: HS071 from its solution then takes 2 iterations);
+/// with the default 0.1 the barrier first pulls the iterate back towards the centre.
 pub fn solve_warm<P: NlpProblem + ?Sized>(
     problem: &mut P,
     opts: &Options,
