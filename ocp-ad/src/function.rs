@@ -205,8 +205,19 @@ impl SparseFunction {
     pub fn eval_dense(&self, inputs: &[f64]) -> Result<Vec<Vec<f64>>, AdError> {
         let v = self.function.eval(inputs)?;
         let mut d = vec![vec![0.0; self.pattern.ncols]; self.pattern.nrows];
+        let p = &self.pattern;
         for (k, x) in v.into_iter().enumerate() {
-            d[self.pattern.rows[k]][self.pattern.cols[k]] = x;
+            let (r, c) = (p.rows.get(k), p.cols.get(k));
+            match (r, c) {
+                (Some(&r), Some(&c)) if r < p.nrows && c < p.ncols => d[r][c] = x,
+                _ => {
+                    return Err(AdError::DimensionMismatch {
+                        op: "SparseFunction::eval_dense (pattern does not fit the values)",
+                        lhs: (p.nrows, p.ncols),
+                        rhs: (p.rows.len(), p.cols.len()),
+                    })
+                }
+            }
         }
         Ok(d)
     }
@@ -673,7 +684,7 @@ fn schedule(ops: &mut [&Expr]) {
         Kind::Powi(..) => Code::Powi as u8,
         _ => Code::Select as u8,
     };
-    ops.sort_by_key(|e| (level[&e.id()], code(e)));
+    ops.sort_by_cached_key(|e| (level[&e.id()], code(e)));
 }
 
 /// The interpreter loop.

@@ -749,12 +749,17 @@ impl Model {
         dyn_in.extend([self.t.clone(), self.t0.clone(), self.tf.clone()]);
         check("dynamics", &dyn_in, &self.dynamics)?;
         let path_in = self.path_symbols();
-        for c in &self.path {
-            check(
-                &format!("path constraint {}", c.name),
-                &path_in,
-                &[c.expr.clone()],
-            )?;
+        // All path constraints in one pass (they share sub-expressions such as kinematics);
+        // one by one only to name the culprit.
+        let all: Vec<Expr> = self.path.iter().map(|c| c.expr.clone()).collect();
+        if check("path constraints", &path_in, &all).is_err() {
+            for c in &self.path {
+                check(
+                    &format!("path constraint {}", c.name),
+                    &path_in,
+                    std::slice::from_ref(&c.expr),
+                )?;
+            }
         }
         for (k, d) in self.derivatives.iter().enumerate() {
             // A derivative may use earlier derivatives only.
@@ -766,19 +771,23 @@ impl Model {
             check(
                 &format!("der of {}", self.der_vars[k].name),
                 &earlier,
-                &[d.of.clone()],
+                std::slice::from_ref(&d.of),
             )?;
         }
-        check("Lagrange cost", &path_in, &[self.lagrange.clone()])?;
+        check(
+            "Lagrange cost",
+            &path_in,
+            std::slice::from_ref(&self.lagrange),
+        )?;
         let bnd_in = self.boundary_symbols();
         for c in &self.boundary {
             check(
                 &format!("boundary constraint {}", c.name),
                 &bnd_in,
-                &[c.expr.clone()],
+                std::slice::from_ref(&c.expr),
             )?;
         }
-        check("Mayer cost", &bnd_in, &[self.mayer.clone()])?;
+        check("Mayer cost", &bnd_in, std::slice::from_ref(&self.mayer))?;
         Ok(())
     }
 

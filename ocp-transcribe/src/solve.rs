@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::TranscribeError;
 use crate::grid::{Grid, Method};
-use crate::nlp::{point_symbols, CheckPoint, RowKind, TranscribedNlp};
+use crate::nlp::{point_symbols, CheckPoint, KnotFunctions, RowKind, TranscribedNlp};
 use crate::solution::{
     rk45, Multipliers, NlpData, OcpSolution, Round, Timings, Trajectory, Verification, Worst,
 };
@@ -182,10 +182,15 @@ fn solve_from(
     let mut best_violation = f64::INFINITY;
     let mut stalled = 0;
     let sim = Simulator::new(model)?;
+    // Knot functions and their derivatives are compiled once for all rounds.
+    let kf = KnotFunctions::new(model)?;
+    timings.build_s += kf.build_s;
+    timings.derivatives_s += kf.derivatives_s;
     loop {
         let grid = tr.grid()?;
         let start = prev_owned.as_ref().map(|p| start_from(model, &grid, p));
-        let mut nlp = TranscribedNlp::new(model, grid, &check_points, start.as_deref())?;
+        let mut nlp =
+            TranscribedNlp::with_functions(model, &kf, grid, &check_points, start.as_deref())?;
         timings.build_s += nlp.times.build_s;
         timings.derivatives_s += nlp.times.derivatives_s;
         let t_solve = Instant::now();
@@ -227,7 +232,7 @@ fn solve_from(
         } else {
             stalled += 1;
         }
-        let new = worst_samples(model, &sol, &nlp, &res.x, &sim, opts);
+        let new = worst_samples(model, &sol, &sim, opts);
         let before = check_points.len();
         check_points.extend(new);
         dedup_check_points(&mut check_points);
@@ -284,8 +289,7 @@ fn start_from(model: &Model, grid: &Grid, p: &OcpSolution) -> Vec<f64> {
         for (v, name) in names.iter().enumerate() {
             x[j * nz + v] = p.value_on(&old, name, t).unwrap_or(0.0);
         }
-        // Pseudo-states w: left 0, the solver's first iterations fix them (they are linear).
-        let _ = nd;
+        // The pseudo-states w (and d) are made consistent by the transcription.
     }
     for (i, (_, v)) in p.parameters.iter().enumerate().take(np) {
         x[grid.len() * nz + i] = *v;
@@ -641,8 +645,6 @@ pub fn verify(
 fn worst_samples(
     model: &Model,
     sol: &OcpSolution,
-    _nlp: &TranscribedNlp,
-    _x: &[f64],
     sim: &Simulator,
     opts: &SolverOptions,
 ) -> Vec<CheckPoint> {
@@ -700,4 +702,38 @@ fn worst_samples(
         }
     }
     out
+}
+
+impl OcpSolution {
+    /// Values of a state, control or derivative at the knots.
+    pub fn values(&self, name: &str) -> Option<&[f64]> {
+        self.states
+            .iter()
+            .chain(&self.controls)
+            .chain(&self.derivatives)
+            .find(|t| t.name == name)
+            .map(|t| t.values.as_slice())
+    }
+
+    /// Evaluates path expressions of `model` (e.g. torques, sphere distances) along the solution
+    /// at the given times, through the interpolants: `out[k][i]` is `exprs[i]` at `times[k]`.
+    pub fn evaluate(
+        &self,
+        model: &Model,
+        exprs: &[Expr],
+        times: &[f64],
+    ) -> Result<Vec<Vec<f64>>, TranscribeError> {
+        let syms = point_symbols(model);
+        let f = Function::new("evaluate", &syms, exprs)
+            .map_err(|e| TranscribeError::Ad(e.to_string()))?;
+        let grid = self.grid();
+        times
+            .iter()
+            .map(|&t| {
+                let input = point_input(model, self, &grid, t, None, syms.len());
+                f.eval(&input)
+                    .map_err(|e| TranscribeError::Ad(e.to_string()))
+            })
+            .collect()
+    }
 }
