@@ -290,3 +290,41 @@ fn sqp_with_damped_bfgs_reaches_f_star_from_the_published_starts() {
     let bad = check_collection(&opts, BFGS_OTHER, BFGS_SKIP);
     assert!(bad.is_empty(), "SQP (BFGS):\n{}", bad.join("\n"));
 }
+
+#[test]
+fn sqp_warm_started_from_the_interior_point_solution_finishes_in_a_few_iterations() {
+    use ocp_nlp::{solve_warm, WarmStart};
+    let sqp = Options {
+        algorithm: Algorithm::Sqp,
+        ..Options::default()
+    };
+    let mut slow = Vec::new();
+    for p in problems() {
+        let mut nlp = p.nlp().expect("the HS models compile");
+        let cold = solve(&mut nlp, &Options::default()).expect("valid problem");
+        if cold.status != ocp_nlp::Status::Solved || p.number == 13 {
+            continue;
+        }
+        let warm = WarmStart {
+            x: cold.x.clone(),
+            lambda: cold.lambda.clone(),
+            z_l: cold.z_l.clone(),
+            z_u: cold.z_u.clone(),
+        };
+        let sol = solve_warm(&mut nlp, &sqp, &warm).expect("valid warm start");
+        // 1e-5: the interior point stops up to ~1e-6 (unscaled) infeasible on HS 97/98,
+        // which the SQP then removes, moving f in the sixth digit.
+        let same = (sol.objective - cold.objective).abs() <= 1e-5 * cold.objective.abs().max(1.0);
+        if !(sol.status.is_success() && same && sol.stats.iterations <= 5) {
+            slow.push(format!(
+                "{}: {:?} in {} iterations, f = {} vs {}",
+                p.name(),
+                sol.status,
+                sol.stats.iterations,
+                sol.objective,
+                cold.objective
+            ));
+        }
+    }
+    assert!(slow.is_empty(), "{}", slow.join("\n"));
+}
