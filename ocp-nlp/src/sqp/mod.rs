@@ -9,22 +9,33 @@
 //!
 //! where `B` is either the exact Hessian of the Lagrangian made positive definite or a damped
 //! BFGS approximation ([`SqpHessian`]). The exact Hessian is convexified in two stages, both
-//! tested by a sparse Cholesky factorisation (no eigenvalues):
-//! 1. augmented-Lagrangian terms `rho/2 (J_r d - t_r)^2` on the rows and bounds active in the
-//!    previous QP - zero on that active face, so the QP's solution is the exact-Hessian one
-//!    whenever the active set is stable and the reduced Hessian is positive definite (this
-//!    keeps the local quadratic convergence of Newton's method on nonconvex problems);
-//! 2. if that is not enough, an Ipopt-style diagonal shift `delta I` (Wächter & Biegler
-//!    2006, Algorithm IC, with the shift remembered between iterations).
+//! tested by a sparse Cholesky factorisation with a small margin (no eigenvalues):
+//! 1. augmented-Lagrangian terms `rho/2 (J_r d - t_r)^2 / |J_r|^2` on the equalities and on
+//!    the rows and bounds active in the previous QP - zero on that active face, so the QP's
+//!    solution is the exact-Hessian one whenever the active set is stable and the reduced
+//!    Hessian is positive definite (this keeps Newton's local convergence on nonconvex
+//!    problems, where the full-space Hessian is indefinite even at the solution);
+//! 2. if that is not enough (negative curvature in the null space), an Ipopt-style diagonal
+//!    shift `delta I` on top of a moderate `rho` (Wächter & Biegler 2006, Algorithm IC: the
+//!    shift is remembered between iterations, decreased by 3 and increased by 8 or 100).
 //!
 //! The step is globalised by a backtracking line search on the l1 merit function
 //! `phi(x) = f(x) + nu * ||viol(x)||_1` with a second-order correction against the Maratos
-//! effect (Nocedal & Wright 2006, Algorithm 18.3 and Section 15.6). An infeasible
-//! linearisation switches to elastic mode (Sl1QP: each row gets elastic variables with
-//! cost `nu`); a point where even the elastic QP with a huge `nu` cannot reduce the
-//! linearised violation is a stationary point of the violation: locally infeasible.
-//! Bounds on `x` are kept satisfied at every iterate, so the model is never evaluated
-//! outside them.
+//! effect (Nocedal & Wright 2006, Algorithm 18.3 and Section 15.6); `nu` is raised at once to
+//! the requirement of (18.36) and lowered towards it gradually (Powell's rule), so an early
+//! large penalty does not throttle later steps. An infeasible linearisation switches to
+//! elastic mode (Sl1QP: every row gets elastic variables with cost `nu`). When that cannot
+//! reduce the linearised violation, or the line search fails or takes tiny steps while the
+//! iterate is infeasible, a feasibility restoration phase runs an SQP on the l1 violation
+//! (the elastic QP with zero objective and the Hessian of `y' g`, `y` the elastic
+//! multipliers); it ends when the violation has halved, or reports local infeasibility when
+//! the violation is stationary (no first-order decrease left).
+//!
+//! Bounds on `x` hold at every iterate, so the model is never evaluated outside them; the
+//! start is pushed inside its bounds like Ipopt's (`bound_push`), except for a warm start,
+//! which is kept as given. The multipliers use Ipopt's signs (`f + lambda' g`, `z >= 0`), and
+//! termination uses Ipopt's scaled optimality error with `tol` and the acceptable level
+//! (which does not count on a plateau, where the steps keep growing).
 
 // Index loops read like the formulas they implement.
 #![allow(clippy::needless_range_loop)]
