@@ -461,3 +461,51 @@ fn the_log_goes_to_the_buffer() {
     assert!(log.lines().count() > sol.stats.iterations, "{log}");
     assert!(log.contains("objective"));
 }
+
+#[test]
+fn an_inconsistent_linearisation_of_a_feasible_problem_is_recovered() {
+    // min x2^2 s.t. x1^2 = 1, x1 + x2 = 1, from (0, 0): the linearisation 0 * d1 = 1 has no
+    // solution, so the first step comes from elastic mode / restoration. Solutions: (1, 0)
+    // with f = 0 and (-1, 2) with f = 4.
+    let mut p = Dense {
+        n: 2,
+        m: 2,
+        x_l: vec![-INF; 2],
+        x_u: vec![INF; 2],
+        g_l: vec![1.0, 1.0],
+        g_u: vec![1.0, 1.0],
+        x0: vec![0.0, 0.0],
+        f: |x| Ok(x[1] * x[1]),
+        grad: |x, g| {
+            g[0] = 0.0;
+            g[1] = 2.0 * x[1];
+            Ok(())
+        },
+        g: |x, g| {
+            g[0] = x[0] * x[0];
+            g[1] = x[0] + x[1];
+            Ok(())
+        },
+        jac: |x, j| {
+            j[0] = 2.0 * x[0];
+            j[1] = 0.0;
+            j[2] = 1.0;
+            j[3] = 1.0;
+            Ok(())
+        },
+        hess: |_, s, l, h| {
+            h[0] = 2.0 * l[0];
+            h[1] = 0.0;
+            h[2] = 2.0 * s;
+            Ok(())
+        },
+    };
+    for h in BOTH {
+        let sol = solve(&mut p, &settings(h)).unwrap();
+        assert_eq!(sol.status, Status::Solved, "{h:?}: {:?}", sol.x);
+        assert!(sol.constraint_violation < 1e-8, "{h:?}");
+        let at_a_solution = (sol.x[0] - 1.0).abs() < 1e-6 && sol.x[1].abs() < 1e-6
+            || (sol.x[0] + 1.0).abs() < 1e-6 && (sol.x[1] - 2.0).abs() < 1e-6;
+        assert!(at_a_solution, "{h:?}: {:?}", sol.x);
+    }
+}
