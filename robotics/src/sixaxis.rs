@@ -17,6 +17,8 @@
 
 use ocp_ad::Expr;
 use ocp_core::{Guess, Ocp};
+use ocp_transcribe::OcpSolution;
+use serde::Serialize;
 
 use crate::error::RoboticsError;
 use crate::models::{m16ib20, m16ib20_drives, m16ib20_spheres};
@@ -197,4 +199,113 @@ pub fn sixaxis_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError> {
         torque,
         torque_rate,
     })
+}
+
+/// Clearances over a dense sampling (m, surface distances).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SixAxisClearance {
+    /// Robot spheres to the obstacle.
+    pub obstacle: f64,
+    /// Self-collision pairs.
+    #[serde(rename = "self")]
+    pub self_collision: f64,
+    /// Robot spheres to the workspace walls.
+    pub workspace: f64,
+}
+
+/// A 6-axis motion checked on a dense sampling: peak ratios per joint (against the limits the
+/// planner enforced) and clearances. The torque rate is the exact time derivative of the
+/// motor torque along the sampled motion (dual numbers), not a difference of knot torques.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SixAxisCheck {
+    /// max |q̇_i| / q̇_max,i.
+    pub joint_velocity_ratio: [f64; 6],
+    /// max |R τ_m,i| / enforced limit.
+    pub motor_torque_ratio: [f64; 6],
+    /// max |R τ̇_m,i| / enforced limit.
+    pub torque_rate_ratio: [f64; 6],
+    /// Largest position-limit violation (rad, 0 if none).
+    pub position_violation: f64,
+    /// Smallest clearances.
+    pub clearance: SixAxisClearance,
+    /// Smallest of the three clearances.
+    pub min_clearance_m: f64,
+}
+
+/// Checks `f(t) -> (q, q̇, q̈, q⃛)` at `n + 1` times on `[0, tf]` against the settings' limits.
+pub fn check_dense(
+    s: &SixAxisSettings,
+    tf: f64,
+    n: usize,
+    f: &dyn Fn(f64) -> [[f64; 6]; 4],
+) -> Result<SixAxisCheck, RoboticsError> {
+    let chain = m16ib20()?;
+    let drives = m16ib20_drives()?;
+    let spheres = m16ib20_spheres();
+    let scale = 1.0 - s.margin;
+    let (qmin, qmax) = drives.position_limits();
+    let vmax = drives.velocity_limits();
+    let tmax = drives.torque_limits();
+    let rmax = drives.torque_rate_limits();
+    let mut c = SixAxisCheck {
+        joint_velocity_ratio: [0.0; 6],
+        motor_torque_ratio: [0.0; 6],
+        torque_rate_ratio: [0.0; 6],
+        position_violation: 0.0,
+        clearance: SixAxisClearance {
+            obstacle: f64::INFINITY,
+            self_collision: f64::INFINITY,
+            workspace: f64::INFINITY,
+        },
+        min_clearance_m: f64::INFINITY,
+    };
+    for k in 0..=n {
+        let [q, qd, qdd, jerk] = f(tf * k as f64 / n as f64);
+        let tau = drives.scaled_motor_torque(&chain, &q, &qd, &qdd)?;
+        let rate = drives.scaled_torque_rate(&chain, &q, &qd, &qdd, &jerk)?;
+        for i in 0..6 {
+            let vr = qd[i].abs() / (vmax[i] * scale);
+            c.joint_velocity_ratio[i] = c.joint_velocity_ratio[i].max(vr);
+            let tr = tau[i].abs() / (tmax[i] * s.torque_fraction * scale);
+            c.motor_torque_ratio[i] = c.motor_torque_ratio[i].max(tr);
+            let rr = rate[i].abs() / (rmax[i] * s.torque_fraction * scale);
+            c.torque_rate_ratio[i] = c.torque_rate_ratio[i].max(rr);
+            let pv = (qmin[i] - q[i]).max(q[i] - qmax[i]);
+            c.position_violation = c.position_violation.max(pv);
+        }
+        let cl = spheres.clearances(&chain, &q)?;
+        c.clearance.obstacle = c.clearance.obstacle.min(cl.obstacle);
+        c.clearance.self_collision = c.clearance.self_collision.min(cl.self_collision);
+        c.clearance.workspace = c.clearance.workspace.min(cl.workspace);
+        c.min_clearance_m = c.min_clearance_m.min(cl.min());
+    }
+    Ok(c)
+}
+
+/// [`check_dense`] of a solution of [`sixaxis_ocp`] (its interpolants).
+pub fn check_solution(
+    s: &SixAxisSettings,
+    sol: &OcpSolution,
+    n: usize,
+) -> Result<SixAxisCheck, RoboticsError> {
+    for v in ["q", "qd", "qdd", "jerk"] {
+        for i in 1..=6 {
+            let name = format!("{v}{i}");
+            if sol.value(&name, 0.0).is_none() {
+                return Err(RoboticsError::InvalidModel(format!(
+                    "solution has no `{name}`"
+                )));
+            }
+        }
+    }
+    let f = |t: f64| -> [[f64; 6]; 4] {
+        let mut out = [[0.0; 6]; 4];
+        for (k, v) in ["q", "qd", "qdd", "jerk"].iter().enumerate() {
+            for i in 0..6 {
+                out[k][i] = sol.value(&format!("{v}{}", i + 1), t).unwrap_or(f64::NAN);
+            }
+        }
+        out
+    };
+    check_dense(s, sol.tf, n, &f)
 }

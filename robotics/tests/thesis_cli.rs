@@ -72,3 +72,45 @@ fn thesis_wafer_writes_json_and_plots() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("case 7"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn thesis_sixaxis_writes_the_issue_json() {
+    let json = std::env::temp_dir().join(format!("thesis_six_{}.json", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_thesis"))
+        .args(["sixaxis", "--knots", "8", "--no-refine", "--json"])
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    for key in [
+        "status",
+        "tf",
+        "iterations",
+        "max_violation_dense",
+        "min_clearance_dense_m",
+        "active",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    for key in ["obstacle", "self", "workspace"] {
+        assert!(
+            v["clearance_dense_m"][key].as_f64().is_some(),
+            "missing clearance {key}"
+        );
+    }
+    for key in [
+        "joint_velocity_ratio",
+        "motor_torque_ratio",
+        "torque_rate_ratio",
+    ] {
+        assert_eq!(v["peak"][key].as_array().unwrap().len(), 6);
+    }
+    assert_eq!(v["knots"].as_u64(), Some(8));
+    let _ = std::fs::remove_file(&json);
+}

@@ -11,8 +11,13 @@ use std::time::Instant;
 
 use clap::{Parser, Subcommand};
 use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
+use robotics::models::m16ib20_spheres;
 use robotics::models::{wafer_robot, wafer_spheres, WAFER_LIMITS, WAFER_LINKS};
 use robotics::pvd::wafer_baseline;
+use robotics::sixaxis::{
+    check_solution as six_check, sixaxis_middle, sixaxis_ocp, Init, SixAxisClearance,
+    SixAxisSettings,
+};
 use robotics::wafer::{check_dense, check_solution, wafer_case, wafer_ocp, DenseCheck, Peaks};
 use serde::Serialize;
 
@@ -48,6 +53,24 @@ enum Command {
         /// Write the SVG plots into this directory.
         #[arg(long)]
         plot: Option<PathBuf>,
+    },
+    /// The 6-axis robot of Section 5.4 (5.37)-(5.43).
+    Sixaxis {
+        /// Chebyshev–Gauss–Lobatto knots N + 1.
+        #[arg(long, default_value_t = 12)]
+        knots: usize,
+        /// Jerk weight μ of (5.39).
+        #[arg(long, default_value_t = 0.3)]
+        mu: f64,
+        /// Initialisation: naive (straight joint line) or intuitive (through q_mid).
+        #[arg(long, default_value = "intuitive")]
+        init: String,
+        /// The raw knot setting: no check points, no refinement.
+        #[arg(long)]
+        no_refine: bool,
+        /// Write the JSON result here.
+        #[arg(long)]
+        json: Option<PathBuf>,
     },
     /// Every example; writes OUT/index.md with tables and plots.
     All {
@@ -148,6 +171,118 @@ fn run_wafer(case: u8, knots: usize, margin: f64, refine: bool) -> Result<WaferR
         guess,
         baseline,
     })
+}
+
+#[derive(Serialize)]
+struct SixAxisResult {
+    status: String,
+    objective: f64,
+    tf: f64,
+    iterations: usize,
+    solve_time_s: f64,
+    total_time_s: f64,
+    max_violation_knots: f64,
+    max_violation_dense: f64,
+    min_clearance_dense_m: f64,
+    clearance_dense_m: SixAxisClearance,
+    peak: SixAxisPeaks,
+    active: Vec<String>,
+    knots: usize,
+    check_points: usize,
+    mu: f64,
+    init: String,
+    times: Vec<f64>,
+    q: Vec<Vec<f64>>,
+}
+
+#[derive(Serialize)]
+struct SixAxisPeaks {
+    joint_velocity_ratio: [f64; 6],
+    motor_torque_ratio: [f64; 6],
+    torque_rate_ratio: [f64; 6],
+}
+
+fn run_sixaxis(knots: usize, mu: f64, init: &str, refine: bool) -> Result<SixAxisResult, String> {
+    let t = Instant::now();
+    let init_kind = match init {
+        "naive" => Init::Naive,
+        "intuitive" => Init::Intuitive(sixaxis_middle()),
+        other => return Err(format!("--init must be naive or intuitive, got `{other}`")),
+    };
+    let settings = SixAxisSettings {
+        mu,
+        init: init_kind,
+        ..Default::default()
+    };
+    let w = sixaxis_ocp(&settings).map_err(|e| e.to_string())?;
+    let opts = SolverOptions {
+        refine,
+        tolerance: 1e-3,
+        ..Default::default()
+    };
+    let sol = w
+        .ocp
+        .solve(&Transcription::chebyshev_lobatto(knots), &opts)
+        .map_err(|e| e.to_string())?;
+    let total = t.elapsed().as_secs_f64();
+    let c = six_check(&settings, &sol, 2000).map_err(|e| e.to_string())?;
+    let mut active = Vec::new();
+    for i in 0..6 {
+        for (what, r) in [
+            ("joint velocity", c.joint_velocity_ratio[i]),
+            ("motor torque", c.motor_torque_ratio[i]),
+            ("motor torque rate", c.torque_rate_ratio[i]),
+        ] {
+            if r >= 0.99 {
+                active.push(format!("{what} {}", i + 1));
+            }
+        }
+    }
+    for (what, v) in [
+        ("obstacle", c.clearance.obstacle),
+        ("self collision", c.clearance.self_collision),
+        ("workspace", c.clearance.workspace),
+    ] {
+        if v <= m16ib20_spheres().epsilon + 1e-3 {
+            active.push(what.to_string());
+        }
+    }
+    let q = (0..sol.times.len())
+        .map(|j| (0..6).map(|i| sol.states[i].values[j]).collect())
+        .collect();
+    Ok(SixAxisResult {
+        status: format!("{:?}", sol.status),
+        objective: sol.objective,
+        tf: sol.tf,
+        iterations: sol.iterations,
+        solve_time_s: sol.timings.solve_s,
+        total_time_s: total,
+        max_violation_knots: sol.verification.max_violation_knots,
+        max_violation_dense: sol.verification.max_violation_dense,
+        min_clearance_dense_m: c.min_clearance_m,
+        clearance_dense_m: c.clearance,
+        peak: SixAxisPeaks {
+            joint_velocity_ratio: c.joint_velocity_ratio,
+            motor_torque_ratio: c.motor_torque_ratio,
+            torque_rate_ratio: c.torque_rate_ratio,
+        },
+        active,
+        knots: sol.times.len(),
+        check_points: sol.check_points.len(),
+        mu,
+        init: init.to_string(),
+        times: sol.times.clone(),
+        q,
+    })
+}
+
+fn six_summary(r: &SixAxisResult) -> String {
+    let mx = |a: &[f64; 6]| a.iter().cloned().fold(0.0, f64::max);
+    format!(
+        "sixaxis N+1 = {} mu = {} {}: {} t_f = {:.4} s, {} iterations, {} check points, total {:.3} s, dense violation {:.2e}, clearance {:.4} m, peak v {:.3} torque {:.3} rate {:.3}, active {:?}",
+        r.knots, r.mu, r.init, r.status, r.tf, r.iterations, r.check_points, r.total_time_s, r.max_violation_dense,
+        r.min_clearance_dense_m, mx(&r.peak.joint_velocity_ratio), mx(&r.peak.motor_torque_ratio), mx(&r.peak.torque_rate_ratio), r.active
+    )
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -501,6 +636,21 @@ fn main() -> ExitCode {
             }
             Ok(())
         })(),
+        Command::Sixaxis {
+            knots,
+            mu,
+            init,
+            no_refine,
+            json,
+        } => (|| -> Result<(), String> {
+            let r = run_sixaxis(knots, mu, &init, !no_refine)?;
+            println!("{}", six_summary(&r));
+            if let Some(p) = json {
+                let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
+                write(&p, &text)?;
+            }
+            Ok(())
+        })(),
         Command::All { out } => (|| -> Result<(), String> {
             std::fs::create_dir_all(&out)
                 .map_err(|e| format!("creating {}: {e}", out.display()))?;
@@ -531,6 +681,26 @@ fn main() -> ExitCode {
                 }
             }
             md.push_str("\nThe thesis reports t_f ≈ 2.8 s (case 1) and 2.1 s (case 2) for its own (unpublished) geometry; the numbers above are for our stand-in robot, so compare the shape of the result, not t_f. Peaks are max |value| / limit over 4001 samples; the PVD baseline is the straight joint path bent through one via point, timed optimally within the 7-phase S-curve family.\n\n");
+            md.push_str("## 6-axis industrial robot (Section 5.4)\n\nFANUC M-16iB/20-class model with estimated inertias and drives (robot-models.md), Table 5.2 limits (torque and torque rate at 80 %), N + 1 = 12, μ = 0.3. Peaks are the largest ratio over all joints.\n\n| init | setting | status | t_f (s) | iterations | check points | total (s) | dense violation | min clearance (m) | peak v | peak torque | peak rate | active |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+            for init in ["intuitive", "naive"] {
+                for refine in [true, false] {
+                    let r = run_sixaxis(12, 0.3, init, refine)?;
+                    println!("{}{}", six_summary(&r), if refine { "" } else { " [raw]" });
+                    let mx = |a: &[f64; 6]| a.iter().cloned().fold(0.0, f64::max);
+                    let _ = writeln!(md, "| {init} | {} | {} | {:.4} | {} | {} | {:.3} | {:.2e} | {:.4} | {:.3} | {:.3} | {:.3} | {} |",
+                        if refine { "verified" } else { "raw" }, r.status, r.tf, r.iterations, r.check_points, r.total_time_s, r.max_violation_dense, r.min_clearance_dense_m,
+                        mx(&r.peak.joint_velocity_ratio), mx(&r.peak.motor_torque_ratio), mx(&r.peak.torque_rate_ratio), r.active.join(", "));
+                    let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
+                    write(
+                        &out.join(format!(
+                            "sixaxis_{init}{}.json",
+                            if refine { "" } else { "_raw" }
+                        )),
+                        &text,
+                    )?;
+                }
+            }
+            md.push_str("\nThe thesis reports t_f = 1.266 s at N + 1 = 8 and 1.251 s at N + 1 = 35 with joint 1's speed and joint 2's torque active, for FANUC's real (unpublished) inertias; ours are estimates, so t_f and the active set may differ.\n\n");
             for p in &plots {
                 let _ = writeln!(md, "![{p}]({p})\n");
             }
