@@ -68,3 +68,35 @@ fn sixaxis_problem_solves_at_12_knots_within_every_limit_at_the_knots() {
     assert!(peak_v.max(peak_t) > 0.99);
     assert!(tf > 0.2 && tf < 10.0);
 }
+
+/// The verified setting (check points until the dense violation is at most 1e-3) meets every
+/// enforced limit within 2 % between the knots and stays out of every sphere (at most 1 mm in),
+/// checked with this crate's own dense sampling, torque rate by dual numbers.
+#[test]
+fn verified_sixaxis_solution_is_safe_between_knots() {
+    use ocp_transcribe::{Solve, SolverOptions, Transcription};
+    let s = SixAxisSettings::default();
+    let w = sixaxis_ocp(&s).unwrap();
+    let opts = SolverOptions {
+        refine: true,
+        tolerance: 1e-3,
+        ..Default::default()
+    };
+    let sol = w
+        .ocp
+        .solve(&Transcription::chebyshev_lobatto(12), &opts)
+        .unwrap();
+    assert!(sol.status.is_success(), "{:?}", sol.status);
+    let c = check_solution(&s, &sol, 2000).unwrap();
+    println!("verified: tf {:.4}, {c:?}", sol.tf);
+    for r in c
+        .joint_velocity_ratio
+        .iter()
+        .chain(&c.motor_torque_ratio)
+        .chain(&c.torque_rate_ratio)
+    {
+        assert!(*r <= 1.02, "{c:?}");
+    }
+    assert!(c.position_violation <= 1e-3);
+    assert!(c.min_clearance_m >= -1e-3, "{c:?}");
+}
