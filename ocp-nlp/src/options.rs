@@ -252,6 +252,10 @@ pub struct Options {
     pub max_refinement_steps: usize,
     /// Iterative refinement stops below this relative residual (1e-10).
     pub residual_ratio_max: f64,
+
+    // ---- SQP (used when `algorithm` is `Sqp`) ----
+    /// Settings of the SQP solver only; the termination options above apply to it too.
+    pub sqp: crate::sqp::SqpOptions,
 }
 
 impl Default for Options {
@@ -329,6 +333,7 @@ impl Default for Options {
             dense_max_dim: 64,
             max_refinement_steps: 10,
             residual_ratio_max: 1e-10,
+            sqp: crate::sqp::SqpOptions::default(),
         }
     }
 }

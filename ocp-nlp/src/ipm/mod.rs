@@ -127,6 +127,8 @@ pub(crate) struct Ipm<'a> {
     sigma: Vec<f64>,
     w_trial: Vec<f64>,
     c_trial: Vec<f64>,
+    grad_trial: Vec<f64>,
+    jac_trial: Vec<f64>,
 }
 
 impl<'a> Ipm<'a> {
@@ -191,6 +193,8 @@ impl<'a> Ipm<'a> {
             sigma: vec![0.0; n],
             w_trial: vec![0.0; n],
             c_trial: vec![0.0; m],
+            grad_trial: vec![0.0; n],
+            jac_trial: vec![0.0; nj],
         };
         ipm.evaluate_current().map_err(|_| Outcome::EvalError)?;
         let theta0 = ipm.theta();
@@ -281,7 +285,6 @@ impl<'a> Ipm<'a> {
             }
             self.sigma[i] = s;
         }
-        let (n, m) = (self.n, self.m);
         let hess = std::mem::take(&mut self.hess);
         let r = self.kkt.factor_and_solve(
             Some(&hess),
@@ -300,7 +303,6 @@ impl<'a> Ipm<'a> {
             ));
             return Err(Outcome::Failed);
         }
-        let _ = (n, m);
         self.bound_multiplier_steps();
         Ok(())
     }
@@ -534,7 +536,7 @@ pub(crate) fn solve<P: NlpProblem + ?Sized>(
         }
     }
 
-    let (outcome, it_final, iters, kkt_time, mu_final, dual_unscaled) = {
+    let (outcome, it_final, iters, kkt_time, dual_unscaled) = {
         let inner: &mut dyn Inner = &mut nlp;
         match Ipm::new(inner, opts, b, it.clone(), opts.mu_init, false, 0, start) {
             Ok(mut ipm) => {
@@ -550,19 +552,11 @@ pub(crate) fn solve<P: NlpProblem + ?Sized>(
                 let o = ipm.run(None);
                 let e = ipm.errors(0.0);
                 ipm.log.footer(o, ipm.iter);
-                (
-                    o,
-                    ipm.it.clone(),
-                    ipm.iter,
-                    ipm.kkt.time,
-                    ipm.mu,
-                    e.unscaled_du,
-                )
+                (o, ipm.it.clone(), ipm.iter, ipm.kkt.time, e.unscaled_du)
             }
-            Err(o) => (o, it, 0, 0.0, opts.mu_init, f64::NAN),
+            Err(o) => (o, it, 0, 0.0, f64::NAN),
         }
     };
-    let _ = mu_final;
     Ok(assemble_solution(
         &mut nlp,
         outcome,
