@@ -681,6 +681,9 @@ fn main() -> ExitCode {
                 }
             }
             md.push_str("\nThe thesis reports t_f ≈ 2.8 s (case 1) and 2.1 s (case 2) for its own (unpublished) geometry; the numbers above are for our stand-in robot, so compare the shape of the result, not t_f. Peaks are max |value| / limit over 4001 samples; the PVD baseline is the straight joint path bent through one via point, timed optimally within the 7-phase S-curve family.\n\n");
+            for p in &plots {
+                let _ = writeln!(md, "![{p}]({p})\n");
+            }
             md.push_str("## 6-axis industrial robot (Section 5.4)\n\nFANUC M-16iB/20-class model with estimated inertias and drives (robot-models.md), Table 5.2 limits (torque and torque rate at 80 %), N + 1 = 12, μ = 0.3. Peaks are the largest ratio over all joints.\n\n| init | setting | status | t_f (s) | iterations | check points | total (s) | dense violation | min clearance (m) | peak v | peak torque | peak rate | active |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
             for init in ["intuitive", "naive"] {
                 for refine in [true, false] {
@@ -701,9 +704,6 @@ fn main() -> ExitCode {
                 }
             }
             md.push_str("\nThe thesis reports t_f = 1.266 s at N + 1 = 8 and 1.251 s at N + 1 = 35 with joint 1's speed and joint 2's torque active, for FANUC's real (unpublished) inertias; ours are estimates, so t_f and the active set may differ.\n\n");
-            for p in &plots {
-                let _ = writeln!(md, "![{p}]({p})\n");
-            }
             write(&out.join("index.md"), &md)?;
             println!("wrote {}", out.join("index.md").display());
             Ok(())
