@@ -243,7 +243,9 @@ fn run_sixaxis(knots: usize, mu: f64, init: &str, refine: bool) -> Result<SixAxi
         ("self collision", c.clearance.self_collision),
         ("workspace", c.clearance.workspace),
     ] {
-        if v <= m16ib20_spheres().epsilon + 1e-3 {
+        if v < 0.0 {
+            active.push(format!("{what} (penetrated by {:.3} m between knots)", -v));
+        } else if v <= m16ib20_spheres().epsilon + 1e-3 {
             active.push(what.to_string());
         }
     }
