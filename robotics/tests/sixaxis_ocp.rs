@@ -100,3 +100,24 @@ fn verified_sixaxis_solution_is_safe_between_knots() {
     assert!(c.position_violation <= 1e-3);
     assert!(c.min_clearance_m >= -1e-3, "{c:?}");
 }
+
+/// Issue 6: for the same N and initialisation, the μ = 0 optimum is no slower than μ = 0.3's
+/// (the jerk penalty can only lengthen the motion), raw knot setting.
+#[test]
+fn jerk_penalty_only_lengthens_the_motion() {
+    let tf = |mu: f64| -> f64 {
+        let s = SixAxisSettings {
+            mu,
+            ..Default::default()
+        };
+        let model = sixaxis_ocp(&s).unwrap().ocp.build().unwrap();
+        let grid = Grid::new(Method::ChebyshevLobatto, 10).unwrap();
+        let mut nlp = TranscribedNlp::new(&model, grid, &[], None).unwrap();
+        let res = ocp_nlp::solve(&mut nlp, &ocp_nlp::Options::default()).unwrap();
+        assert!(res.status.is_success(), "mu {mu}: {:?}", res.status);
+        nlp.physical(&res.x, nlp.layout.tf_col.unwrap())
+    };
+    let (t0, t3) = (tf(0.0), tf(0.3));
+    println!("N+1 = 10: tf(mu = 0) = {t0:.4} s, tf(mu = 0.3) = {t3:.4} s");
+    assert!(t0 <= t3 + 1e-6);
+}
