@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use crate::dynamics::solve_spd;
 use crate::error::RoboticsError;
 use crate::ik::{inverse_kinematics, IkTarget};
-use crate::kinematics::{jacobian, link_motions, tool_motion};
+use crate::kinematics::{jacobian, link_motions};
 use crate::model::Chain;
 
 /// Link index of the flange (link 6) in the six-axis chain.
@@ -349,19 +349,48 @@ fn quintic(a: [f64; 3], b: [f64; 3], u: f64) -> [f64; 3] {
     out
 }
 
+/// What the payload and the path constraints (6.21) need from the robot at `(q, q̇, q̈)`.
+#[derive(Clone, Debug)]
+pub struct ToolInputs<T> {
+    /// Tool-X component of the TCP acceleration `ẍ₁`.
+    pub x1dd: T,
+    /// `ω₂² + ω₃²`: the tool-frame angular velocity across tool X, squared.
+    pub omega_perp_sq: T,
+    /// `g·i`: gravity along tool X.
+    pub g_i: T,
+    /// Tool-frame angular velocity (link 6 coordinates).
+    pub omega: Vec3<T>,
+    /// TCP velocity in the base frame.
+    pub velocity: Vec3<T>,
+}
+
+/// The robot's inputs to (6.17b), generic over the scalar (numbers for the simulator,
+/// expressions for the OCP).
+pub fn tool_inputs<T: crate::Scalar>(
+    chain: &Chain,
+    q: &[T],
+    qd: &[T],
+    qdd: &[T],
+) -> Result<ToolInputs<T>, RoboticsError> {
+    let m = &link_motions(chain, q, qd, qdd)?[TOOL_LINK];
+    let rot = &m.pose.rot;
+    let acc = rot.tmul_vec(&m.point_acceleration(TCP));
+    let omega = m.omega_local();
+    let g = rot.tmul_vec(&Vec3::from_f64(GRAVITY));
+    // Tool X is link 6's +y; across it are link 6's x and z.
+    Ok(ToolInputs {
+        x1dd: acc.y.clone(),
+        omega_perp_sq: omega.x.clone() * omega.x.clone() + omega.z.clone() * omega.z.clone(),
+        g_i: g.y.clone(),
+        velocity: m.point_velocity(TCP),
+        omega,
+    })
+}
+
 /// The robot's tool-frame inputs of (6.17b) at a joint state: `(ẍ₁, ω₂² + ω₃², g·i)`.
 pub fn payload_inputs(chain: &Chain, st: &JointState) -> Result<[f64; 3], RoboticsError> {
-    let m = tool_motion(chain, &st.0, &st.1, &st.2, TOOL_LINK, TCP)?;
-    let pose = &link_motions(chain, &st.0, &[0.0; 6], &[0.0; 6])?[TOOL_LINK].pose;
-    let g = pose
-        .rot
-        .tmul_vec(&Vec3::new(GRAVITY[0], GRAVITY[1], GRAVITY[2]));
-    // Tool X is link 6's +y; across it are link 6's x and z.
-    Ok([
-        m.acceleration.y,
-        m.omega.x * m.omega.x + m.omega.z * m.omega.z,
-        g.y,
-    ])
+    let t = tool_inputs(chain, &st.0, &st.1, &st.2)?;
+    Ok([t.x1dd, t.omega_perp_sq, t.g_i])
 }
 
 /// Simulator settings.

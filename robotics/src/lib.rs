@@ -28,6 +28,7 @@ pub mod dynamics;
 pub mod error;
 pub mod flexible;
 pub mod ik;
+pub mod itee;
 pub mod kinematics;
 pub mod model;
 pub mod models;

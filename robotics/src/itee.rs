@@ -1,0 +1,228 @@
+//! The optimal vibration suppression problem (6.18)-(6.22) of Section 6.3 as an `ocp-core`
+//! model, nominal (one payload) or robust (several payload frequencies at once).
+//!
+//! Formulation: as [`crate::sixaxis`], state `(q, q̇, q̈)` with the jerk `q⃛` as control and the
+//! scaled motor torque `R τ_m` from the inverse dynamics with the drives (6.2), which is
+//! equivalent to (6.19a); per payload model `k` the deformation `(r₁, ṙ₁)` with (6.19b).
+//! Fixed `t_f`; cost `Σ_k ∫ t ½ ω₀ₖ² r₁ₖ² dt` (6.18) per unit payload mass; path
+//! constraints (6.20) with Table 5.2's limits, (6.21) with `|ω_i| <= ω_max` (tool frame,
+//! per component) and the base-frame TCP speeds `|ẋ₂|, |ẋ₃| <= v_off`; end conditions
+//! (6.22a)-(6.22c) with zero jerk at both ends. The deformation's acceleration and jerk at
+//! `t_f` (6.22d) are implied: with `r₁ = ṙ₁ = 0`, `q̇ = q̈ = q⃛ = 0` and `g·i = 0` at `t_f`,
+//! (6.19b) gives `r̈₁ = 0` and its derivative `r⃛₁ = 0`, so they are dropped (duplicate rows).
+
+use ocp_ad::Expr;
+use ocp_core::{Guess, Ocp};
+use serde::{Deserialize, Serialize};
+
+use crate::error::RoboticsError;
+use crate::flexible::{tool_inputs, JointTable, Payload, SimResult};
+use crate::models::{m16ib20, m16ib20_drives};
+
+/// Settings of the ITEE problem.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IteeSettings {
+    /// Payload models (one: ITEE; several: the robust variant).
+    pub payloads: Vec<Payload>,
+    /// Fixed motion time (s).
+    pub tf: f64,
+    /// Bound on each tool-frame angular velocity component (rad/s), (6.21a).
+    pub omega_max: f64,
+    /// Bound on the base-frame TCP speeds across the motion (m/s), (6.21b).
+    pub off_speed_max: f64,
+}
+
+impl IteeSettings {
+    /// The thesis's problem for one payload over `tf`.
+    pub fn nominal(payload: Payload, tf: f64) -> IteeSettings {
+        IteeSettings {
+            payloads: vec![payload],
+            tf,
+            omega_max: 0.05,
+            off_speed_max: 0.02,
+        }
+    }
+
+    /// The robust variant: payload frequencies `ratios × f` sharing one robot motion.
+    pub fn robust(payload: Payload, tf: f64, ratios: &[f64]) -> IteeSettings {
+        IteeSettings {
+            payloads: ratios
+                .iter()
+                .map(|r| Payload {
+                    f_hz: r * payload.f_hz,
+                    zeta: payload.zeta,
+                })
+                .collect(),
+            ..IteeSettings::nominal(payload, tf)
+        }
+    }
+}
+
+/// The model and its symbols.
+#[derive(Debug, Clone)]
+pub struct IteeOcp {
+    /// The problem.
+    pub ocp: Ocp,
+    /// Joint positions.
+    pub q: Vec<Expr>,
+    /// Joint speeds.
+    pub qd: Vec<Expr>,
+    /// Joint accelerations.
+    pub qdd: Vec<Expr>,
+    /// Joint jerks (the control).
+    pub jerk: Vec<Expr>,
+    /// Deformation of each payload model.
+    pub r: Vec<Expr>,
+    /// Deformation rate of each payload model.
+    pub v: Vec<Expr>,
+}
+
+/// Builds the problem, with the reference `reference` (and its simulations `sims`, one per
+/// payload model, for the deformation guess) as initial guess; start and end from the
+/// reference's ends.
+pub fn itee_ocp(
+    s: &IteeSettings,
+    reference: &JointTable,
+    sims: &[SimResult],
+) -> Result<IteeOcp, RoboticsError> {
+    if s.payloads.is_empty() || sims.len() != s.payloads.len() || !(s.tf > 0.0) {
+        return Err(RoboticsError::InvalidModel(format!(
+            "ITEE needs >= 1 payload with one simulation each and tf > 0, got {} payloads, {} \
+             simulations, tf {}",
+            s.payloads.len(),
+            sims.len(),
+            s.tf
+        )));
+    }
+    if reference.states.len() < 2 {
+        return Err(RoboticsError::InvalidModel(
+            "ITEE needs a reference with at least two samples".into(),
+        ));
+    }
+    let chain = m16ib20()?;
+    let drives = m16ib20_drives()?;
+    drives.check(&chain)?;
+    let (qmin, qmax) = drives.position_limits();
+    let vmax = drives.velocity_limits();
+    let tmax = drives.torque_limits();
+    let rmax = drives.torque_rate_limits();
+    let q0 = reference.at(0.0).0;
+    let qf = reference.at(s.tf).0;
+
+    let mut ocp = Ocp::new("itee");
+    let q: Vec<Expr> = (1..=6).map(|i| ocp.state(&format!("q{i}"))).collect();
+    let qd: Vec<Expr> = (1..=6).map(|i| ocp.state(&format!("qd{i}"))).collect();
+    let qdd: Vec<Expr> = (1..=6).map(|i| ocp.state(&format!("qdd{i}"))).collect();
+    let np = s.payloads.len();
+    let r: Vec<Expr> = (0..np).map(|k| ocp.state(&format!("r{k}"))).collect();
+    let v: Vec<Expr> = (0..np).map(|k| ocp.state(&format!("v{k}"))).collect();
+    let jerk: Vec<Expr> = (1..=6).map(|i| ocp.control(&format!("jerk{i}"))).collect();
+    ocp.fixed_final_time(s.tf);
+    let tool = tool_inputs(&chain, &q, &qd, &qdd)?;
+    let mut f: Vec<Expr> = qd.iter().chain(&qdd).chain(&jerk).cloned().collect();
+    f.extend(v.iter().cloned());
+    for (k, p) in s.payloads.iter().enumerate() {
+        f.push(p.deformation_acceleration(
+            &r[k],
+            &v[k],
+            &tool.omega_perp_sq,
+            &tool.x1dd,
+            &tool.g_i,
+        ));
+    }
+    ocp.dynamics(f);
+    let t = ocp.time();
+    let mut l = Expr::constant(0.0);
+    for (k, p) in s.payloads.iter().enumerate() {
+        l += &t * r[k].square() * (0.5 * p.stiffness());
+    }
+    ocp.minimize_integral(l);
+
+    // The guess: the reference on a grid, its jerk by differences of q̈.
+    let n = reference.states.len();
+    let times: Vec<f64> = (0..n).map(|k| k as f64 * reference.dt).collect();
+    let col = |f: &dyn Fn(usize) -> f64| Guess::Samples {
+        t: times.clone(),
+        v: (0..n).map(f).collect(),
+    };
+    for i in 0..6 {
+        ocp.bounds(&q[i], (qmin[i], qmax[i]));
+        ocp.bounds(&qd[i], (-vmax[i], vmax[i]));
+        ocp.initial([
+            (&q[i], q0[i]),
+            (&qd[i], 0.0),
+            (&qdd[i], 0.0),
+            (&jerk[i], 0.0),
+        ]);
+        ocp.final_([
+            (&q[i], qf[i]),
+            (&qd[i], 0.0),
+            (&qdd[i], 0.0),
+            (&jerk[i], 0.0),
+        ]);
+        ocp.guess(&q[i], col(&|k| reference.states[k].0[i]));
+        ocp.guess(&qd[i], col(&|k| reference.states[k].1[i]));
+        ocp.guess(&qdd[i], col(&|k| reference.states[k].2[i]));
+        ocp.guess(
+            &jerk[i],
+            col(&|k| {
+                let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+                (reference.states[b].2[i] - reference.states[a].2[i])
+                    / ((b - a).max(1) as f64 * reference.dt)
+            }),
+        );
+        ocp.scale(&qd[i], vmax[i]);
+        let a_typ = tmax[i] / (drives.reflected_inertia()[i] + 1.0);
+        ocp.scale(&qdd[i], a_typ);
+        ocp.scale(&jerk[i], 15.0 * a_typ);
+    }
+    for k in 0..np {
+        ocp.initial([(&r[k], 0.0), (&v[k], 0.0)]);
+        ocp.final_([(&r[k], 0.0), (&v[k], 0.0)]);
+        let sim = &sims[k];
+        ocp.guess(
+            &r[k],
+            Guess::Samples {
+                t: sim.t.clone(),
+                v: sim.r.clone(),
+            },
+        );
+        ocp.guess(
+            &v[k],
+            Guess::Samples {
+                t: sim.t.clone(),
+                v: sim.v.clone(),
+            },
+        );
+        ocp.scale(&r[k], 0.01);
+        ocp.scale(&v[k], 0.1);
+    }
+    let torque = drives.scaled_motor_torque(&chain, &q, &qd, &qdd)?;
+    let torque_rate = drives.scaled_torque_rate_expr(&chain, &q, &qd, &qdd, &jerk)?;
+    for i in 0..6 {
+        ocp.path(&torque[i], (-tmax[i], tmax[i]));
+        ocp.name_last_path(&format!("motor torque {}", i + 1));
+        ocp.path(&torque_rate[i], (-rmax[i], rmax[i]));
+        ocp.name_last_path(&format!("motor torque rate {}", i + 1));
+    }
+    for (i, w) in [&tool.omega.x, &tool.omega.y, &tool.omega.z]
+        .iter()
+        .enumerate()
+    {
+        ocp.path(w, (-s.omega_max, s.omega_max));
+        ocp.name_last_path(&format!("tool angular velocity {}", i + 1));
+    }
+    for (name, e) in [("y", &tool.velocity.y), ("z", &tool.velocity.z)] {
+        ocp.path(e, (-s.off_speed_max, s.off_speed_max));
+        ocp.name_last_path(&format!("TCP speed {name}"));
+    }
+    Ok(IteeOcp {
+        ocp,
+        q,
+        qd,
+        qdd,
+        jerk,
+        r,
+        v,
+    })
+}

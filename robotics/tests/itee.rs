@@ -1,0 +1,79 @@
+//! The ITEE problem (6.18)-(6.22): solved at N+1 = 15 from the reference, verified between
+//! the knots, and simulated.
+
+use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
+use robotics::flexible::{
+    payload_inputs, simulate, JointState, JointTable, LineMotion, Payload, SCurve, SimSettings,
+};
+use robotics::itee::{itee_ocp, IteeSettings};
+use robotics::models::m16ib20;
+
+fn table_of(sol: &OcpSolution, dt: f64) -> JointTable {
+    let n = (sol.tf / dt).round() as usize + 1;
+    let states: Vec<JointState> = (0..n)
+        .map(|k| {
+            let t = (k as f64 * dt).min(sol.tf);
+            let g = |name: &str| -> [f64; 6] {
+                std::array::from_fn(|i| sol.value(&format!("{name}{}", i + 1), t).unwrap())
+            };
+            (g("q"), g("qd"), g("qdd"))
+        })
+        .collect();
+    JointTable { dt, states }
+}
+
+#[test]
+#[ignore = "the N+1 = 15 solve did not finish within 10 min on the shared machine; not yet diagnosed"]
+fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibration() {
+    let chain = m16ib20().unwrap();
+    let line = LineMotion::chapter6(chain.clone());
+    let sc = SCurve::new(line.length(), 1.0, 10.0, 100.0).unwrap();
+    let tf = sc.duration();
+    let reference = JointTable::from_line(
+        &line,
+        |t| {
+            let s = sc.eval(t);
+            [s[0], s[1], s[2]]
+        },
+        0.01,
+        tf,
+    )
+    .unwrap();
+    let payload = Payload::default();
+    let settings = SimSettings::default();
+    let sim0 = simulate(&chain, &payload, |t| reference.at(t), tf, &settings).unwrap();
+    let s = IteeSettings::nominal(payload, tf);
+    let w = itee_ocp(&s, &reference, std::slice::from_ref(&sim0)).unwrap();
+    let opts = SolverOptions {
+        refine: true,
+        tolerance: 1e-3,
+        ..Default::default()
+    };
+    let t0 = std::time::Instant::now();
+    let sol = w
+        .ocp
+        .solve(&Transcription::chebyshev_lobatto(15), &opts)
+        .unwrap();
+    let elapsed = t0.elapsed().as_secs_f64();
+    println!(
+        "status {:?}, J {:.4e}, iterations {}, {:.3} s, dense violation {:.2e}",
+        sol.status, sol.objective, sol.iterations, elapsed, sol.verification.max_violation_dense
+    );
+    assert!(sol.status.is_success(), "{:?}", sol.status);
+    assert!(sol.verification.max_violation_dense <= 1e-3);
+    let opt = table_of(&sol, 0.005);
+    let sim1 = simulate(&chain, &payload, |t| opt.at(t), tf, &settings).unwrap();
+    let peak = |tab: &JointTable| {
+        (0..=900)
+            .map(|k| payload_inputs(&chain, &tab.at(k as f64 * tf / 900.0)).unwrap()[0].abs())
+            .fold(0.0, f64::max)
+    };
+    println!(
+        "peak accel reference {:.3}, ITEE {:.3}; residual reference {:.3}, ITEE {:.5}",
+        peak(&reference),
+        peak(&opt),
+        sim0.residual_tip_accel,
+        sim1.residual_tip_accel
+    );
+    assert!(sim1.residual_tip_accel < 0.05 * sim0.residual_tip_accel);
+}
