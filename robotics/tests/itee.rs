@@ -23,7 +23,7 @@ fn table_of(sol: &OcpSolution, dt: f64) -> JointTable {
 }
 
 #[test]
-#[ignore = "the N+1 = 15 solve did not finish within 10 min on the shared machine; not yet diagnosed"]
+#[ignore = "does not converge yet: 1000 interior-point iterations at N+1 = 15 stall at J = 1.318e-2 with dense violation 2.4e-2"]
 fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibration() {
     let chain = m16ib20().unwrap();
     let line = LineMotion::chapter6(chain.clone());
