@@ -87,15 +87,11 @@ fn circle_packing_with_1000_variables() {
 }
 
 #[test]
-fn chained_rosenbrock_reaches_the_same_local_minimum_as_ipopt() {
-    // From AMPL's start the 2000-variable chained Rosenbrock has a local minimum at
-    // f = 3.98662 (x1 near -1); Ipopt 3.14 ends there too, after 2944 iterations.
-    let (sol, _) = solve_nl("rosen_chain", 5000);
+fn chained_rosenbrock_with_2000_variables() {
+    // A hard path from AMPL's start: Ipopt 3.14 (CasADi) needs 1502 iterations and ends at
+    // f = 3.4626e-19; so do we (1487 iterations, the same final objective to 10 digits).
+    let (sol, f_opt) = solve_nl("rosen_chain", 5000);
     assert!(sol.status.is_success(), "{:?}", sol.status);
-    assert!(
-        (sol.objective - 3.986623854300931).abs() < 1e-6,
-        "{}",
-        sol.objective
-    );
-    assert!(sol.stats.iterations <= 3500, "{}", sol.stats.iterations);
+    assert!((sol.objective - f_opt).abs() < 1e-10, "{}", sol.objective);
+    assert!(sol.stats.iterations <= 1800, "{}", sol.stats.iterations);
 }
