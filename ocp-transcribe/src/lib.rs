@@ -4,7 +4,7 @@
 //! three transcriptions ([`Method`]): Chebyshev–Gauss–Lobatto pseudospectral collocation exactly
 //! as in Section 5.3 of Yu Zhao's thesis, trapezoidal and Hermite–Simpson collocation. The
 //! solution ([`OcpSolution`]) is interpolated between knots, verified densely and by
-//! re-simulation, and can be refined with check points and more knots ([`solve`]).
+//! re-simulation, and can be refined with check points and more knots ([`solve()`]).
 //!
 //! ```
 //! use ocp_core::Ocp;
