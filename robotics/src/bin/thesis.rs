@@ -72,6 +72,12 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// The input-shaping checks of Sections 3.4 and 4.4 and the sensitivity curves.
+    Shapers {
+        /// Write the JSON result here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
     /// Every example; writes OUT/index.md with tables and plots.
     All {
         /// Output directory.
@@ -647,6 +653,19 @@ fn main() -> ExitCode {
         } => (|| -> Result<(), String> {
             let r = run_sixaxis(knots, mu, &init, !no_refine)?;
             println!("{}", six_summary(&r));
+            if let Some(p) = json {
+                let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
+                write(&p, &text)?;
+            }
+            Ok(())
+        })(),
+        Command::Shapers { json } => (|| -> Result<(), String> {
+            let r = robotics::thesis_ch6::run_shapers().map_err(|e| e.to_string())?;
+            println!(
+                "SI: A {:?} t {:?} max residual {:.5}; thesis SI: max residual {:.5}; ZVD delay {:.4} s, T {:.4} s, alpha {:.4}, alpha' {:.4}",
+                r.si.amplitudes, r.si.times, r.si.max_residual_in_band, r.thesis_si.max_residual_in_band,
+                r.ztd.delay_s, r.ztd.motion_length_s, r.ztd.alpha, r.ztd.alpha_prime
+            );
             if let Some(p) = json {
                 let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
                 write(&p, &text)?;
