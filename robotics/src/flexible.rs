@@ -85,9 +85,8 @@ pub struct SCurve {
 impl SCurve {
     /// The fastest profile over `length` within `v_max`, `a_max`, `jerk`.
     pub fn new(length: f64, v_max: f64, a_max: f64, jerk: f64) -> Result<SCurve, RoboticsError> {
-        if !(length > 0.0 && v_max > 0.0 && a_max > 0.0 && jerk > 0.0)
-            || ![length, v_max, a_max, jerk].iter().all(|x| x.is_finite())
-        {
+        let all = [length, v_max, a_max, jerk];
+        if !all.iter().all(|x| x.is_finite() && *x > 0.0) {
             return Err(RoboticsError::InvalidModel(format!(
                 "S-curve needs positive finite length, v_max, a_max, jerk: {length}, {v_max}, \
                  {a_max}, {jerk}"

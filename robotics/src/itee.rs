@@ -85,7 +85,7 @@ pub fn itee_ocp(
     reference: &JointTable,
     sims: &[SimResult],
 ) -> Result<IteeOcp, RoboticsError> {
-    if s.payloads.is_empty() || sims.len() != s.payloads.len() || !(s.tf > 0.0) {
+    if s.payloads.is_empty() || sims.len() != s.payloads.len() || s.tf.is_nan() || s.tf <= 0.0 {
         return Err(RoboticsError::InvalidModel(format!(
             "ITEE needs >= 1 payload with one simulation each and tf > 0, got {} payloads, {} \
              simulations, tf {}",

@@ -409,6 +409,7 @@ impl ShapedPath {
 /// Shapes the normalised arc length `s` (on `[0, t_motion]`, extended by 0 before and 1
 /// after) for the oscillator `(f_hz, zeta)` with `shaper` (designed for that oscillator),
 /// tabulated every `dt` up to `t_end`.
+#[allow(clippy::too_many_arguments)] // the plant, the motion and the grid: all needed
 pub fn shape_path(
     s: impl Fn(f64) -> f64,
     t_motion: f64,

@@ -8,7 +8,7 @@ use crate::error::RoboticsError;
 use crate::flexible::{simulate, JointTable, LineMotion, Payload, SCurve, SimResult, SimSettings};
 use crate::models::m16ib20;
 use crate::shaping::{
-    compensate, design_si, recover_motion_length, ztd_scales, Shaper, ShapingMode, SiSettings,
+    compensate, design_si, recover_motion_length, ztd_scales, Shaper, SiSettings,
 };
 
 /// A shaper with its dense in-band residual.
@@ -162,12 +162,11 @@ pub struct ShapingComparison {
     pub robustness: Vec<Robustness>,
 }
 
-/// Arc-length commands `(s, ṡ, s̈)` in metres of the four methods, tabulated every `dt`.
-fn commands(
-    sc: &SCurve,
-    payload: &Payload,
-    dt: f64,
-) -> Result<Vec<(String, f64, Vec<[f64; 3]>)>, RoboticsError> {
+/// A method's name, motion time and arc-length command `(s, ṡ, s̈)` (m) every `dt`.
+type Command = (String, f64, Vec<[f64; 3]>);
+
+/// The commands of the four methods.
+fn commands(sc: &SCurve, payload: &Payload, dt: f64) -> Result<Vec<Command>, RoboticsError> {
     let tf = sc.duration();
     let zvd = Shaper::zvd(payload.f_hz, payload.zeta)?;
     let t_end = tf + zvd.delay();
@@ -197,7 +196,6 @@ fn commands(
     let mztd: Vec<[f64; 3]> = (0..n)
         .map(|k| [comp[0][k], comp[1][k], comp[2][k]])
         .collect();
-    let _ = ShapingMode::Conventional;
     Ok(vec![
         ("reference".into(), tf, raw),
         ("conventional IS (ZVD)".into(), t_end, conv),
