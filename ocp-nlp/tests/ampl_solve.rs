@@ -61,16 +61,22 @@ fn hock_schittkowski_fixtures_reach_their_published_optima() {
 }
 
 /// HS106 as every .nl writer states it, with the constants moved from the bodies into the
-/// bounds (`x3 x8 - x3 x5 + 2500 x5 >= 1250000`): the interior-point solver stalls at a primal
-/// infeasibility of 1.3e-2 with steps of 4e-8 and stops at the iteration limit (f = 7049.2476),
-/// although it solves the same problem with the constants in the bodies in 15 iterations
-/// (ipm_hard.rs); the SQP solver stops with `Failed` after 2 iterations. Solver issues,
-/// reported with issue 8. Run with `--ignored`.
+/// bounds (`x3 x8 - x3 x5 + 2500 x5 >= 1250000`). The interior-point solver measures the
+/// constraint violation against the relaxed bounds (as Ipopt does) and solves it.
 #[test]
-#[ignore = "both solvers fail on HS106 with constants in the bounds (reported)"]
-fn hs106_with_both_solvers() {
+fn hs106_with_the_interior_point() {
     for file in ["hs106.nl", "hs106.bin.nl"] {
         check_optimum("hs106", file, Algorithm::InteriorPoint, 1e-7);
+    }
+}
+
+/// The SQP solver stops with `Failed` after 2 iterations on the same file (it solves HS106
+/// with the constants in the bodies, tests/hock_schittkowski.rs): a known SQP weakness, left
+/// open. Run with `--ignored`.
+#[test]
+#[ignore = "the SQP solver fails on HS106 with its constants in the bounds (known, open)"]
+fn hs106_with_sqp() {
+    for file in ["hs106.nl", "hs106.bin.nl"] {
         check_optimum("hs106", file, Algorithm::Sqp, 1e-7);
     }
 }
