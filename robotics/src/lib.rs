@@ -36,6 +36,7 @@ pub mod scalar;
 pub mod shaping;
 pub mod sixaxis;
 pub mod spatial;
+pub mod table53;
 pub mod urdf;
 pub mod wafer;
 

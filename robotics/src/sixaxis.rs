@@ -309,3 +309,99 @@ pub fn check_solution(
     };
     check_dense(s, sol.tf, n, &f)
 }
+
+/// The thesis's own formulation (5.37)-(5.38), for cross-checking [`sixaxis_ocp`]: state
+/// `(q, q̇, R τ_m)` (18), control the scaled motor torque rate `R τ̇_m` (6). The torque is a
+/// state because (5.42b) bounds its rate and (5.39) penalises the jerk, which needs `τ̇`:
+/// `q̈ = [M + R J_m R]⁻¹ (R τ_m - C q̇ - G)` (forward dynamics, a symbolic SPD solve) and
+/// `q⃛ = d q̈/dt` (a Jacobian-vector product along `(q̇, q̈, R τ̇_m)`). Rest with zero
+/// acceleration (5.43) means `R τ_m = G(q)` at both ends. The map `(q, q̇, q̈, q⃛) ↔
+/// (q, q̇, R τ_m, R τ̇_m)` is a smooth bijection, so both models have the same optima in
+/// continuous time; their discretisations differ only in which quantity is a polynomial.
+///
+/// In the returned [`SixAxisOcp`], `qdd` and `jerk` are the expressions above and `torque`,
+/// `torque_rate` the state and control (named `tau{i}` and `taud{i}`).
+pub fn sixaxis_tau_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError> {
+    // Validates the settings the same way.
+    sixaxis_ocp(s)?;
+    let chain = m16ib20()?;
+    let drives = m16ib20_drives()?;
+    let spheres = m16ib20_spheres();
+    let scale = 1.0 - s.margin;
+    let (qmin, qmax) = drives.position_limits();
+    let vmax = drives.velocity_limits();
+    let tmax = drives.torque_limits();
+    let rmax = drives.torque_rate_limits();
+    let gear = drives.gear_ratios();
+    let zero = [0.0; 6];
+    let g0 = drives.scaled_motor_torque(&chain, &s.q0, &zero, &zero)?;
+    let gf = drives.scaled_motor_torque(&chain, &s.qf, &zero, &zero)?;
+
+    let mut ocp = Ocp::new("sixaxis_tau");
+    let q: Vec<Expr> = (1..=6).map(|i| ocp.state(&format!("q{i}"))).collect();
+    let qd: Vec<Expr> = (1..=6).map(|i| ocp.state(&format!("qd{i}"))).collect();
+    let tau: Vec<Expr> = (1..=6).map(|i| ocp.state(&format!("tau{i}"))).collect();
+    let taud: Vec<Expr> = (1..=6).map(|i| ocp.control(&format!("taud{i}"))).collect();
+    ocp.free_final_time((0.2, 10.0), 10.0);
+    ocp.minimize(ocp.final_time());
+    let qdd = drives.forward_dynamics(&chain, &q, &qd, &tau)?;
+    let wrt: Vec<Expr> = q.iter().chain(&qd).chain(&tau).cloned().collect();
+    let dir: Vec<Expr> = qd.iter().chain(&qdd).chain(&taud).cloned().collect();
+    let jerk = ocp_ad::jvp(&qdd, &wrt, &dir);
+    ocp.dynamics(
+        qd.iter()
+            .chain(&qdd)
+            .chain(&taud)
+            .cloned()
+            .collect::<Vec<_>>(),
+    );
+    if s.mu > 0.0 {
+        let mut l = Expr::constant(0.0);
+        for (j, r) in jerk.iter().zip(&gear) {
+            l += j.square() * (s.mu / (r * r));
+        }
+        ocp.minimize_integral(l);
+    }
+    for i in 0..6 {
+        ocp.bounds(&q[i], (qmin[i], qmax[i]));
+        let v = vmax[i] * scale;
+        ocp.bounds(&qd[i], (-v, v));
+        let t = tmax[i] * s.torque_fraction * scale;
+        ocp.bounds(&tau[i], (-t, t));
+        let r = rmax[i] * s.torque_fraction * scale;
+        ocp.bounds(&taud[i], (-r, r));
+        ocp.initial([(&q[i], s.q0[i]), (&qd[i], 0.0), (&tau[i], g0[i])]);
+        ocp.final_([(&q[i], s.qf[i]), (&qd[i], 0.0), (&tau[i], gf[i])]);
+        let guess = match &s.init {
+            Init::Naive => Guess::Linear(s.q0[i], s.qf[i]),
+            Init::Intuitive(m) => Guess::Via(vec![(0.0, s.q0[i]), (0.5, m[i]), (1.0, s.qf[i])]),
+        };
+        ocp.guess(&q[i], guess);
+        ocp.guess(&qd[i], Guess::Constant(0.0));
+        ocp.guess(&tau[i], Guess::Linear(g0[i], gf[i]));
+        ocp.guess(&taud[i], Guess::Constant(0.0));
+        ocp.scale(&qd[i], vmax[i]);
+        ocp.scale(&tau[i], tmax[i]);
+        ocp.scale(&taud[i], rmax[i]);
+    }
+    let rows = spheres.constraints(&chain, &q)?;
+    for (((e, lo), hi), label) in rows
+        .values
+        .iter()
+        .zip(&rows.lower)
+        .zip(&rows.upper)
+        .zip(&rows.labels)
+    {
+        ocp.path(e, (*lo, *hi));
+        ocp.name_last_path(label);
+    }
+    Ok(SixAxisOcp {
+        ocp,
+        q,
+        qd,
+        qdd,
+        jerk,
+        torque: tau,
+        torque_rate: taud,
+    })
+}

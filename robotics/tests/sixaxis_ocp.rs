@@ -121,3 +121,137 @@ fn jerk_penalty_only_lengthens_the_motion() {
     println!("N+1 = 10: tf(mu = 0) = {t0:.4} s, tf(mu = 0.3) = {t3:.4} s");
     assert!(t0 <= t3 + 1e-6);
 }
+
+#[test]
+fn table53_cell_raw_and_verified_at_8_knots() {
+    let c = robotics::table53::table53_cell(8, 0.3, "intuitive");
+    assert!(c.error.is_none(), "{:?}", c.error);
+    assert!(c.status.starts_with("Solved"), "{}", c.status);
+    assert!(c.verified_passes_dense, "{c:?}");
+    // The verified motion is the raw one tightened where it was unsafe: never faster.
+    assert!(c.verified_tf >= c.tf - 1e-3, "{c:?}");
+    assert!(c.tf > 0.2 && c.tf < 10.0);
+}
+
+/// Samples of `f(t)` at the solution's knot times, as a guess.
+fn samples(times: &[f64], f: impl Fn(f64) -> f64) -> ocp_core::Guess {
+    ocp_core::Guess::Samples {
+        t: times.to_vec(),
+        v: times.iter().map(|&t| f(t)).collect(),
+    }
+}
+
+#[test]
+fn tau_control_and_qdd_control_reach_the_same_optimum_from_each_others_solution() {
+    use ocp_transcribe::{Solve, SolverOptions, Transcription};
+    let knots = 10;
+    let s = SixAxisSettings::default();
+    let tr = Transcription::chebyshev_lobatto(knots);
+    let opts = SolverOptions {
+        refine: false,
+        ..Default::default()
+    };
+    let solved = |st: &ocp_nlp::Status| {
+        matches!(
+            st,
+            ocp_nlp::Status::Solved | ocp_nlp::Status::SolvedToAcceptableLevel
+        )
+    };
+    let chain = m16ib20().unwrap();
+    let drives = m16ib20_drives().unwrap();
+    let at = |sol: &ocp_transcribe::OcpSolution, v: &str, t: f64| -> Vec<f64> {
+        (1..=6)
+            .map(|i| sol.value(&format!("{v}{i}"), t).unwrap())
+            .collect()
+    };
+
+    // q̈-control, cold (intuitive start).
+    let a = sixaxis_ocp(&s).unwrap().ocp.solve(&tr, &opts).unwrap();
+    assert!(solved(&a.status), "{:?}", a.status);
+
+    // τ-control started from the q̈-control solution (τ and τ̇ by inverse dynamics).
+    let mut w = sixaxis_tau_ocp(&s).unwrap();
+    w.ocp.free_final_time((0.2, 10.0), a.tf);
+    let times = a.times.clone();
+    for i in 0..6 {
+        let tau_i = |t: f64| {
+            drives
+                .scaled_motor_torque(&chain, &at(&a, "q", t), &at(&a, "qd", t), &at(&a, "qdd", t))
+                .unwrap()[i]
+        };
+        let rate_i = |t: f64| {
+            let x = |v| at(&a, v, t);
+            drives
+                .scaled_torque_rate(&chain, &x("q"), &x("qd"), &x("qdd"), &x("jerk"))
+                .unwrap()[i]
+        };
+        let qi = |t: f64| at(&a, "q", t)[i];
+        let qdi = |t: f64| at(&a, "qd", t)[i];
+        w.ocp.guess(&w.q[i], samples(&times, qi));
+        w.ocp.guess(&w.qd[i], samples(&times, qdi));
+        w.ocp.guess(&w.torque[i], samples(&times, tau_i));
+        w.ocp.guess(&w.torque_rate[i], samples(&times, rate_i));
+    }
+    let b = w.ocp.solve(&tr, &opts).unwrap();
+    assert!(solved(&b.status), "{:?}", b.status);
+
+    // q̈-control started from the τ-control solution (q̈ and q⃛ by forward dynamics, duals).
+    let mut w = sixaxis_ocp(&s).unwrap();
+    w.ocp.free_final_time((0.2, 10.0), b.tf);
+    let times = b.times.clone();
+    let fd = |t: f64| -> (Vec<f64>, Vec<f64>) {
+        let d = |x: Vec<f64>, y: Vec<f64>| -> Vec<ocp_ad::Dual> {
+            x.iter()
+                .zip(&y)
+                .map(|(&u, &v)| ocp_ad::Dual::new(u, v))
+                .collect()
+        };
+        let qdd = drives
+            .forward_dynamics(&chain, &at(&b, "q", t), &at(&b, "qd", t), &at(&b, "tau", t))
+            .unwrap();
+        let dq = d(at(&b, "q", t), at(&b, "qd", t));
+        let dqd = d(at(&b, "qd", t), qdd.clone());
+        let dtau = d(at(&b, "tau", t), at(&b, "taud", t));
+        let j = drives.forward_dynamics(&chain, &dq, &dqd, &dtau).unwrap();
+        (qdd, j.iter().map(|x| x.du).collect())
+    };
+    for i in 0..6 {
+        w.ocp.guess(&w.q[i], samples(&times, |t| at(&b, "q", t)[i]));
+        w.ocp
+            .guess(&w.qd[i], samples(&times, |t| at(&b, "qd", t)[i]));
+        w.ocp.guess(&w.qdd[i], samples(&times, |t| fd(t).0[i]));
+        w.ocp.guess(&w.jerk[i], samples(&times, |t| fd(t).1[i]));
+    }
+    let c = w.ocp.solve(&tr, &opts).unwrap();
+    assert!(solved(&c.status), "{:?}", c.status);
+
+    // The same optimum: started from each other's solution, each formulation lands where the
+    // other did (the two discretisations differ only in which quantity is a polynomial).
+    let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
+    assert!(rel(b.tf, a.tf) < 0.03, "t_f {} vs {}", b.tf, a.tf);
+    assert!(
+        rel(b.objective, a.objective) < 0.03,
+        "J {} vs {}",
+        b.objective,
+        a.objective
+    );
+    assert!(rel(c.tf, a.tf) < 1e-3, "t_f {} vs {}", c.tf, a.tf);
+    for k in 0..=20 {
+        let t = a.tf * k as f64 / 20.0;
+        let (qa, qb) = (at(&a, "q", t / a.tf * a.tf), at(&b, "q", t / a.tf * b.tf));
+        for i in 0..6 {
+            assert!(
+                (qa[i] - qb[i]).abs() < 0.05,
+                "q{} at s = {}: {} vs {}",
+                i + 1,
+                k,
+                qa[i],
+                qb[i]
+            );
+        }
+    }
+    eprintln!(
+        "qdd-control t_f {:.4} J {:.4} ({} it); tau-control from it t_f {:.4} J {:.4} ({} it); qdd-control from that t_f {:.4} ({} it)",
+        a.tf, a.objective, a.iterations, b.tf, b.objective, b.iterations, c.tf, c.iterations
+    );
+}

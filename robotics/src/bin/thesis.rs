@@ -18,6 +18,10 @@ use robotics::sixaxis::{
     check_solution as six_check, sixaxis_middle, sixaxis_ocp, Init, SixAxisClearance,
     SixAxisSettings,
 };
+use robotics::table53::{
+    format_table53, init_by_name, is_solved, passes, solve_sixaxis, table53, TABLE53_KNOTS,
+    TABLE53_MU,
+};
 use robotics::wafer::{check_dense, check_solution, wafer_case, wafer_ocp, DenseCheck, Peaks};
 use serde::Serialize;
 
@@ -71,6 +75,24 @@ enum Command {
         /// Write the JSON result here.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Write the SVG plots into this directory.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// Table 5.3: N + 1 x μ x init for the 6-axis robot, raw and verified, in parallel.
+    Table53 {
+        /// Write the JSON cells here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
+    /// Several start/target pairs of the 6-axis robot (Fig. 5.20), N + 1 = 12, μ = 0.3.
+    Poses {
+        /// Write the JSON results here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Write the SVG plots into this directory.
+        #[arg(long)]
+        plot: Option<PathBuf>,
     },
     /// Every example; writes OUT/index.md with tables and plots.
     All {
@@ -644,6 +666,7 @@ fn main() -> ExitCode {
             init,
             no_refine,
             json,
+            plot,
         } => (|| -> Result<(), String> {
             let r = run_sixaxis(knots, mu, &init, !no_refine)?;
             println!("{}", six_summary(&r));
@@ -651,8 +674,21 @@ fn main() -> ExitCode {
                 let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
                 write(&p, &text)?;
             }
+            if let Some(dir) = plot {
+                let s = SixAxisSettings {
+                    mu,
+                    init: init_by_name(&init).map_err(|e| e.to_string())?,
+                    ..Default::default()
+                };
+                let run = solve_sixaxis(&s, knots, !no_refine).map_err(|e| e.to_string())?;
+                for f in sixaxis_plots(&s, &run.sol, &dir, "sixaxis")? {
+                    println!("wrote {}", dir.join(f).display());
+                }
+            }
             Ok(())
         })(),
+        Command::Table53 { json } => run_table53(json.as_deref()),
+        Command::Poses { json, plot } => run_poses(json.as_deref(), plot.as_deref()),
         Command::All { out } => (|| -> Result<(), String> {
             std::fs::create_dir_all(&out)
                 .map_err(|e| format!("creating {}: {e}", out.display()))?;
@@ -705,6 +741,12 @@ fn main() -> ExitCode {
                     )?;
                 }
             }
+            let s6 = SixAxisSettings::default();
+            let run6 = solve_sixaxis(&s6, 12, true).map_err(|e| e.to_string())?;
+            md.push('\n');
+            for p in sixaxis_plots(&s6, &run6.sol, &out, "sixaxis")? {
+                let _ = writeln!(md, "![{p}]({p})\n");
+            }
             md.push_str("\nThe thesis reports t_f = 1.266 s at N + 1 = 8 and 1.251 s at N + 1 = 35 with joint 1's speed and joint 2's torque active, for FANUC's real (unpublished) inertias; ours are estimates, so t_f and the active set may differ.\n\n");
             write(&out.join("index.md"), &md)?;
             println!("wrote {}", out.join("index.md").display());
@@ -718,4 +760,318 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 6-axis robot: Table 5.3, poses (Fig. 5.20), plots (Figs. 5.16-5.19)
+
+fn run_table53(json: Option<&Path>) -> Result<(), String> {
+    let t = Instant::now();
+    let total = TABLE53_KNOTS.len() * TABLE53_MU.len() * 2;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let progress = |c: &robotics::table53::Table53Cell| {
+        let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+        println!(
+            "[{k}/{total}] N+1 = {} mu = {} {}: raw {} {:.3} s t_f = {:.4} s, {} it, dense {}; verified {} t_f = {:.4} s ({} check points, {:.3} s){}",
+            c.knots, c.mu, c.init, c.status, c.time_s, c.tf, c.iterations,
+            if c.raw_passes_dense { "pass" } else { "FAIL" },
+            c.verified_status, c.verified_tf, c.verified_check_points, c.verified_time_s,
+            c.error.as_deref().map(|e| format!(" error: {e}")).unwrap_or_default()
+        );
+    };
+    let cells = table53(&TABLE53_KNOTS, &TABLE53_MU, &progress);
+    let wall = t.elapsed().as_secs_f64();
+    println!("\nTable 5.3 (raw knot setting): computation time (s) / t_f (s); * = fails the dense check (2 % of a limit or 1 mm into a sphere between knots)\n");
+    print!("{}", format_table53(&cells, &TABLE53_KNOTS, &TABLE53_MU));
+    println!("\nVerified t_f (s) (check points and refinement until the dense check passes):\n");
+    let mut v = String::from("| N+1 |");
+    for mu in TABLE53_MU {
+        for init in ["naive", "intuitive"] {
+            let _ = write!(v, " μ={mu} {init} |");
+        }
+    }
+    v.push('\n');
+    v.push_str(&"|---".repeat(1 + 2 * TABLE53_MU.len()));
+    v.push_str("|\n");
+    for n in TABLE53_KNOTS {
+        let _ = write!(v, "| {n} |");
+        for mu in TABLE53_MU {
+            for init in ["naive", "intuitive"] {
+                let c = cells
+                    .iter()
+                    .find(|c| c.knots == n && c.mu == mu && c.init == init);
+                match c {
+                    Some(c) if c.verified_passes_dense => {
+                        let _ = write!(v, " {:.4} ({} it) |", c.verified_tf, c.iterations);
+                    }
+                    Some(c) => {
+                        let _ = write!(v, " failed ({}) |", c.verified_status);
+                    }
+                    None => v.push_str(" - |"),
+                }
+            }
+        }
+        v.push('\n');
+    }
+    print!("{v}");
+    let cpu: f64 = cells.iter().map(|c| c.time_s + c.verified_time_s).sum();
+    println!(
+        "\ngrid wall time {wall:.2} s on {} threads (sum of raw solve times {:.2} s, raw + verified {cpu:.2} s)",
+        rayon::current_num_threads(),
+        cells.iter().map(|c| c.time_s).sum::<f64>()
+    );
+    if let Some(p) = json {
+        let text = serde_json::to_string_pretty(&serde_json::json!({
+            "wall_time_s": wall,
+            "threads": rayon::current_num_threads(),
+            "cells": cells,
+        }))
+        .map_err(|e| e.to_string())?;
+        write(p, &text)?;
+    }
+    Ok(())
+}
+
+/// Start/target pairs for `thesis poses` (deg, URDF convention): inside Table 5.2's limits,
+/// flange above the floor margin, robot spheres clear of the obstacle at (1.15, 0, 0.35) m
+/// (checked at run time before solving).
+const POSES: [(&str, [f64; 6], [f64; 6]); 4] = [
+    (
+        "scenario",
+        [-59.04, 41.64, -13.55, 0.0, -34.81, 59.04],
+        [59.04, 41.64, -13.55, 0.0, -34.81, -59.04],
+    ),
+    (
+        "short swing",
+        [-30.0, 30.0, -10.0, 0.0, -50.0, 30.0],
+        [45.0, 45.0, -5.0, 0.0, -40.0, -45.0],
+    ),
+    (
+        "behind",
+        [120.0, 20.0, -20.0, 0.0, -50.0, 0.0],
+        [-120.0, 20.0, -20.0, 0.0, -50.0, 0.0],
+    ),
+    (
+        "reach and wrist",
+        [-45.0, 50.0, 0.0, 30.0, -60.0, 0.0],
+        [45.0, 10.0, -40.0, -30.0, -30.0, 90.0],
+    ),
+];
+
+#[derive(Serialize)]
+struct PoseResult {
+    name: String,
+    q0_deg: [f64; 6],
+    qf_deg: [f64; 6],
+    status: String,
+    tf: f64,
+    iterations: usize,
+    time_s: f64,
+    passes_dense: bool,
+    check: robotics::sixaxis::SixAxisCheck,
+}
+
+fn run_poses(json: Option<&Path>, plot: Option<&Path>) -> Result<(), String> {
+    let chain = robotics::models::m16ib20().map_err(|e| e.to_string())?;
+    let spheres = m16ib20_spheres();
+    let mut results = Vec::new();
+    for (name, a, b) in POSES {
+        let s = SixAxisSettings {
+            q0: robotics::sixaxis::deg(a),
+            qf: robotics::sixaxis::deg(b),
+            mu: 0.3,
+            init: robotics::sixaxis::Init::Naive,
+            ..Default::default()
+        };
+        for q in [s.q0, s.qf] {
+            let c = spheres.clearances(&chain, &q).map_err(|e| e.to_string())?;
+            if c.min() < spheres.epsilon {
+                return Err(format!(
+                    "pose `{name}`: an end point is not clear ({:.3} m)",
+                    c.min()
+                ));
+            }
+        }
+        // The intuitive start for a general pair: the midpoint raised (shoulder back, elbow
+        // and wrist up), as q_mid is for the scenario; the naive line as fallback.
+        let mid: [f64; 6] = std::array::from_fn(|i| 0.5 * (s.q0[i] + s.qf[i]));
+        let raised = robotics::sixaxis::deg([0.0, 0.0, -20.0, 0.0, -70.0, 0.0]);
+        let mut m = mid;
+        for i in [1, 2, 4] {
+            m[i] = raised[i].min(mid[i]).max(mid[i] - 0.7);
+        }
+        let mut run = None;
+        for init in [
+            robotics::sixaxis::Init::Intuitive(m),
+            robotics::sixaxis::Init::Naive,
+        ] {
+            let si = SixAxisSettings { init, ..s.clone() };
+            let r = solve_sixaxis(&si, 12, true).map_err(|e| e.to_string())?;
+            let ok = is_solved(&r.sol.status);
+            run = Some((si, r));
+            if ok {
+                break;
+            }
+        }
+        let Some((si, r)) = run else { continue };
+        println!(
+            "pose {name}: {:?} t_f = {:.4} s, {} iterations, {:.3} s, dense {}",
+            r.sol.status,
+            r.sol.tf,
+            r.sol.iterations,
+            r.time_s,
+            if passes(&r.check) { "pass" } else { "FAIL" }
+        );
+        if let Some(dir) = plot {
+            let tag = format!("pose_{}", name.replace(' ', "_"));
+            sixaxis_plots(&si, &r.sol, dir, &tag)?;
+        }
+        results.push(PoseResult {
+            name: name.to_string(),
+            q0_deg: a,
+            qf_deg: b,
+            status: format!("{:?}", r.sol.status),
+            tf: r.sol.tf,
+            iterations: r.sol.iterations,
+            time_s: r.time_s,
+            passes_dense: passes(&r.check),
+            check: r.check,
+        });
+    }
+    if let Some(p) = json {
+        let text = serde_json::to_string_pretty(&results).map_err(|e| e.to_string())?;
+        write(p, &text)?;
+    }
+    Ok(())
+}
+
+/// Figs. 5.16-5.19 analogues: the flange path with the sphere model at five instants in the
+/// x-y and x-z projections, and joint velocity and motor torque in % of the enforced limits.
+fn sixaxis_plots(
+    s: &SixAxisSettings,
+    sol: &OcpSolution,
+    dir: &Path,
+    tag: &str,
+) -> Result<Vec<String>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+    let chain = robotics::models::m16ib20().map_err(|e| e.to_string())?;
+    let drives = robotics::models::m16ib20_drives().map_err(|e| e.to_string())?;
+    let spheres = m16ib20_spheres();
+    let n = 400;
+    let ts: Vec<f64> = (0..=n).map(|k| sol.tf * k as f64 / n as f64).collect();
+    let val =
+        |v: &str, i: usize, t: f64| sol.value(&format!("{v}{}", i + 1), t).unwrap_or(f64::NAN);
+    let mut flange = Vec::new();
+    let mut vel = vec![Vec::new(); 6];
+    let mut tau = vec![Vec::new(); 6];
+    let vmax = drives.velocity_limits();
+    let tmax = drives.torque_limits();
+    let scale = 1.0 - s.margin;
+    for &t in &ts {
+        let q: Vec<f64> = (0..6).map(|i| val("q", i, t)).collect();
+        let qd: Vec<f64> = (0..6).map(|i| val("qd", i, t)).collect();
+        let qdd: Vec<f64> = (0..6).map(|i| val("qdd", i, t)).collect();
+        let poses = robotics::kinematics::link_poses(&chain, &q).map_err(|e| e.to_string())?;
+        if let Some(p) = poses.last() {
+            flange.push([p.pos.x, p.pos.y, p.pos.z]);
+        }
+        let tm = drives
+            .scaled_motor_torque(&chain, &q, &qd, &qdd)
+            .map_err(|e| e.to_string())?;
+        for i in 0..6 {
+            vel[i].push(100.0 * qd[i] / (vmax[i] * scale));
+            tau[i].push(100.0 * tm[i] / (tmax[i] * s.torque_fraction * scale));
+        }
+    }
+    let mut files = Vec::new();
+    // Projections: (x, y) top view and (x, z) side view, one SVG with two panels.
+    let (w, h, px_m) = (980.0, 460.0, 130.0);
+    let mut svg = String::new();
+    let _ = writeln!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12"><rect width="{w}" height="{h}" fill="white"/>"#
+    );
+    let _ = writeln!(
+        svg,
+        r#"<text x="{}" y="18" text-anchor="middle" font-size="14">{tag}: flange path (blue) and spheres at 5 instants; left x-y (top), right x-z (side); t_f = {:.3} s</text>"#,
+        w / 2.0,
+        sol.tf
+    );
+    let snaps: Vec<Vec<f64>> = (0..=4)
+        .map(|k| {
+            (0..6)
+                .map(|i| val("q", i, sol.tf * k as f64 / 4.0))
+                .collect()
+        })
+        .collect();
+    for (panel, (a, b)) in [(0usize, 1usize), (0, 2)].into_iter().enumerate() {
+        let x0 = 30.0 + panel as f64 * 490.0;
+        let (ox, oy) = (x0 + 1.0 * px_m, if b == 1 { 235.0 } else { 420.0 });
+        let px = |p: f64| ox + px_m * p;
+        let py = |p: f64| oy - px_m * p;
+        if let Some(bx) = &spheres.workspace {
+            let _ = writeln!(
+                svg,
+                r#"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="none" stroke="black"/>"#,
+                px(bx.lower[a]),
+                py(bx.upper[b]),
+                px_m * (bx.upper[a] - bx.lower[a]),
+                px_m * (bx.upper[b] - bx.lower[b])
+            );
+        }
+        for o in &spheres.obstacles {
+            let _ = writeln!(
+                svg,
+                r##"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" fill="#ddd" stroke="gray"/>"##,
+                px(o.center[a]),
+                py(o.center[b]),
+                px_m * o.radius
+            );
+        }
+        for q in &snaps {
+            if let Ok(poses) = robotics::kinematics::link_poses(&chain, q) {
+                for (c, sp) in spheres.centres(&poses).iter().zip(&spheres.robot) {
+                    let cc = [c.x, c.y, c.z];
+                    let _ = writeln!(
+                        svg,
+                        r##"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" fill="none" stroke="#999" stroke-width="0.7"/>"##,
+                        px(cc[a]),
+                        py(cc[b]),
+                        px_m * sp.radius
+                    );
+                }
+            }
+        }
+        let pts: Vec<String> = flange
+            .iter()
+            .map(|p| format!("{:.1},{:.1}", px(p[a]), py(p[b])))
+            .collect();
+        let _ = writeln!(
+            svg,
+            r##"<polyline fill="none" stroke="#1f77b4" stroke-width="2" points="{}"/>"##,
+            pts.join(" ")
+        );
+    }
+    svg.push_str("</svg>\n");
+    let name = format!("{tag}_path.svg");
+    write(&dir.join(&name), &svg)?;
+    files.push(name);
+    for (what, data) in [("joint velocity", &vel), ("motor torque", &tau)] {
+        let series: Vec<(String, Vec<f64>, Vec<f64>)> = (0..6)
+            .map(|i| (format!("joint {}", i + 1), ts.clone(), data[i].clone()))
+            .collect();
+        let name = format!("{tag}_{}.svg", what.replace(' ', "_"));
+        write(
+            &dir.join(&name),
+            &line_plot(
+                &format!("{tag}: {what} in % of the enforced limit"),
+                "%",
+                &series,
+                &[100.0],
+                &sol.times,
+            ),
+        )?;
+        files.push(name);
+    }
+    Ok(files)
 }

@@ -1,0 +1,243 @@
+//! The study of Table 5.3: the 6-axis problem (5.37)-(5.43) over a grid of knot counts,
+//! jerk weights μ and initialisations, each cell solved raw (the thesis's knot setting) and
+//! verified (check points and refinement), in parallel with rayon.
+//!
+//! Models hold `Expr` graphs that are not `Send`, so every cell builds its own model on the
+//! worker thread that solves it; only plain numbers cross threads.
+
+use std::time::Instant;
+
+use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::RoboticsError;
+use crate::sixaxis::{
+    check_solution, sixaxis_middle, sixaxis_ocp, Init, SixAxisCheck, SixAxisSettings,
+};
+
+/// Knot counts N + 1 of Table 5.3.
+pub const TABLE53_KNOTS: [usize; 9] = [8, 10, 11, 12, 14, 15, 16, 18, 19];
+/// Jerk weights μ of Table 5.3.
+pub const TABLE53_MU: [f64; 3] = [0.0, 0.3, 10.0];
+/// Dense samples of the safety check.
+pub const DENSE_SAMPLES: usize = 2000;
+
+/// A dense check passes when every enforced limit is met within 2 % and no sphere is entered
+/// by more than 1 mm (surface distance ≥ -1 mm), position limits within 1e-3 rad.
+pub fn passes(c: &SixAxisCheck) -> bool {
+    let ok = |a: &[f64; 6]| a.iter().all(|r| *r <= 1.02);
+    ok(&c.joint_velocity_ratio)
+        && ok(&c.motor_torque_ratio)
+        && ok(&c.torque_rate_ratio)
+        && c.position_violation <= 1e-3
+        && c.min_clearance_m >= -1e-3
+}
+
+/// The initialisation by name: `naive` or `intuitive`.
+pub fn init_by_name(name: &str) -> Result<Init, RoboticsError> {
+    match name {
+        "naive" => Ok(Init::Naive),
+        "intuitive" => Ok(Init::Intuitive(sixaxis_middle())),
+        other => Err(RoboticsError::InvalidModel(format!(
+            "init must be naive or intuitive, got `{other}`"
+        ))),
+    }
+}
+
+/// One solve: the solution, its dense check and the wall time (model build + transcription +
+/// solve + refinement).
+pub struct SixAxisRun {
+    /// The solution.
+    pub sol: OcpSolution,
+    /// Its dense check.
+    pub check: SixAxisCheck,
+    /// Wall time (s), without the dense check.
+    pub time_s: f64,
+}
+
+/// Solves the problem of `s` at `knots` CGL knots, raw (`refine = false`) or verified.
+pub fn solve_sixaxis(
+    s: &SixAxisSettings,
+    knots: usize,
+    refine: bool,
+) -> Result<SixAxisRun, RoboticsError> {
+    let t = Instant::now();
+    let w = sixaxis_ocp(s)?;
+    let mut opts = SolverOptions {
+        refine,
+        tolerance: 1e-3,
+        ..Default::default()
+    };
+    // Failing naive starts would otherwise run to 3000 iterations; the thesis's table marks
+    // them as failures too.
+    opts.nlp.max_iter = 1000;
+    let sol = w
+        .ocp
+        .solve(&Transcription::chebyshev_lobatto(knots), &opts)
+        .map_err(|e| RoboticsError::InvalidModel(e.to_string()))?;
+    let time_s = t.elapsed().as_secs_f64();
+    let check = check_solution(s, &sol, DENSE_SAMPLES)?;
+    Ok(SixAxisRun { sol, check, time_s })
+}
+
+/// Whether a status counts as solved.
+pub fn is_solved(s: &ocp_nlp::Status) -> bool {
+    matches!(
+        s,
+        ocp_nlp::Status::Solved | ocp_nlp::Status::SolvedToAcceptableLevel
+    )
+}
+
+/// One cell of Table 5.3.
+#[derive(Clone, Debug, Serialize)]
+pub struct Table53Cell {
+    /// N + 1.
+    pub knots: usize,
+    /// Jerk weight.
+    pub mu: f64,
+    /// `naive` or `intuitive`.
+    pub init: String,
+    /// Raw solve (the thesis's setting): status.
+    pub status: String,
+    /// Raw: computation time (s), model build included.
+    pub time_s: f64,
+    /// Raw: final time (s).
+    pub tf: f64,
+    /// Raw: NLP iterations.
+    pub iterations: usize,
+    /// Raw: passes the dense check (2 % of every limit, 1 mm into a sphere).
+    pub raw_passes_dense: bool,
+    /// Raw: smallest dense clearance (m).
+    pub raw_min_clearance_m: f64,
+    /// Verified solve: status.
+    pub verified_status: String,
+    /// Verified: final time (s).
+    pub verified_tf: f64,
+    /// Verified: computation time (s).
+    pub verified_time_s: f64,
+    /// Verified: check points added.
+    pub verified_check_points: usize,
+    /// Verified: passes the dense check.
+    pub verified_passes_dense: bool,
+    /// An error message if a solve returned one.
+    pub error: Option<String>,
+}
+
+/// Solves one cell (raw, then verified).
+pub fn table53_cell(knots: usize, mu: f64, init: &str) -> Table53Cell {
+    let mut cell = Table53Cell {
+        knots,
+        mu,
+        init: init.to_string(),
+        status: "Error".into(),
+        time_s: f64::NAN,
+        tf: f64::NAN,
+        iterations: 0,
+        raw_passes_dense: false,
+        raw_min_clearance_m: f64::NAN,
+        verified_status: "Error".into(),
+        verified_tf: f64::NAN,
+        verified_time_s: f64::NAN,
+        verified_check_points: 0,
+        verified_passes_dense: false,
+        error: None,
+    };
+    let s = match init_by_name(init) {
+        Ok(i) => SixAxisSettings {
+            mu,
+            init: i,
+            ..Default::default()
+        },
+        Err(e) => {
+            cell.error = Some(e.to_string());
+            return cell;
+        }
+    };
+    match solve_sixaxis(&s, knots, false) {
+        Ok(r) => {
+            cell.status = format!("{:?}", r.sol.status);
+            cell.time_s = r.time_s;
+            cell.tf = r.sol.tf;
+            cell.iterations = r.sol.iterations;
+            cell.raw_passes_dense = is_solved(&r.sol.status) && passes(&r.check);
+            cell.raw_min_clearance_m = r.check.min_clearance_m;
+        }
+        Err(e) => cell.error = Some(e.to_string()),
+    }
+    match solve_sixaxis(&s, knots, true) {
+        Ok(r) => {
+            cell.verified_status = format!("{:?}", r.sol.status);
+            cell.verified_tf = r.sol.tf;
+            cell.verified_time_s = r.time_s;
+            cell.verified_check_points = r.sol.check_points.len();
+            cell.verified_passes_dense = is_solved(&r.sol.status) && passes(&r.check);
+        }
+        Err(e) => cell.error = Some(e.to_string()),
+    }
+    cell
+}
+
+/// The whole grid, in parallel; `progress` is called once per finished cell (from the worker
+/// threads). Cells come back in table order (knots, then μ, then naive before intuitive).
+pub fn table53(
+    knots: &[usize],
+    mus: &[f64],
+    progress: &(dyn Fn(&Table53Cell) + Sync),
+) -> Vec<Table53Cell> {
+    let mut jobs = Vec::new();
+    for &n in knots {
+        for &mu in mus {
+            for init in ["naive", "intuitive"] {
+                jobs.push((n, mu, init));
+            }
+        }
+    }
+    jobs.par_iter()
+        .map(|&(n, mu, init)| {
+            let c = table53_cell(n, mu, init);
+            progress(&c);
+            c
+        })
+        .collect()
+}
+
+/// Table 5.3 as the thesis prints it: one row per N + 1, a column per (μ, init), each cell
+/// `computation time / t_f` (raw), `failed` for an unsolved cell, `*` when the raw result
+/// fails the dense check.
+pub fn format_table53(cells: &[Table53Cell], knots: &[usize], mus: &[f64]) -> String {
+    let mut out = String::from("| N+1 |");
+    for mu in mus {
+        for init in ["naive", "intuitive"] {
+            out.push_str(&format!(" μ={mu} {init} |"));
+        }
+    }
+    out.push('\n');
+    out.push_str(&"|---".repeat(1 + 2 * mus.len()));
+    out.push_str("|\n");
+    for &n in knots {
+        out.push_str(&format!("| {n} |"));
+        for &mu in mus {
+            for init in ["naive", "intuitive"] {
+                let c = cells
+                    .iter()
+                    .find(|c| c.knots == n && c.mu == mu && c.init == init);
+                let text = match c {
+                    Some(c) if c.status == "Solved" || c.status == "SolvedToAcceptableLevel" => {
+                        format!(
+                            "{:.2} / {:.4}{}",
+                            c.time_s,
+                            c.tf,
+                            if c.raw_passes_dense { "" } else { "*" }
+                        )
+                    }
+                    Some(c) => format!("failed ({})", c.status),
+                    None => "-".into(),
+                };
+                out.push_str(&format!(" {text} |"));
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
