@@ -76,9 +76,12 @@ fn thesis_wafer_writes_json_and_plots() {
 #[test]
 fn thesis_sixaxis_writes_the_issue_json() {
     let json = std::env::temp_dir().join(format!("thesis_six_{}.json", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("thesis_six_plots_{}", std::process::id()));
     let out = Command::new(env!("CARGO_BIN_EXE_thesis"))
         .args(["sixaxis", "--knots", "8", "--no-refine", "--json"])
         .arg(&json)
+        .arg("--plot")
+        .arg(&dir)
         .output()
         .unwrap();
     assert!(
@@ -112,5 +115,14 @@ fn thesis_sixaxis_writes_the_issue_json() {
         assert_eq!(v["peak"][key].as_array().unwrap().len(), 6);
     }
     assert_eq!(v["knots"].as_u64(), Some(8));
+    for f in [
+        "sixaxis_path.svg",
+        "sixaxis_joint_velocity.svg",
+        "sixaxis_motor_torque.svg",
+    ] {
+        let svg = std::fs::read_to_string(dir.join(f)).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("polyline"), "{f}");
+    }
     let _ = std::fs::remove_file(&json);
+    let _ = std::fs::remove_dir_all(&dir);
 }
