@@ -1,6 +1,9 @@
 //! `thesis`: runs the thesis examples of the robotics crate and writes a report.
 //!
 //! - `thesis wafer --case 1|2 [--knots 20] [--margin M] [--no-refine] [--json OUT] [--plot DIR]`
+//! - `thesis sixaxis [--knots 12] [--mu 0.3] [--init naive|intuitive] [--no-refine] [--json OUT]
+//!   [--plot DIR]`, `thesis table53 [--json OUT]`, `thesis poses [--json OUT] [--plot DIR]`:
+//!   the 6-axis robot of Section 5.4 (the grid of Table 5.3 runs in parallel with rayon);
 //! - `thesis all --out DIR`: every example, a progress line each, a summary table, and
 //!   `DIR/index.md` with the tables and the SVG plots.
 
