@@ -786,7 +786,9 @@ fn run_table53(json: Option<&Path>) -> Result<(), String> {
     let wall = t.elapsed().as_secs_f64();
     println!("\nTable 5.3 (raw knot setting): computation time (s) / t_f (s); * = fails the dense check (2 % of a limit or 1 mm into a sphere between knots)\n");
     print!("{}", format_table53(&cells, &TABLE53_KNOTS, &TABLE53_MU));
-    println!("\nVerified t_f (s) (check points and refinement until the dense check passes):\n");
+    println!(
+        "\nVerified t_f (s) and check points added (refinement until the dense check passes):\n"
+    );
     let mut v = String::from("| N+1 |");
     for mu in TABLE53_MU {
         for init in ["naive", "intuitive"] {
@@ -805,7 +807,11 @@ fn run_table53(json: Option<&Path>) -> Result<(), String> {
                     .find(|c| c.knots == n && c.mu == mu && c.init == init);
                 match c {
                     Some(c) if c.verified_passes_dense => {
-                        let _ = write!(v, " {:.4} ({} it) |", c.verified_tf, c.iterations);
+                        let _ = write!(
+                            v,
+                            " {:.4} ({} cp) |",
+                            c.verified_tf, c.verified_check_points
+                        );
                     }
                     Some(c) => {
                         let _ = write!(v, " failed ({}) |", c.verified_status);
