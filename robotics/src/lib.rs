@@ -38,6 +38,7 @@ pub mod shaping;
 pub mod sixaxis;
 pub mod spatial;
 pub mod thesis_ch6;
+pub mod table53;
 pub mod urdf;
 pub mod wafer;
 
