@@ -1,5 +1,9 @@
 //! The SQP solver on hand-written problems with exact derivatives (no AD).
 
+mod common;
+
+use common::Dense;
+
 use ocp_nlp::sqp::{SqpHessian, SqpOptions};
 use ocp_nlp::{
     solve, solve_warm, Algorithm, EvalError, EvalResult, NlpError, NlpProblem, Options, Status,
@@ -10,9 +14,9 @@ type F = fn(&[f64]) -> EvalResult<f64>;
 type V = fn(&[f64], &mut [f64]) -> EvalResult;
 type H = fn(&[f64], f64, &[f64], &mut [f64]) -> EvalResult;
 
-/// A small problem with dense derivatives: the Jacobian row-major `m x n`, the Hessian the
-/// lower triangle row by row.
-struct Dense {
+/// The problem data as plain function pointers; boxed into the shared [`Dense`] of
+/// `tests/common`.
+struct DenseFns {
     n: usize,
     m: usize,
     x_l: Vec<f64>,
@@ -27,46 +31,23 @@ struct Dense {
     hess: H,
 }
 
-impl NlpProblem for Dense {
-    fn n(&self) -> usize {
-        self.n
-    }
-    fn m(&self) -> usize {
-        self.m
-    }
-    fn bounds(&self, x_l: &mut [f64], x_u: &mut [f64], g_l: &mut [f64], g_u: &mut [f64]) {
-        x_l.copy_from_slice(&self.x_l);
-        x_u.copy_from_slice(&self.x_u);
-        g_l.copy_from_slice(&self.g_l);
-        g_u.copy_from_slice(&self.g_u);
-    }
-    fn initial_point(&self, x: &mut [f64]) {
-        x.copy_from_slice(&self.x0);
-    }
-    fn objective(&mut self, x: &[f64]) -> EvalResult<f64> {
-        (self.f)(x)
-    }
-    fn gradient(&mut self, x: &[f64], grad: &mut [f64]) -> EvalResult {
-        (self.grad)(x, grad)
-    }
-    fn constraints(&mut self, x: &[f64], g: &mut [f64]) -> EvalResult {
-        (self.g)(x, g)
-    }
-    fn jacobian_structure(&self) -> Vec<(usize, usize)> {
-        (0..self.m)
-            .flat_map(|i| (0..self.n).map(move |j| (i, j)))
-            .collect()
-    }
-    fn jacobian_values(&mut self, x: &[f64], vals: &mut [f64]) -> EvalResult {
-        (self.jac)(x, vals)
-    }
-    fn hessian_structure(&self) -> Vec<(usize, usize)> {
-        (0..self.n)
-            .flat_map(|i| (0..=i).map(move |j| (i, j)))
-            .collect()
-    }
-    fn hessian_values(&mut self, x: &[f64], s: f64, l: &[f64], vals: &mut [f64]) -> EvalResult {
-        (self.hess)(x, s, l, vals)
+impl From<DenseFns> for Dense {
+    fn from(d: DenseFns) -> Dense {
+        Dense {
+            n: d.n,
+            m: d.m,
+            x_l: d.x_l,
+            x_u: d.x_u,
+            g_l: d.g_l,
+            g_u: d.g_u,
+            x0: d.x0,
+            f: Box::new(d.f),
+            grad: Box::new(d.grad),
+            g: Box::new(d.g),
+            jac: Box::new(d.jac),
+            hess: Box::new(d.hess),
+            iterations_seen: 0,
+        }
     }
 }
 
@@ -78,7 +59,7 @@ fn none(_: &[f64], _: &mut [f64]) -> EvalResult {
 
 /// Hock-Schittkowski 71 (the Ipopt tutorial problem), f* = 17.0140173.
 fn hs071() -> Dense {
-    Dense {
+    Dense::from(DenseFns {
         n: 4,
         m: 2,
         x_l: vec![1.0; 4],
@@ -123,11 +104,11 @@ fn hs071() -> Dense {
             h[9] = 2.0 * l[1];
             Ok(())
         },
-    }
+    })
 }
 
 fn rosenbrock() -> Dense {
-    Dense {
+    Dense::from(DenseFns {
         n: 2,
         m: 0,
         x_l: vec![-INF; 2],
@@ -149,7 +130,7 @@ fn rosenbrock() -> Dense {
             h[2] = s * 200.0;
             Ok(())
         },
-    }
+    })
 }
 
 fn settings(hessian: SqpHessian) -> Options {
@@ -235,7 +216,7 @@ fn warm_start_at_the_solution_takes_no_steps() {
 /// x1^2 + x2^2 <= 1 and x1 >= 2 cannot both hold: the l1 violation
 /// max(0, x1^2 + x2^2 - 1) + max(0, 2 - x1) has its minimum 1 at (1, 0).
 fn infeasible() -> Dense {
-    Dense {
+    Dense::from(DenseFns {
         n: 2,
         m: 2,
         x_l: vec![-INF; 2],
@@ -267,7 +248,7 @@ fn infeasible() -> Dense {
             h[2] = 2.0 * l[0];
             Ok(())
         },
-    }
+    })
 }
 
 #[test]
@@ -287,7 +268,7 @@ fn infeasible_problem_is_locally_infeasible() {
 #[test]
 fn unbounded_problem_diverges() {
     // min -x1 - x2 s.t. x1 - x2 = 0
-    let mut p = Dense {
+    let mut p = Dense::from(DenseFns {
         n: 2,
         m: 1,
         x_l: vec![-INF; 2],
@@ -314,7 +295,7 @@ fn unbounded_problem_diverges() {
             h.fill(0.0);
             Ok(())
         },
-    };
+    });
     for h in BOTH {
         let sol = solve(&mut p, &settings(h)).unwrap();
         assert_eq!(sol.status, Status::Diverging, "{h:?}: {:?}", sol.x);
@@ -324,7 +305,7 @@ fn unbounded_problem_diverges() {
 #[test]
 fn evaluation_error_at_a_trial_point_is_survived() {
     // min x - 2 ln x: the full Newton step from x = 10 lands at x = -30, outside the domain.
-    let mut p = Dense {
+    let mut p = Dense::from(DenseFns {
         n: 1,
         m: 0,
         x_l: vec![-INF],
@@ -349,7 +330,7 @@ fn evaluation_error_at_a_trial_point_is_survived() {
             h[0] = s * 2.0 / (x[0] * x[0]);
             Ok(())
         },
-    };
+    });
     for h in BOTH {
         let sol = solve(&mut p, &settings(h)).unwrap();
         assert_eq!(sol.status, Status::Solved, "{h:?}");
@@ -360,7 +341,7 @@ fn evaluation_error_at_a_trial_point_is_survived() {
 #[test]
 fn evaluation_error_at_the_start_is_reported() {
     let mut p = rosenbrock();
-    p.f = |_| Err(EvalError("no".into()));
+    p.f = Box::new(|_| Err(EvalError("no".into())));
     let sol = solve(&mut p, &settings(SqpHessian::Exact)).unwrap();
     assert_eq!(sol.status, Status::EvaluationError);
 }
@@ -467,7 +448,7 @@ fn an_inconsistent_linearisation_of_a_feasible_problem_is_recovered() {
     // min x2^2 s.t. x1^2 = 1, x1 + x2 = 1, from (0, 0): the linearisation 0 * d1 = 1 has no
     // solution, so the first step comes from elastic mode / restoration. Solutions: (1, 0)
     // with f = 0 and (-1, 2) with f = 4.
-    let mut p = Dense {
+    let mut p = Dense::from(DenseFns {
         n: 2,
         m: 2,
         x_l: vec![-INF; 2],
@@ -499,7 +480,7 @@ fn an_inconsistent_linearisation_of_a_feasible_problem_is_recovered() {
             h[2] = 2.0 * s;
             Ok(())
         },
-    };
+    });
     for h in BOTH {
         let sol = solve(&mut p, &settings(h)).unwrap();
         assert_eq!(sol.status, Status::Solved, "{h:?}: {:?}", sol.x);
