@@ -127,7 +127,13 @@ fn ours(qp: &Qp) -> (Status, Vec<f64>) {
         .unwrap()
         .with_constraint_bounds(&qp.l, &qp.u)
         .unwrap();
-    let sol = solve(&mut nlp, &Options::default()).unwrap();
+    // With the default tol = 1e-8 a nearly active inequality keeps a multiplier ~mu/slack
+    // that moves x by ~1e-5 (as in Ipopt); compare at a tighter tolerance.
+    let tight = Options {
+        tol: 1e-10,
+        ..Options::default()
+    };
+    let sol = solve(&mut nlp, &tight).unwrap();
     (sol.status, sol.x)
 }
 
@@ -206,7 +212,9 @@ proptest! {
         let (cl_status, cl_x) = clarabel(&qp);
         prop_assume!(cl_status == SolverStatus::Solved);
         let (status, x) = ours(&qp);
-        prop_assert_eq!(status, Status::Solved);
+        // At tol = 1e-10 round-off may stop the solver at the acceptable level; the solution
+        // must still match clarabel's.
+        prop_assert!(status.is_success(), "status {:?}", status);
         let (f, f_cl) = (objective(&qp, &x), objective(&qp, &cl_x));
         prop_assert!((f - f_cl).abs() <= 1e-6 * f_cl.abs().max(1.0), "f = {} vs clarabel {}", f, f_cl);
         for j in 0..qp.n {
