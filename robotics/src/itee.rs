@@ -10,6 +10,10 @@
 //! (6.22a)-(6.22c) with zero jerk at both ends. The deformation's acceleration and jerk at
 //! `t_f` (6.22d) are implied: with `r₁ = ṙ₁ = 0`, `q̇ = q̈ = q⃛ = 0` and `g·i = 0` at `t_f`,
 //! (6.19b) gives `r̈₁ = 0` and its derivative `r⃛₁ = 0`, so they are dropped (duplicate rows).
+//! By default ([`IteeSettings::planar`]) the out-of-plane joints q1, q4, q6 are held at the
+//! reference's values (the reference, the end conditions and gravity all lie in one vertical
+//! plane); then (6.21)'s lateral rows are satisfied identically and only the in-plane angular
+//! velocity and vertical TCP speed bind.
 
 use ocp_ad::Expr;
 use ocp_core::{Guess, Ocp};
@@ -30,6 +34,13 @@ pub struct IteeSettings {
     pub omega_max: f64,
     /// Bound on the base-frame TCP speeds across the motion (m/s), (6.21b).
     pub off_speed_max: f64,
+    /// Hold the out-of-plane joints q1, q4, q6 at the reference's (constant) values, so the
+    /// motion stays in the reference's vertical plane. The full 6-joint problem has a nearly
+    /// flat (saddle-like) direction in them: the interior-point method crawls along it for
+    /// hundreds of iterations for a 0.4% lower knot-only cost, with the lateral speeds
+    /// oscillating between the knots beyond (6.21).
+    #[serde(default)]
+    pub planar: bool,
 }
 
 impl IteeSettings {
@@ -40,6 +51,7 @@ impl IteeSettings {
             tf,
             omega_max: 0.05,
             off_speed_max: 0.02,
+            planar: true,
         }
     }
 
@@ -175,6 +187,16 @@ pub fn itee_ocp(
         let a_typ = tmax[i] / (drives.reflected_inertia()[i] + 1.0);
         ocp.scale(&qdd[i], a_typ);
         ocp.scale(&jerk[i], 15.0 * a_typ);
+    }
+    if s.planar {
+        for i in [0, 3, 5] {
+            // The reference's q1, q4, q6 are constant up to round-off of the inverse kinematics.
+            let slack = 1e-9;
+            ocp.bounds(&q[i], (q0[i].min(qf[i]) - slack, q0[i].max(qf[i]) + slack));
+            ocp.bounds(&qd[i], (0.0, 0.0));
+            ocp.bounds(&qdd[i], (0.0, 0.0));
+            ocp.bounds(&jerk[i], (0.0, 0.0));
+        }
     }
     for k in 0..np {
         ocp.initial([(&r[k], 0.0), (&v[k], 0.0)]);

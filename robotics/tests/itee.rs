@@ -23,7 +23,6 @@ fn table_of(sol: &OcpSolution, dt: f64) -> JointTable {
 }
 
 #[test]
-#[ignore = "does not converge yet: 1000 interior-point iterations at N+1 = 15 stall at J = 1.318e-2 with dense violation 2.4e-2"]
 fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibration() {
     let chain = m16ib20().unwrap();
     let line = LineMotion::chapter6(chain.clone());
@@ -59,7 +58,15 @@ fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibratio
         "status {:?}, J {:.4e}, iterations {}, {:.3} s, dense violation {:.2e}",
         sol.status, sol.objective, sol.iterations, elapsed, sol.verification.max_violation_dense
     );
+    for r in &sol.rounds {
+        println!(
+            "  round: {} knots, {} check points, {:?}, {} iterations, J {:.4e}, dense {:.2e}",
+            r.knots, r.check_points, r.status, r.iterations, r.objective, r.max_violation_dense
+        );
+    }
     assert!(sol.status.is_success(), "{:?}", sol.status);
+    // Check points only: the mesh stays at the thesis's N+1 = 15.
+    assert_eq!(sol.mesh.len(), 15);
     assert!(sol.verification.max_violation_dense <= 1e-3);
     let opt = table_of(&sol, 0.005);
     let sim1 = simulate(&chain, &payload, |t| opt.at(t), tf, &settings).unwrap();
