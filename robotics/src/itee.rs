@@ -248,3 +248,32 @@ pub fn itee_ocp(
         v,
     })
 }
+
+/// The joint motion `(q, q̇, q̈)` of a solution of [`itee_ocp`], sampled every `dt` (the
+/// solution's interpolant), for the simulator.
+pub fn joint_table(
+    sol: &ocp_transcribe::OcpSolution,
+    dt: f64,
+) -> Result<JointTable, RoboticsError> {
+    if dt.is_nan() || dt <= 0.0 {
+        return Err(RoboticsError::InvalidModel(format!(
+            "sampling interval {dt} must be > 0"
+        )));
+    }
+    let n = (sol.tf / dt).round() as usize + 1;
+    let mut states = Vec::with_capacity(n);
+    for k in 0..n {
+        let t = (k as f64 * dt).min(sol.tf);
+        let mut st = ([0.0; 6], [0.0; 6], [0.0; 6]);
+        for i in 0..6 {
+            for (name, slot) in [("q", &mut st.0), ("qd", &mut st.1), ("qdd", &mut st.2)] {
+                let var = format!("{name}{}", i + 1);
+                slot[i] = sol.value(&var, t).ok_or_else(|| {
+                    RoboticsError::InvalidModel(format!("the solution has no trajectory `{var}`"))
+                })?;
+            }
+        }
+        states.push(st);
+    }
+    Ok(JointTable { dt, states })
+}

@@ -246,3 +246,72 @@ pub fn run_shaping_comparison(ratios: &[f64]) -> Result<ShapingComparison, Robot
         robustness,
     })
 }
+
+/// `thesis itee`: the ITEE problem solved at `knots` points (verified between the knots with
+/// check points), and its simulation beside the shaping methods' (the robust variant is not
+/// part of this report yet).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IteeReport {
+    /// Solver status of the last round.
+    pub status: String,
+    /// Optimal cost (6.18) per unit payload mass.
+    pub objective: f64,
+    /// Interior-point iterations over all rounds.
+    pub iterations: usize,
+    /// Time in the NLP solver (s).
+    pub solve_time_s: f64,
+    /// Build, derivatives, solve and verification (s).
+    pub total_time_s: f64,
+    /// Fixed motion time (s).
+    pub tf: f64,
+    /// Largest constraint violation on the dense verification grid.
+    pub max_violation_dense: f64,
+    /// Reference, shapers and ITEE-optimal, simulated on the nominal payload.
+    pub methods: Vec<MethodResult>,
+}
+
+/// Solves the nominal ITEE problem at `knots` points and simulates it with the shapers.
+pub fn run_itee(knots: usize) -> Result<IteeReport, RoboticsError> {
+    use ocp_transcribe::{Solve, SolverOptions, Transcription};
+    let chain = m16ib20()?;
+    let line = LineMotion::chapter6(chain.clone());
+    let sc = SCurve::new(line.length(), 1.0, 10.0, 100.0)?;
+    let tf = sc.duration();
+    let reference = JointTable::from_line(
+        &line,
+        |t| {
+            let s = sc.eval(t);
+            [s[0], s[1], s[2]]
+        },
+        0.01,
+        tf,
+    )?;
+    let payload = Payload::default();
+    let settings = SimSettings::default();
+    let sim0 = simulate(&chain, &payload, |t| reference.at(t), tf, &settings)?;
+    let s = crate::itee::IteeSettings::nominal(payload, tf);
+    let w = crate::itee::itee_ocp(&s, &reference, std::slice::from_ref(&sim0))?;
+    let opts = SolverOptions {
+        refine: true,
+        tolerance: 1e-3,
+        ..Default::default()
+    };
+    let sol = w
+        .ocp
+        .solve(&Transcription::chebyshev_lobatto(knots), &opts)
+        .map_err(|e| RoboticsError::InvalidModel(format!("ITEE solve: {e}")))?;
+    let opt = crate::itee::joint_table(&sol, 0.005)?;
+    let sim1 = simulate(&chain, &payload, |t| opt.at(t), tf, &settings)?;
+    let mut methods = run_shaping_comparison(&[])?.methods;
+    methods.push(MethodResult::of("ITEE-optimal", &sim1));
+    Ok(IteeReport {
+        status: format!("{:?}", sol.status),
+        objective: sol.objective,
+        iterations: sol.iterations,
+        solve_time_s: sol.timings.solve_s,
+        total_time_s: sol.timings.total_s,
+        tf,
+        max_violation_dense: sol.verification.max_violation_dense,
+        methods,
+    })
+}

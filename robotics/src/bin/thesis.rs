@@ -78,6 +78,15 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// The ITEE problem of Section 6.3 and its simulation beside the shapers.
+    Itee {
+        /// Pseudospectral points N + 1.
+        #[arg(long, default_value_t = 15)]
+        knots: usize,
+        /// Write the JSON result here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
     /// Every example; writes OUT/index.md with tables and plots.
     All {
         /// Output directory.
@@ -666,6 +675,24 @@ fn main() -> ExitCode {
                 r.si.amplitudes, r.si.times, r.si.max_residual_in_band, r.thesis_si.max_residual_in_band,
                 r.ztd.delay_s, r.ztd.motion_length_s, r.ztd.alpha, r.ztd.alpha_prime
             );
+            if let Some(p) = json {
+                let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
+                write(&p, &text)?;
+            }
+            Ok(())
+        })(),
+        Command::Itee { knots, json } => (|| -> Result<(), String> {
+            let r = robotics::thesis_ch6::run_itee(knots).map_err(|e| e.to_string())?;
+            println!(
+                "ITEE N+1 = {knots}: {} J {:.4e}, {} iterations, solve {:.3} s, total {:.3} s, dense violation {:.2e}",
+                r.status, r.objective, r.iterations, r.solve_time_s, r.total_time_s, r.max_violation_dense
+            );
+            for m in &r.methods {
+                println!(
+                    "  {:<24} motion {:.3} s, peak accel {:.3} m/s², residual tip accel {:.5} m/s², settling {:.3} s",
+                    m.name, m.motion_time_s, m.peak_accel_mps2, m.residual_tip_accel_mps2, m.settling_time_s
+                );
+            }
             if let Some(p) = json {
                 let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
                 write(&p, &text)?;
