@@ -1,26 +1,12 @@
 //! The ITEE problem (6.18)-(6.22): solved at N+1 = 15 from the reference, verified between
 //! the knots, and simulated.
 
-use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
+use ocp_transcribe::{Solve, SolverOptions, Transcription};
 use robotics::flexible::{
-    payload_inputs, simulate, JointState, JointTable, LineMotion, Payload, SCurve, SimSettings,
+    payload_inputs, simulate, JointTable, LineMotion, Payload, SCurve, SimSettings,
 };
-use robotics::itee::{itee_ocp, IteeSettings};
+use robotics::itee::{itee_ocp, joint_table, IteeSettings};
 use robotics::models::m16ib20;
-
-fn table_of(sol: &OcpSolution, dt: f64) -> JointTable {
-    let n = (sol.tf / dt).round() as usize + 1;
-    let states: Vec<JointState> = (0..n)
-        .map(|k| {
-            let t = (k as f64 * dt).min(sol.tf);
-            let g = |name: &str| -> [f64; 6] {
-                std::array::from_fn(|i| sol.value(&format!("{name}{}", i + 1), t).unwrap())
-            };
-            (g("q"), g("qd"), g("qdd"))
-        })
-        .collect();
-    JointTable { dt, states }
-}
 
 #[test]
 fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibration() {
@@ -68,7 +54,7 @@ fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibratio
     // Check points only: the mesh stays at the thesis's N+1 = 15.
     assert_eq!(sol.mesh.len(), 15);
     assert!(sol.verification.max_violation_dense <= 1e-3);
-    let opt = table_of(&sol, 0.005);
+    let opt = joint_table(&sol, 0.005).unwrap();
     let sim1 = simulate(&chain, &payload, |t| opt.at(t), tf, &settings).unwrap();
     let peak = |tab: &JointTable| {
         (0..=900)
@@ -82,5 +68,8 @@ fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibratio
         sim0.residual_tip_accel,
         sim1.residual_tip_accel
     );
-    assert!(sim1.residual_tip_accel < 0.05 * sim0.residual_tip_accel);
+    // Issue 7's targets: residual below 1% of the reference's; the thesis's peak reduction
+    // (10 -> about 7 m/s²).
+    assert!(sim1.residual_tip_accel < 0.01 * sim0.residual_tip_accel);
+    assert!(peak(&opt) < 0.8 * peak(&reference));
 }
