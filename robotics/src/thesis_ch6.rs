@@ -294,6 +294,12 @@ pub fn run_itee(knots: usize) -> Result<IteeReport, RoboticsError> {
     let opts = SolverOptions {
         refine: true,
         tolerance: 1e-3,
+        // The NLP to 1e-6 (the dense verification to 1e-3 is the check that matters): the
+        // default 1e-8 costs ~600 more iterations for the 4th digit of J.
+        nlp: ocp_nlp::Options {
+            tol: 1e-6,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let sol = w

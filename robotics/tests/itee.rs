@@ -32,6 +32,12 @@ fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibratio
     let opts = SolverOptions {
         refine: true,
         tolerance: 1e-3,
+        // The NLP to 1e-6 (the dense verification to 1e-3 is the check that matters): the
+        // default 1e-8 costs ~600 more iterations for the 4th digit of J.
+        nlp: ocp_nlp::Options {
+            tol: 1e-6,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let t0 = std::time::Instant::now();
