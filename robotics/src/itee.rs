@@ -10,10 +10,9 @@
 //! (6.22a)-(6.22c) with zero jerk at both ends. The deformation's acceleration and jerk at
 //! `t_f` (6.22d) are implied: with `r₁ = ṙ₁ = 0`, `q̇ = q̈ = q⃛ = 0` and `g·i = 0` at `t_f`,
 //! (6.19b) gives `r̈₁ = 0` and its derivative `r⃛₁ = 0`, so they are dropped (duplicate rows).
-//! By default ([`IteeSettings::planar`]) the out-of-plane joints q1, q4, q6 are held at the
+//! Optionally ([`IteeSettings::planar`]) the out-of-plane joints q1, q4, q6 are held at the
 //! reference's values (the reference, the end conditions and gravity all lie in one vertical
-//! plane); then (6.21)'s lateral rows are satisfied identically and only the in-plane angular
-//! velocity and vertical TCP speed bind.
+//! plane); then (6.21)'s lateral rows are satisfied identically.
 
 use ocp_ad::Expr;
 use ocp_core::{Guess, Ocp};
@@ -35,10 +34,10 @@ pub struct IteeSettings {
     /// Bound on the base-frame TCP speeds across the motion (m/s), (6.21b).
     pub off_speed_max: f64,
     /// Hold the out-of-plane joints q1, q4, q6 at the reference's (constant) values, so the
-    /// motion stays in the reference's vertical plane. The full 6-joint problem has a nearly
-    /// flat (saddle-like) direction in them: the interior-point method crawls along it for
-    /// hundreds of iterations for a 0.4% lower knot-only cost, with the lateral speeds
-    /// oscillating between the knots beyond (6.21).
+    /// motion stays in the reference's vertical plane (off by default: the thesis's problem
+    /// has all six joints free). The lateral joints are a nearly flat direction of the cost
+    /// (they lower the optimum by 0.4% only), which the interior-point method crawls along
+    /// when asked for tolerance 1e-8; planar, it converges in fewer iterations.
     #[serde(default)]
     pub planar: bool,
 }
@@ -51,7 +50,7 @@ impl IteeSettings {
             tf,
             omega_max: 0.05,
             off_speed_max: 0.02,
-            planar: true,
+            planar: false,
         }
     }
 
