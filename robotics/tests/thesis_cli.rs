@@ -114,3 +114,43 @@ fn thesis_sixaxis_writes_the_issue_json() {
     assert_eq!(v["knots"].as_u64(), Some(8));
     let _ = std::fs::remove_file(&json);
 }
+
+#[test]
+fn thesis_itee_writes_the_issue_json() {
+    let json = std::env::temp_dir().join(format!("thesis_itee_{}.json", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_thesis"))
+        .args(["itee", "--knots", "15", "--json"])
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    for key in [
+        "status",
+        "objective",
+        "iterations",
+        "solve_time_s",
+        "total_time_s",
+        "tf",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert!(v["max_violation_dense"].as_f64().unwrap() <= 1e-3);
+    let methods = v["methods"].as_array().unwrap();
+    let get = |name: &str| {
+        methods
+            .iter()
+            .find(|m| m["name"] == name)
+            .unwrap_or_else(|| panic!("missing method {name}"))
+    };
+    let (reference, itee) = (get("reference"), get("ITEE-optimal"));
+    let res = |m: &serde_json::Value| m["residual_tip_accel_mps2"].as_f64().unwrap();
+    assert!(res(itee) < 0.01 * res(reference));
+    assert_eq!(itee["motion_time_s"], reference["motion_time_s"]);
+    let _ = std::fs::remove_file(&json);
+}
