@@ -10,6 +10,9 @@
 //! (6.22a)-(6.22c) with zero jerk at both ends. The deformation's acceleration and jerk at
 //! `t_f` (6.22d) are implied: with `r₁ = ṙ₁ = 0`, `q̇ = q̈ = q⃛ = 0` and `g·i = 0` at `t_f`,
 //! (6.19b) gives `r̈₁ = 0` and its derivative `r⃛₁ = 0`, so they are dropped (duplicate rows).
+//! Optionally ([`IteeSettings::planar`]) the out-of-plane joints q1, q4, q6 are held at the
+//! reference's values (the reference, the end conditions and gravity all lie in one vertical
+//! plane); then (6.21)'s lateral rows are satisfied identically.
 
 use ocp_ad::Expr;
 use ocp_core::{Guess, Ocp};
@@ -30,6 +33,13 @@ pub struct IteeSettings {
     pub omega_max: f64,
     /// Bound on the base-frame TCP speeds across the motion (m/s), (6.21b).
     pub off_speed_max: f64,
+    /// Hold the out-of-plane joints q1, q4, q6 at the reference's (constant) values, so the
+    /// motion stays in the reference's vertical plane (off by default: the thesis's problem
+    /// has all six joints free). The lateral joints are a nearly flat direction of the cost
+    /// (they lower the optimum by 0.4% only), which the interior-point method crawls along
+    /// when asked for tolerance 1e-8; planar, it converges in fewer iterations.
+    #[serde(default)]
+    pub planar: bool,
 }
 
 impl IteeSettings {
@@ -40,6 +50,7 @@ impl IteeSettings {
             tf,
             omega_max: 0.05,
             off_speed_max: 0.02,
+            planar: false,
         }
     }
 
@@ -176,6 +187,16 @@ pub fn itee_ocp(
         ocp.scale(&qdd[i], a_typ);
         ocp.scale(&jerk[i], 15.0 * a_typ);
     }
+    if s.planar {
+        for i in [0, 3, 5] {
+            // The reference's q1, q4, q6 are constant up to round-off of the inverse kinematics.
+            let slack = 1e-9;
+            ocp.bounds(&q[i], (q0[i].min(qf[i]) - slack, q0[i].max(qf[i]) + slack));
+            ocp.bounds(&qd[i], (0.0, 0.0));
+            ocp.bounds(&qdd[i], (0.0, 0.0));
+            ocp.bounds(&jerk[i], (0.0, 0.0));
+        }
+    }
     for k in 0..np {
         ocp.initial([(&r[k], 0.0), (&v[k], 0.0)]);
         ocp.final_([(&r[k], 0.0), (&v[k], 0.0)]);
@@ -225,4 +246,33 @@ pub fn itee_ocp(
         r,
         v,
     })
+}
+
+/// The joint motion `(q, q̇, q̈)` of a solution of [`itee_ocp`], sampled every `dt` (the
+/// solution's interpolant), for the simulator.
+pub fn joint_table(
+    sol: &ocp_transcribe::OcpSolution,
+    dt: f64,
+) -> Result<JointTable, RoboticsError> {
+    if dt.is_nan() || dt <= 0.0 {
+        return Err(RoboticsError::InvalidModel(format!(
+            "sampling interval {dt} must be > 0"
+        )));
+    }
+    let n = (sol.tf / dt).round() as usize + 1;
+    let mut states = Vec::with_capacity(n);
+    for k in 0..n {
+        let t = (k as f64 * dt).min(sol.tf);
+        let mut st = ([0.0; 6], [0.0; 6], [0.0; 6]);
+        for i in 0..6 {
+            for (name, slot) in [("q", &mut st.0), ("qd", &mut st.1), ("qdd", &mut st.2)] {
+                let var = format!("{name}{}", i + 1);
+                slot[i] = sol.value(&var, t).ok_or_else(|| {
+                    RoboticsError::InvalidModel(format!("the solution has no trajectory `{var}`"))
+                })?;
+            }
+        }
+        states.push(st);
+    }
+    Ok(JointTable { dt, states })
 }
