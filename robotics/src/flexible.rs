@@ -298,51 +298,56 @@ impl JointTable {
 
     /// `(q, q̇, q̈)` at `t`.
     pub fn at(&self, t: f64) -> JointState {
+        let [q, qd, qdd, _] = self.with_jerk(t);
+        (q, qd, qdd)
+    }
+
+    /// `(q, q̇, q̈, q⃛)` at `t`: the interpolant and its derivatives (the jerk is the
+    /// interpolant's, piecewise quadratic, for torque-rate checks).
+    pub fn with_jerk(&self, t: f64) -> [[f64; 6]; 4] {
         let n = self.states.len();
         if n == 0 {
-            return ([0.0; 6], [0.0; 6], [0.0; 6]);
+            return [[0.0; 6]; 4];
         }
         let x = (t / self.dt).max(0.0);
         let k = x.floor() as usize;
         if k + 1 >= n {
             let q = self.states[n - 1].0;
-            return (q, [0.0; 6], [0.0; 6]);
+            return [q, [0.0; 6], [0.0; 6], [0.0; 6]];
         }
         let (a, b) = (&self.states[k], &self.states[k + 1]);
         let h = self.dt;
         let u = x - k as f64;
-        let mut out = ([0.0; 6], [0.0; 6], [0.0; 6]);
+        let mut out = [[0.0; 6]; 4];
         for i in 0..6 {
-            let [p, v, ac] = quintic(
+            let d = quintic(
                 [a.0[i], a.1[i] * h, a.2[i] * h * h],
                 [b.0[i], b.1[i] * h, b.2[i] * h * h],
                 u,
             );
-            out.0[i] = p;
-            out.1[i] = v / h;
-            out.2[i] = ac / (h * h);
+            for (j, dj) in d.iter().enumerate() {
+                out[j][i] = dj / h.powi(j as i32);
+            }
         }
         out
     }
 }
 
-/// Quintic Hermite on `[0, 1]` from `(p, p', p'')` at both ends: value and two derivatives.
-fn quintic(a: [f64; 3], b: [f64; 3], u: f64) -> [f64; 3] {
+/// Quintic Hermite on `[0, 1]` from `(p, p', p'')` at both ends: value and three derivatives.
+fn quintic(a: [f64; 3], b: [f64; 3], u: f64) -> [f64; 4] {
     let (p0, v0, a0) = (a[0], a[1], a[2]);
     let (p1, v1, a1) = (b[0], b[1], b[2]);
     let c3 = 10.0 * (p1 - p0) - 6.0 * v0 - 4.0 * v1 - 1.5 * a0 + 0.5 * a1;
     let c4 = -15.0 * (p1 - p0) + 8.0 * v0 + 7.0 * v1 + 1.5 * a0 - a1;
     let c5 = 6.0 * (p1 - p0) - 3.0 * (v0 + v1) - 0.5 * a0 + 0.5 * a1;
     let c = [p0, v0, a0 / 2.0, c3, c4, c5];
-    let mut out = [0.0; 3];
+    let mut out = [0.0; 4];
     for (k, ck) in c.iter().enumerate() {
-        let kf = k as f64;
-        out[0] += ck * u.powi(k as i32);
-        if k >= 1 {
-            out[1] += ck * kf * u.powi(k as i32 - 1);
-        }
-        if k >= 2 {
-            out[2] += ck * kf * (kf - 1.0) * u.powi(k as i32 - 2);
+        // d^j/du^j u^k = k!/(k-j)! u^(k-j)
+        let mut f = 1.0;
+        for (j, o) in out.iter_mut().enumerate().take(k + 1) {
+            *o += ck * f * u.powi((k - j) as i32);
+            f *= (k - j) as f64;
         }
     }
     out

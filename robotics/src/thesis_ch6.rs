@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::RoboticsError;
 use crate::flexible::{simulate, JointTable, LineMotion, Payload, SCurve, SimResult, SimSettings};
-use crate::models::m16ib20;
+use crate::models::{m16ib20, m16ib20_drives};
 use crate::shaping::{
     compensate, design_si, recover_motion_length, ztd_scales, Shaper, SiSettings,
 };
@@ -103,6 +103,60 @@ pub fn run_shapers() -> Result<ShapersReport, RoboticsError> {
     })
 }
 
+/// Peak ratios of a joint motion against Table 5.2 (the limits the ITEE problem enforces),
+/// per joint, on a dense sampling of `[0, motion time]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LimitRatios {
+    /// max |q̇_i| / q̇_max,i.
+    pub joint_velocity_ratio: [f64; 6],
+    /// max |R τ_m,i| / limit.
+    pub motor_torque_ratio: [f64; 6],
+    /// max |R τ̇_m,i| / limit (the exact time derivative along the tabulated motion).
+    pub torque_rate_ratio: [f64; 6],
+    /// Largest of the three peaks.
+    pub max_ratio: f64,
+    /// `max_ratio <= 1 + 1e-3` (the dense verification's tolerance).
+    pub within_limits: bool,
+}
+
+/// [`LimitRatios`] of `table` sampled every millisecond over `[0, t_end]`.
+pub fn limit_ratios(table: &JointTable, t_end: f64) -> Result<LimitRatios, RoboticsError> {
+    let chain = m16ib20()?;
+    let drives = m16ib20_drives()?;
+    let vmax = drives.velocity_limits();
+    let tmax = drives.torque_limits();
+    let rmax = drives.torque_rate_limits();
+    let mut c = LimitRatios {
+        joint_velocity_ratio: [0.0; 6],
+        motor_torque_ratio: [0.0; 6],
+        torque_rate_ratio: [0.0; 6],
+        max_ratio: 0.0,
+        within_limits: true,
+    };
+    let n = (t_end / 1e-3).ceil().max(1.0) as usize;
+    for k in 0..=n {
+        let [q, qd, qdd, jerk] = table.with_jerk(t_end * k as f64 / n as f64);
+        let tau = drives.scaled_motor_torque(&chain, &q, &qd, &qdd)?;
+        let rate = drives.scaled_torque_rate(&chain, &q, &qd, &qdd, &jerk)?;
+        for i in 0..6 {
+            let v = &mut c.joint_velocity_ratio[i];
+            *v = v.max(qd[i].abs() / vmax[i]);
+            let m = &mut c.motor_torque_ratio[i];
+            *m = m.max(tau[i].abs() / tmax[i]);
+            let r = &mut c.torque_rate_ratio[i];
+            *r = r.max(rate[i].abs() / rmax[i]);
+        }
+    }
+    c.max_ratio = c
+        .joint_velocity_ratio
+        .iter()
+        .chain(&c.motor_torque_ratio)
+        .chain(&c.torque_rate_ratio)
+        .fold(0.0, |m, x| m.max(*x));
+    c.within_limits = c.max_ratio <= 1.0 + 1e-3;
+    Ok(c)
+}
+
 /// One method's simulated outcome.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MethodResult {
@@ -120,13 +174,17 @@ pub struct MethodResult {
     pub residual_deformation_m: f64,
     /// Settling time to 0.05 m/s² after the motion (s).
     pub settling_time_s: f64,
+    /// Peak joint speed, motor torque and torque-rate ratios against Table 5.2 (shaped
+    /// references as they come: no limit was imposed on them).
+    pub limits: LimitRatios,
 }
 
 impl MethodResult {
-    fn of(name: &str, sim: &SimResult) -> MethodResult {
+    fn of(run: &MethodRun) -> Result<MethodResult, RoboticsError> {
+        let sim = &run.sim;
         let dt = sim.t.get(1).copied().unwrap_or(1.0) - sim.t.first().copied().unwrap_or(0.0);
-        MethodResult {
-            name: name.into(),
+        Ok(MethodResult {
+            name: run.name.clone(),
             motion_time_s: sim.motion_time,
             peak_accel_mps2: sim.x1dd.iter().fold(0.0, |m, a| m.max(a.abs())),
             peak_jerk: sim
@@ -136,7 +194,8 @@ impl MethodResult {
             residual_tip_accel_mps2: sim.residual_tip_accel,
             residual_deformation_m: sim.residual_deformation,
             settling_time_s: sim.settling_time,
-        }
+            limits: limit_ratios(&run.table, run.motion_time)?,
+        })
     }
 }
 
@@ -149,6 +208,76 @@ pub struct Robustness {
     pub frequency_ratio: Vec<f64>,
     /// Residual tip acceleration (m/s²).
     pub residual_tip_accel_mps2: Vec<f64>,
+}
+
+impl Robustness {
+    /// The largest residual over the ratios within `[lo, hi]`.
+    pub fn worst(&self, lo: f64, hi: f64) -> f64 {
+        self.frequency_ratio
+            .iter()
+            .zip(&self.residual_tip_accel_mps2)
+            .filter(|(r, _)| **r >= lo - 1e-12 && **r <= hi + 1e-12)
+            .fold(0.0, |m, (_, x)| m.max(*x))
+    }
+}
+
+/// One method's joint command and its nominal simulation.
+#[derive(Clone, Debug)]
+pub struct MethodRun {
+    /// Method name.
+    pub name: String,
+    /// End of the command (s).
+    pub motion_time: f64,
+    /// The joint command.
+    pub table: JointTable,
+    /// Its simulation on the nominal payload.
+    pub sim: SimResult,
+}
+
+impl MethodRun {
+    /// Simulates `table` on the nominal payload.
+    pub fn new(name: &str, table: JointTable, motion_time: f64) -> Result<Self, RoboticsError> {
+        let chain = m16ib20()?;
+        let sim = simulate(
+            &chain,
+            &Payload::default(),
+            |t| table.at(t),
+            motion_time,
+            &SimSettings::default(),
+        )?;
+        Ok(MethodRun {
+            name: name.into(),
+            motion_time,
+            table,
+            sim,
+        })
+    }
+
+    /// Residual tip acceleration with the payload's true frequency `ratios × 2.55 Hz`.
+    pub fn robustness(&self, ratios: &[f64]) -> Result<Robustness, RoboticsError> {
+        let chain = m16ib20()?;
+        let nominal = Payload::default();
+        let mut res = Vec::with_capacity(ratios.len());
+        for r in ratios {
+            let p = Payload {
+                f_hz: r * nominal.f_hz,
+                zeta: nominal.zeta,
+            };
+            let sim = simulate(
+                &chain,
+                &p,
+                |t| self.table.at(t),
+                self.motion_time,
+                &SimSettings::default(),
+            )?;
+            res.push(sim.residual_tip_accel);
+        }
+        Ok(Robustness {
+            name: self.name.clone(),
+            frequency_ratio: ratios.to_vec(),
+            residual_tip_accel_mps2: res,
+        })
+    }
 }
 
 /// The shaping part of `thesis itee`: reference, conventional, ZTD and modified ZTD (all ZVD).
@@ -204,17 +333,31 @@ fn commands(sc: &SCurve, payload: &Payload, dt: f64) -> Result<Vec<Command>, Rob
     ])
 }
 
-/// Simulates the shaping methods on the Chapter 6 line, nominal and against the true
-/// frequency `ratios × 2.55 Hz` (the shapers designed for 2.55 Hz).
-pub fn run_shaping_comparison(ratios: &[f64]) -> Result<ShapingComparison, RoboticsError> {
+/// The Chapter 6 line, its S-curve (v_max 1 m/s, a_max 10 m/s², jerk 100 m/s³) and the
+/// reference in joint space every `dt`.
+pub fn chapter6_reference(dt: f64) -> Result<(LineMotion, SCurve, JointTable), RoboticsError> {
     let chain = m16ib20()?;
-    let line = LineMotion::chapter6(chain.clone());
+    let line = LineMotion::chapter6(chain);
     let sc = SCurve::new(line.length(), 1.0, 10.0, 100.0)?;
+    let table = JointTable::from_line(
+        &line,
+        |t| {
+            let s = sc.eval(t);
+            [s[0], s[1], s[2]]
+        },
+        dt,
+        sc.duration(),
+    )?;
+    Ok((line, sc, table))
+}
+
+/// The joint commands of the shaping methods on the Chapter 6 line (the shapers designed for
+/// 2.55 Hz), simulated on the nominal payload.
+pub fn shaping_runs() -> Result<Vec<MethodRun>, RoboticsError> {
+    let (line, sc, _) = chapter6_reference(0.01)?;
     let payload = Payload::default();
     let dt = 0.005;
-    let settings = SimSettings::default();
-    let mut methods = Vec::new();
-    let mut robustness = Vec::new();
+    let mut runs = Vec::new();
     for (name, t_motion, cmd) in commands(&sc, &payload, dt)? {
         let table = JointTable::from_line(
             &line,
@@ -222,34 +365,30 @@ pub fn run_shaping_comparison(ratios: &[f64]) -> Result<ShapingComparison, Robot
             dt,
             t_motion,
         )?;
-        let sim = simulate(&chain, &payload, |t| table.at(t), t_motion, &settings)?;
-        methods.push(MethodResult::of(&name, &sim));
-        let mut res = Vec::new();
-        for r in ratios {
-            let p = Payload {
-                f_hz: r * payload.f_hz,
-                zeta: payload.zeta,
-            };
-            res.push(
-                simulate(&chain, &p, |t| table.at(t), t_motion, &settings)?.residual_tip_accel,
-            );
-        }
-        robustness.push(Robustness {
-            name,
-            frequency_ratio: ratios.to_vec(),
-            residual_tip_accel_mps2: res,
-        });
+        runs.push(MethodRun::new(&name, table, t_motion)?);
     }
+    Ok(runs)
+}
+
+/// Simulates the shaping methods on the Chapter 6 line, nominal and against the true
+/// frequency `ratios × 2.55 Hz` (the shapers designed for 2.55 Hz).
+pub fn run_shaping_comparison(ratios: &[f64]) -> Result<ShapingComparison, RoboticsError> {
+    let runs = shaping_runs()?;
     Ok(ShapingComparison {
-        tf: sc.duration(),
-        methods,
-        robustness,
+        tf: runs[0].motion_time,
+        methods: runs
+            .iter()
+            .map(MethodResult::of)
+            .collect::<Result<_, _>>()?,
+        robustness: runs
+            .iter()
+            .map(|r| r.robustness(ratios))
+            .collect::<Result<_, _>>()?,
     })
 }
 
 /// `thesis itee`: the ITEE problem solved at `knots` points (verified between the knots with
-/// check points), and its simulation beside the shaping methods' (the robust variant is not
-/// part of this report yet).
+/// check points), and its simulation beside the shaping methods'.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct IteeReport {
     /// Solver status of the last round.
@@ -270,28 +409,20 @@ pub struct IteeReport {
     pub methods: Vec<MethodResult>,
 }
 
-/// Solves the nominal ITEE problem at `knots` points and simulates it with the shapers.
-pub fn run_itee(knots: usize) -> Result<IteeReport, RoboticsError> {
-    use ocp_transcribe::{Solve, SolverOptions, Transcription};
-    let chain = m16ib20()?;
-    let line = LineMotion::chapter6(chain.clone());
-    let sc = SCurve::new(line.length(), 1.0, 10.0, 100.0)?;
-    let tf = sc.duration();
-    let reference = JointTable::from_line(
-        &line,
-        |t| {
-            let s = sc.eval(t);
-            [s[0], s[1], s[2]]
-        },
-        0.01,
-        tf,
-    )?;
-    let payload = Payload::default();
-    let settings = SimSettings::default();
-    let sim0 = simulate(&chain, &payload, |t| reference.at(t), tf, &settings)?;
-    let s = crate::itee::IteeSettings::nominal(payload, tf);
-    let w = crate::itee::itee_ocp(&s, &reference, std::slice::from_ref(&sim0))?;
-    let opts = SolverOptions {
+/// The ITEE solution and the comparison, with the runs behind it (for plots).
+#[derive(Clone, Debug)]
+pub struct IteeRun {
+    /// What `thesis itee --json` writes.
+    pub report: IteeReport,
+    /// Each method's command and nominal simulation, in the order of `report.methods`.
+    pub runs: Vec<MethodRun>,
+    /// The ITEE solution.
+    pub sol: ocp_transcribe::OcpSolution,
+}
+
+/// Solver options of the ITEE problems.
+pub fn itee_options() -> ocp_transcribe::SolverOptions {
+    ocp_transcribe::SolverOptions {
         refine: true,
         tolerance: 1e-3,
         // The NLP to 1e-6 (the dense verification to 1e-3 is the check that matters): the
@@ -301,23 +432,54 @@ pub fn run_itee(knots: usize) -> Result<IteeReport, RoboticsError> {
             ..Default::default()
         },
         ..Default::default()
-    };
-    let sol = w
-        .ocp
-        .solve(&Transcription::chebyshev_lobatto(knots), &opts)
-        .map_err(|e| RoboticsError::InvalidModel(format!("ITEE solve: {e}")))?;
+    }
+}
+
+/// Solves the ITEE problem `s` at `knots` points from the reference (its deformation guess
+/// from the reference simulated on each payload model).
+pub fn solve_itee(
+    s: &crate::itee::IteeSettings,
+    reference: &JointTable,
+    knots: usize,
+) -> Result<ocp_transcribe::OcpSolution, RoboticsError> {
+    use ocp_transcribe::{Solve, Transcription};
+    let chain = m16ib20()?;
+    let settings = SimSettings::default();
+    let sims = s
+        .payloads
+        .iter()
+        .map(|p| simulate(&chain, p, |t| reference.at(t), s.tf, &settings))
+        .collect::<Result<Vec<_>, _>>()?;
+    let w = crate::itee::itee_ocp(s, reference, &sims)?;
+    w.ocp
+        .solve(&Transcription::chebyshev_lobatto(knots), &itee_options())
+        .map_err(|e| RoboticsError::InvalidModel(format!("ITEE solve: {e}")))
+}
+
+/// Solves the nominal ITEE problem at `knots` points and simulates it with the shapers.
+pub fn run_itee(knots: usize) -> Result<IteeRun, RoboticsError> {
+    let (_, sc, reference) = chapter6_reference(0.01)?;
+    let tf = sc.duration();
+    let s = crate::itee::IteeSettings::nominal(Payload::default(), tf);
+    let sol = solve_itee(&s, &reference, knots)?;
     let opt = crate::itee::joint_table(&sol, 0.005)?;
-    let sim1 = simulate(&chain, &payload, |t| opt.at(t), tf, &settings)?;
-    let mut methods = run_shaping_comparison(&[])?.methods;
-    methods.push(MethodResult::of("ITEE-optimal", &sim1));
-    Ok(IteeReport {
-        status: format!("{:?}", sol.status),
-        objective: sol.objective,
-        iterations: sol.iterations,
-        solve_time_s: sol.timings.solve_s,
-        total_time_s: sol.timings.total_s,
-        tf,
-        max_violation_dense: sol.verification.max_violation_dense,
-        methods,
+    let mut runs = shaping_runs()?;
+    runs.push(MethodRun::new("ITEE-optimal", opt, tf)?);
+    Ok(IteeRun {
+        report: IteeReport {
+            status: format!("{:?}", sol.status),
+            objective: sol.objective,
+            iterations: sol.iterations,
+            solve_time_s: sol.timings.solve_s,
+            total_time_s: sol.timings.total_s,
+            tf,
+            max_violation_dense: sol.verification.max_violation_dense,
+            methods: runs
+                .iter()
+                .map(MethodResult::of)
+                .collect::<Result<_, _>>()?,
+        },
+        runs,
+        sol,
     })
 }

@@ -170,4 +170,10 @@ fn shaping_methods_compare_on_the_chapter_6_line() {
     // smoother motion; only its shaped input before F(s) is less accelerated.)
     assert!(c.methods[2].peak_accel_mps2 > 1.2 * c.methods[0].peak_accel_mps2);
     assert!(c.methods[3].peak_accel_mps2 > 1.2 * c.methods[0].peak_accel_mps2);
+    // Table 5.2: the reference and the slower conventional shaping stay within the limits;
+    // the zero-time-delay variants, compared as they come, break them (measured: torque 1.28
+    // and 1.36, torque rate 1.69 and 2.17 of the limits).
+    assert!(c.methods[0].limits.within_limits && c.methods[1].limits.within_limits);
+    assert!(!c.methods[2].limits.within_limits && !c.methods[3].limits.within_limits);
+    assert!(c.methods[1].limits.max_ratio < c.methods[0].limits.max_ratio);
 }

@@ -648,6 +648,23 @@ fn wafer_plots(run: &WaferRun, dir: &Path) -> Result<Vec<String>, String> {
     Ok(files)
 }
 
+/// One line per method: motion time, peaks, residual, Table 5.2 ratios.
+fn itee_methods_text(r: &robotics::thesis_ch6::IteeReport) -> String {
+    let mut s = String::new();
+    let mx = |a: &[f64; 6]| a.iter().cloned().fold(0.0, f64::max);
+    for m in &r.methods {
+        let l = &m.limits;
+        let _ = writeln!(
+            s,
+            "  {:<24} motion {:.3} s, peak accel {:.3} m/s², residual tip accel {:.5} m/s², settling {:.3} s; Table 5.2 peaks: speed {:.3}, torque {:.3}, torque rate {:.3}{}",
+            m.name, m.motion_time_s, m.peak_accel_mps2, m.residual_tip_accel_mps2, m.settling_time_s,
+            mx(&l.joint_velocity_ratio), mx(&l.motor_torque_ratio), mx(&l.torque_rate_ratio),
+            if l.within_limits { "" } else { "  BREAKS THE LIMITS" }
+        );
+    }
+    s
+}
+
 fn summary_line(r: &WaferResult) -> String {
     format!(
         "wafer case {}: {} t_f = {:.4} s (baseline {:.4} s), {} iterations, {} check points, total {:.3} s, dense violation {:.2e}, clearance {:.4} m, peaks v {:.3} a {:.3} j {:.3} wafer {:.3}",
@@ -721,19 +738,15 @@ fn main() -> ExitCode {
         Command::Table53 { json } => run_table53(json.as_deref()),
         Command::Poses { json, plot } => run_poses(json.as_deref(), plot.as_deref()),
         Command::Itee { knots, json } => (|| -> Result<(), String> {
-            let r = robotics::thesis_ch6::run_itee(knots).map_err(|e| e.to_string())?;
+            let run = robotics::thesis_ch6::run_itee(knots).map_err(|e| e.to_string())?;
+            let r = &run.report;
             println!(
                 "ITEE N+1 = {knots}: {} J {:.4e}, {} iterations, solve {:.3} s, total {:.3} s, dense violation {:.2e}",
                 r.status, r.objective, r.iterations, r.solve_time_s, r.total_time_s, r.max_violation_dense
             );
-            for m in &r.methods {
-                println!(
-                    "  {:<24} motion {:.3} s, peak accel {:.3} m/s², residual tip accel {:.5} m/s², settling {:.3} s",
-                    m.name, m.motion_time_s, m.peak_accel_mps2, m.residual_tip_accel_mps2, m.settling_time_s
-                );
-            }
+            print!("{}", itee_methods_text(r));
             if let Some(p) = json {
-                let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
+                let text = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
                 write(&p, &text)?;
             }
             Ok(())
