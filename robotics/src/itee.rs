@@ -40,6 +40,22 @@ pub struct IteeSettings {
     /// when asked for tolerance 1e-8; planar, it converges in fewer iterations.
     #[serde(default)]
     pub planar: bool,
+    /// Per payload model, whether its rest at `t_f` (6.22d), `r₁ = ṙ₁ = 0`, is imposed (empty:
+    /// all). A model not held at rest pays the rest of its ITEE cost after `t_f` instead
+    /// ([`tail_cost`], a Mayer term). The robust variant imposes rest on the nominal model
+    /// only: rest of five models at once is more than the 15-knot motion can give within
+    /// the limits (the interior point reports local infeasibility, measured).
+    #[serde(default)]
+    pub end_rest: Vec<bool>,
+    /// Weight of [`tail_cost`] for the models not held at rest (1: the ITEE cost over
+    /// `[0, ∞)`; larger: residual vibration after `t_f` counts more than deformation during
+    /// the motion).
+    #[serde(default = "one")]
+    pub tail_weight: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 impl IteeSettings {
@@ -51,6 +67,8 @@ impl IteeSettings {
             omega_max: 0.05,
             off_speed_max: 0.02,
             planar: false,
+            end_rest: Vec::new(),
+            tail_weight: 1.0,
         }
     }
 
@@ -64,6 +82,7 @@ impl IteeSettings {
                     zeta: payload.zeta,
                 })
                 .collect(),
+            end_rest: ratios.iter().map(|r| (r - 1.0).abs() < 1e-12).collect(),
             ..IteeSettings::nominal(payload, tf)
         }
     }
@@ -199,7 +218,14 @@ pub fn itee_ocp(
     }
     for k in 0..np {
         ocp.initial([(&r[k], 0.0), (&v[k], 0.0)]);
-        ocp.final_([(&r[k], 0.0), (&v[k], 0.0)]);
+        if s.end_rest.get(k).copied().unwrap_or(true) {
+            ocp.final_([(&r[k], 0.0), (&v[k], 0.0)]);
+        } else {
+            // Not at rest at t_f: its cost continues while it rings out.
+            let [p11, p12, p22] = tail_cost(&s.payloads[k], s.tf).map(|p| p * s.tail_weight);
+            let (rf, vf) = (ocp.final_value(&r[k]), ocp.final_value(&v[k]));
+            ocp.minimize(rf.square() * p11 + &rf * &vf * (2.0 * p12) + vf.square() * p22);
+        }
         let sim = &sims[k];
         ocp.guess(
             &r[k],
@@ -246,6 +272,33 @@ pub fn itee_ocp(
         r,
         v,
     })
+}
+
+/// The rest of the ITEE cost after `t_f`, `∫_{t_f}^∞ t ½ ω₀² r₁² dt`, of the payload ringing
+/// out freely from `(r₁, ṙ₁)(t_f)` (the robot at rest, tool X horizontal: `g·i = 0`): the
+/// quadratic form `[P₁₁, P₁₂, P₂₂]` in `(r₁, ṙ₁)(t_f)`, by quadrature of the free response
+/// `r₁(t_f + s) = a(s) r₁ + b(s) ṙ₁` until it has decayed by `e⁻²⁵`.
+pub fn tail_cost(p: &Payload, tf: f64) -> [f64; 3] {
+    let w0 = 2.0 * std::f64::consts::PI * p.f_hz;
+    let z = p.zeta.clamp(1e-3, 0.999);
+    let wd = w0 * (1.0 - z * z).sqrt();
+    let sigma = z * w0;
+    let end = 25.0 / sigma;
+    let n = ((end * wd / (2.0 * std::f64::consts::PI)) * 64.0).ceil() as usize;
+    let h = end / n as f64;
+    let mut out = [0.0; 3];
+    for k in 0..=n {
+        let sk = k as f64 * h;
+        let e = (-sigma * sk).exp();
+        let a = e * ((wd * sk).cos() + sigma / wd * (wd * sk).sin());
+        let b = e * (wd * sk).sin() / wd;
+        // Trapezoid weights.
+        let wgt = if k == 0 || k == n { 0.5 } else { 1.0 } * h * (tf + sk) * 0.5 * w0 * w0;
+        out[0] += wgt * a * a;
+        out[1] += wgt * a * b;
+        out[2] += wgt * b * b;
+    }
+    out
 }
 
 /// The joint motion `(q, q̇, q̈)` of a solution of [`itee_ocp`], sampled every `dt` (the

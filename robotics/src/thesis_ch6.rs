@@ -405,8 +405,55 @@ pub struct IteeReport {
     pub tf: f64,
     /// Largest constraint violation on the dense verification grid.
     pub max_violation_dense: f64,
-    /// Reference, shapers and ITEE-optimal, simulated on the nominal payload.
+    /// Reference, shapers, ITEE-optimal and robust ITEE, simulated on the nominal payload.
     pub methods: Vec<MethodResult>,
+    /// The robust ITEE problem's solve (payload models at [`ROBUST_RATIOS`] × 2.55 Hz).
+    pub robust: SolveSummary,
+    /// The payload models of the robust variant (× 2.55 Hz).
+    pub robust_models: Vec<f64>,
+    /// Every method simulated with the payload's true frequency at [`STUDY_RATIOS`] × the
+    /// model's.
+    pub robustness: Vec<Robustness>,
+}
+
+/// The payload frequencies of the robust ITEE variant, × the nominal 2.55 Hz; the nominal
+/// model is held at rest at `t_f`, the others pay their ITEE cost after `t_f`
+/// ([`crate::itee::tail_cost`]). Three models: with five (0.8, 0.9, 1.0, 1.1, 1.2) or four
+/// (without 1.1) the interior point stalls at a primal infeasibility of ~3e-4 and reports
+/// local infeasibility (measured at N+1 = 15), although the nominal optimum is feasible for it.
+pub const ROBUST_RATIOS: [f64; 3] = [0.8, 1.0, 1.2];
+
+/// The true payload frequencies of the robustness study, × the model's 2.55 Hz.
+pub const STUDY_RATIOS: [f64; 9] = [0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.15, 1.2];
+
+/// A solve's outcome.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SolveSummary {
+    /// Solver status of the last round.
+    pub status: String,
+    /// Optimal cost.
+    pub objective: f64,
+    /// Interior-point iterations over all rounds.
+    pub iterations: usize,
+    /// Time in the NLP solver (s).
+    pub solve_time_s: f64,
+    /// Build, derivatives, solve and verification (s).
+    pub total_time_s: f64,
+    /// Largest constraint violation on the dense verification grid.
+    pub max_violation_dense: f64,
+}
+
+impl SolveSummary {
+    fn of(sol: &ocp_transcribe::OcpSolution) -> SolveSummary {
+        SolveSummary {
+            status: format!("{:?}", sol.status),
+            objective: sol.objective,
+            iterations: sol.iterations,
+            solve_time_s: sol.timings.solve_s,
+            total_time_s: sol.timings.total_s,
+            max_violation_dense: sol.verification.max_violation_dense,
+        }
+    }
 }
 
 /// The ITEE solution and the comparison, with the runs behind it (for plots).
@@ -418,6 +465,8 @@ pub struct IteeRun {
     pub runs: Vec<MethodRun>,
     /// The ITEE solution.
     pub sol: ocp_transcribe::OcpSolution,
+    /// The robust ITEE solution.
+    pub robust_sol: ocp_transcribe::OcpSolution,
 }
 
 /// Solver options of the ITEE problems.
@@ -442,6 +491,16 @@ pub fn solve_itee(
     reference: &JointTable,
     knots: usize,
 ) -> Result<ocp_transcribe::OcpSolution, RoboticsError> {
+    solve_itee_with(s, reference, knots, &itee_options())
+}
+
+/// [`solve_itee`] with other solver options.
+pub fn solve_itee_with(
+    s: &crate::itee::IteeSettings,
+    reference: &JointTable,
+    knots: usize,
+    opts: &ocp_transcribe::SolverOptions,
+) -> Result<ocp_transcribe::OcpSolution, RoboticsError> {
     use ocp_transcribe::{Solve, Transcription};
     let chain = m16ib20()?;
     let settings = SimSettings::default();
@@ -452,7 +511,7 @@ pub fn solve_itee(
         .collect::<Result<Vec<_>, _>>()?;
     let w = crate::itee::itee_ocp(s, reference, &sims)?;
     w.ocp
-        .solve(&Transcription::chebyshev_lobatto(knots), &itee_options())
+        .solve(&Transcription::chebyshev_lobatto(knots), opts)
         .map_err(|e| RoboticsError::InvalidModel(format!("ITEE solve: {e}")))
 }
 
@@ -463,8 +522,13 @@ pub fn run_itee(knots: usize) -> Result<IteeRun, RoboticsError> {
     let s = crate::itee::IteeSettings::nominal(Payload::default(), tf);
     let sol = solve_itee(&s, &reference, knots)?;
     let opt = crate::itee::joint_table(&sol, 0.005)?;
+    let rs = crate::itee::IteeSettings::robust(Payload::default(), tf, &ROBUST_RATIOS);
+    let robust_sol = solve_itee(&rs, &reference, knots)?;
+
     let mut runs = shaping_runs()?;
     runs.push(MethodRun::new("ITEE-optimal", opt, tf)?);
+    let robust = crate::itee::joint_table(&robust_sol, 0.005)?;
+    runs.push(MethodRun::new("robust ITEE", robust, tf)?);
     Ok(IteeRun {
         report: IteeReport {
             status: format!("{:?}", sol.status),
@@ -478,8 +542,15 @@ pub fn run_itee(knots: usize) -> Result<IteeRun, RoboticsError> {
                 .iter()
                 .map(MethodResult::of)
                 .collect::<Result<_, _>>()?,
+            robust: SolveSummary::of(&robust_sol),
+            robust_models: ROBUST_RATIOS.to_vec(),
+            robustness: runs
+                .iter()
+                .map(|r| r.robustness(&STUDY_RATIOS))
+                .collect::<Result<_, _>>()?,
         },
         runs,
         sol,
+        robust_sol,
     })
 }

@@ -662,6 +662,28 @@ fn itee_methods_text(r: &robotics::thesis_ch6::IteeReport) -> String {
             if l.within_limits { "" } else { "  BREAKS THE LIMITS" }
         );
     }
+    let _ = write!(
+        s,
+        "  robustness: residual tip accel (m/s²) at true/model frequency"
+    );
+    if let Some(first) = r.robustness.first() {
+        for f in &first.frequency_ratio {
+            let _ = write!(s, " {f:>8.2}");
+        }
+    }
+    s.push('\n');
+    for rb in &r.robustness {
+        let _ = write!(s, "  {:<24}", rb.name);
+        for x in &rb.residual_tip_accel_mps2 {
+            let _ = write!(s, " {x:>8.4}");
+        }
+        let _ = writeln!(
+            s,
+            "   worst ±10% {:.4}, ±20% {:.4}",
+            rb.worst(0.9, 1.1),
+            rb.worst(0.8, 1.2)
+        );
+    }
     s
 }
 
@@ -743,6 +765,11 @@ fn main() -> ExitCode {
             println!(
                 "ITEE N+1 = {knots}: {} J {:.4e}, {} iterations, solve {:.3} s, total {:.3} s, dense violation {:.2e}",
                 r.status, r.objective, r.iterations, r.solve_time_s, r.total_time_s, r.max_violation_dense
+            );
+            let b = &r.robust;
+            println!(
+                "robust ITEE (payloads {:?} x 2.55 Hz): {} J {:.4e}, {} iterations, solve {:.3} s, total {:.3} s, dense violation {:.2e}",
+                r.robust_models, b.status, b.objective, b.iterations, b.solve_time_s, b.total_time_s, b.max_violation_dense
             );
             print!("{}", itee_methods_text(r));
             if let Some(p) = json {
