@@ -130,9 +130,12 @@ fn thesis_sixaxis_writes_the_issue_json() {
 #[test]
 fn thesis_itee_writes_the_issue_json() {
     let json = std::env::temp_dir().join(format!("thesis_itee_{}.json", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("thesis_itee_plots_{}", std::process::id()));
     let out = Command::new(env!("CARGO_BIN_EXE_thesis"))
         .args(["itee", "--knots", "15", "--json"])
         .arg(&json)
+        .arg("--plot")
+        .arg(&dir)
         .output()
         .unwrap();
     assert!(
@@ -164,5 +167,41 @@ fn thesis_itee_writes_the_issue_json() {
     let res = |m: &serde_json::Value| m["residual_tip_accel_mps2"].as_f64().unwrap();
     assert!(res(itee) < 0.01 * res(reference));
     assert_eq!(itee["motion_time_s"], reference["motion_time_s"]);
+    // Table 5.2 ratios per method; the optimised motions keep the limits.
+    for name in ["ITEE-optimal", "robust ITEE"] {
+        let m = get(name);
+        assert_eq!(m["limits"]["within_limits"], true, "{name}");
+        assert_eq!(m["motion_time_s"], reference["motion_time_s"]);
+    }
+    assert_eq!(get("ZTD-IS (ZVD)")["limits"]["within_limits"], false);
+    // The robustness study: every method at ±10% and ±20% of the model frequency.
+    let rob = v["robustness"].as_array().unwrap();
+    assert_eq!(rob.len(), methods.len());
+    for r in rob {
+        let f: Vec<f64> = r["frequency_ratio"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        for want in [0.8, 0.9, 1.1, 1.2] {
+            assert!(f.iter().any(|x| (x - want).abs() < 1e-12));
+        }
+        assert_eq!(
+            r["residual_tip_accel_mps2"].as_array().unwrap().len(),
+            f.len()
+        );
+    }
+    for f in [
+        "itee_tcp_acceleration.svg",
+        "itee_x_acceleration_all.svg",
+        "itee_joint_velocity.svg",
+        "itee_deformation.svg",
+        "itee_tip_acceleration.svg",
+    ] {
+        let svg = std::fs::read_to_string(dir.join(f)).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("polyline"), "{f}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_file(&json);
 }

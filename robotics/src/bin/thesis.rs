@@ -111,6 +111,9 @@ enum Command {
         /// Write the JSON result here.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Write the SVG plots (Figs. 6.5-6.10 analogues) into this directory.
+        #[arg(long)]
+        plot: Option<PathBuf>,
     },
     /// Every example; writes OUT/index.md with tables and plots.
     All {
@@ -330,7 +333,9 @@ fn six_summary(r: &SixAxisResult) -> String {
 // ---------------------------------------------------------------------------------------------
 // SVG plots
 
-const COLORS: [&str; 4] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"];
+const COLORS: [&str; 7] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf",
+];
 
 /// A line plot of several series with optional ± limits and knot markers.
 fn line_plot(
@@ -442,11 +447,12 @@ fn line_plot(
             r#"<polyline fill="none" stroke="{c}" stroke-width="1.5" points="{}"/>"#,
             pts.join(" ")
         );
+        // Legend: three entries a row.
         let _ = writeln!(
             s,
             r#"<text x="{}" y="{}" fill="{c}">{name}</text>"#,
-            m + 10.0 + 200.0 * k as f64,
-            0.7 * m - 6.0
+            m + 10.0 + 200.0 * (k % 3) as f64,
+            0.7 * m - 6.0 + 14.0 * (k / 3) as f64
         );
         // Knot markers on the interpolant.
         for &tk in knots {
@@ -687,6 +693,83 @@ fn itee_methods_text(r: &robotics::thesis_ch6::IteeReport) -> String {
     s
 }
 
+/// The analogues of Figs. 6.5-6.10; returns the file names.
+fn itee_plots(run: &robotics::thesis_ch6::IteeRun, dir: &Path) -> Result<Vec<String>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+    let mut files = Vec::new();
+    let by = |name: &str| run.runs.iter().find(|r| r.name == name);
+    let sim_series = |names: &[&str], f: &dyn Fn(&robotics::flexible::SimResult) -> &Vec<f64>| {
+        names
+            .iter()
+            .filter_map(|n| by(n))
+            .map(|r| (r.name.clone(), r.sim.t.clone(), f(&r.sim).clone()))
+            .collect::<Vec<_>>()
+    };
+    let all: Vec<&str> = run.runs.iter().map(|r| r.name.as_str()).collect();
+    let knots = &run.sol.times;
+    let figs: [(&str, &str, &str, Vec<(String, Vec<f64>, Vec<f64>)>, &[f64]); 4] = [
+        (
+            "itee_tcp_acceleration.svg",
+            "Fig. 6.5: TCP acceleration along the motion (tool X), reference and optimised",
+            "m/s²",
+            sim_series(&["reference", "ITEE-optimal", "robust ITEE"], &|s| &s.x1dd),
+            knots,
+        ),
+        (
+            "itee_x_acceleration_all.svg",
+            "Fig. 6.6: TCP acceleration (tool X) of all methods",
+            "m/s²",
+            sim_series(&all, &|s| &s.x1dd),
+            &[],
+        ),
+        (
+            "itee_deformation.svg",
+            "Fig. 6.8: simulated payload deformation r1 (2.55 Hz)",
+            "m",
+            sim_series(&all, &|s| &s.r),
+            &[],
+        ),
+        (
+            "itee_tip_acceleration.svg",
+            "Figs. 6.9-6.10: simulated tip acceleration (tool X)",
+            "m/s²",
+            sim_series(&all, &|s| &s.tip_accel),
+            &[],
+        ),
+    ];
+    for (name, title, unit, series, kn) in figs {
+        write(&dir.join(name), &line_plot(title, unit, &series, &[], kn))?;
+        files.push(name.to_string());
+    }
+    // Fig. 6.7: joint velocities of the in-plane joints, reference and ITEE-optimal.
+    let mut series = Vec::new();
+    for name in ["reference", "ITEE-optimal"] {
+        if let Some(r) = by(name) {
+            let n = (r.motion_time / 0.002).ceil() as usize;
+            let t: Vec<f64> = (0..=n)
+                .map(|k| k as f64 * r.motion_time / n as f64)
+                .collect();
+            for j in [1usize, 2, 4] {
+                let v = t.iter().map(|&tk| r.table.at(tk).1[j]).collect();
+                series.push((format!("{name} q{}'", j + 1), t.clone(), v));
+            }
+        }
+    }
+    let name = "itee_joint_velocity.svg";
+    write(
+        &dir.join(name),
+        &line_plot(
+            "Fig. 6.7: joint velocities (q1, q4, q6 stay near 0)",
+            "rad/s",
+            &series,
+            &[],
+            knots,
+        ),
+    )?;
+    files.push(name.to_string());
+    Ok(files)
+}
+
 fn summary_line(r: &WaferResult) -> String {
     format!(
         "wafer case {}: {} t_f = {:.4} s (baseline {:.4} s), {} iterations, {} check points, total {:.3} s, dense violation {:.2e}, clearance {:.4} m, peaks v {:.3} a {:.3} j {:.3} wafer {:.3}",
@@ -759,7 +842,7 @@ fn main() -> ExitCode {
         })(),
         Command::Table53 { json } => run_table53(json.as_deref()),
         Command::Poses { json, plot } => run_poses(json.as_deref(), plot.as_deref()),
-        Command::Itee { knots, json } => (|| -> Result<(), String> {
+        Command::Itee { knots, json, plot } => (|| -> Result<(), String> {
             let run = robotics::thesis_ch6::run_itee(knots).map_err(|e| e.to_string())?;
             let r = &run.report;
             println!(
@@ -775,6 +858,11 @@ fn main() -> ExitCode {
             if let Some(p) = json {
                 let text = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
                 write(&p, &text)?;
+            }
+            if let Some(dir) = plot {
+                for f in itee_plots(&run, &dir)? {
+                    println!("wrote {}", dir.join(f).display());
+                }
             }
             Ok(())
         })(),
