@@ -52,6 +52,18 @@ pub struct IteeSettings {
     /// the motion).
     #[serde(default = "one")]
     pub tail_weight: f64,
+    /// Per payload model, the weight of its cost (empty: all 1). Weight 0 for all but one
+    /// model gives that model's ITEE problem with the others as passive states: the start
+    /// of a warm-started robust solve with the same NLP layout.
+    #[serde(default)]
+    pub weights: Vec<f64>,
+    /// Bound (m/s²) on a collocation-defect control `e_k` added to each model's `r̈₁` (0: none).
+    /// Chebyshev–Lobatto collocation asks each state polynomial of degree N to meet its ODE at
+    /// all N + 1 knots, which for a passive oscillator costs the robot's motion two conditions
+    /// per payload model; with several models these crowd out the motion's own freedom.
+    /// A small `e_k` absorbs them; the simulator measures the true response.
+    #[serde(default)]
+    pub defect_bound: f64,
 }
 
 fn one() -> f64 {
@@ -69,6 +81,8 @@ impl IteeSettings {
             planar: false,
             end_rest: Vec::new(),
             tail_weight: 1.0,
+            weights: Vec::new(),
+            defect_bound: 0.0,
         }
     }
 
@@ -147,24 +161,37 @@ pub fn itee_ocp(
     let r: Vec<Expr> = (0..np).map(|k| ocp.state(&format!("r{k}"))).collect();
     let v: Vec<Expr> = (0..np).map(|k| ocp.state(&format!("v{k}"))).collect();
     let jerk: Vec<Expr> = (1..=6).map(|i| ocp.control(&format!("jerk{i}"))).collect();
+    let defect: Vec<Expr> = if s.defect_bound > 0.0 {
+        (0..np)
+            .map(|k| {
+                let e = ocp.control(&format!("e{k}"));
+                ocp.bounds(&e, (-s.defect_bound, s.defect_bound));
+                ocp.scale(&e, s.defect_bound);
+                e
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     ocp.fixed_final_time(s.tf);
     let tool = tool_inputs(&chain, &q, &qd, &qdd)?;
     let mut f: Vec<Expr> = qd.iter().chain(&qdd).chain(&jerk).cloned().collect();
     f.extend(v.iter().cloned());
     for (k, p) in s.payloads.iter().enumerate() {
-        f.push(p.deformation_acceleration(
-            &r[k],
-            &v[k],
-            &tool.omega_perp_sq,
-            &tool.x1dd,
-            &tool.g_i,
-        ));
+        f.push(
+            p.deformation_acceleration(&r[k], &v[k], &tool.omega_perp_sq, &tool.x1dd, &tool.g_i)
+                + defect
+                    .get(k)
+                    .cloned()
+                    .unwrap_or_else(|| Expr::constant(0.0)),
+        );
     }
     ocp.dynamics(f);
     let t = ocp.time();
     let mut l = Expr::constant(0.0);
     for (k, p) in s.payloads.iter().enumerate() {
-        l += &t * r[k].square() * (0.5 * p.stiffness());
+        let w = s.weights.get(k).copied().unwrap_or(1.0);
+        l += &t * r[k].square() * (0.5 * p.stiffness() * w);
     }
     ocp.minimize_integral(l);
 
@@ -222,7 +249,8 @@ pub fn itee_ocp(
             ocp.final_([(&r[k], 0.0), (&v[k], 0.0)]);
         } else {
             // Not at rest at t_f: its cost continues while it rings out.
-            let [p11, p12, p22] = tail_cost(&s.payloads[k], s.tf).map(|p| p * s.tail_weight);
+            let [p11, p12, p22] = tail_cost(&s.payloads[k], s.tf)
+                .map(|p| p * s.tail_weight * s.weights.get(k).copied().unwrap_or(1.0));
             let (rf, vf) = (ocp.final_value(&r[k]), ocp.final_value(&v[k]));
             ocp.minimize(rf.square() * p11 + &rf * &vf * (2.0 * p12) + vf.square() * p22);
         }

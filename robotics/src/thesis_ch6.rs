@@ -121,6 +121,15 @@ pub struct LimitRatios {
 
 /// [`LimitRatios`] of `table` sampled every millisecond over `[0, t_end]`.
 pub fn limit_ratios(table: &JointTable, t_end: f64) -> Result<LimitRatios, RoboticsError> {
+    limit_ratios_of(&|t| table.with_jerk(t), t_end)
+}
+
+/// [`LimitRatios`] of a motion `t -> (q, q̇, q̈, q⃛)` sampled every millisecond over
+/// `[0, t_end]`.
+pub fn limit_ratios_of(
+    motion: &dyn Fn(f64) -> [[f64; 6]; 4],
+    t_end: f64,
+) -> Result<LimitRatios, RoboticsError> {
     let chain = m16ib20()?;
     let drives = m16ib20_drives()?;
     let vmax = drives.velocity_limits();
@@ -135,7 +144,7 @@ pub fn limit_ratios(table: &JointTable, t_end: f64) -> Result<LimitRatios, Robot
     };
     let n = (t_end / 1e-3).ceil().max(1.0) as usize;
     for k in 0..=n {
-        let [q, qd, qdd, jerk] = table.with_jerk(t_end * k as f64 / n as f64);
+        let [q, qd, qdd, jerk] = motion(t_end * k as f64 / n as f64);
         let tau = drives.scaled_motor_torque(&chain, &q, &qd, &qdd)?;
         let rate = drives.scaled_torque_rate(&chain, &q, &qd, &qdd, &jerk)?;
         for i in 0..6 {
@@ -194,7 +203,7 @@ impl MethodResult {
             residual_tip_accel_mps2: sim.residual_tip_accel,
             residual_deformation_m: sim.residual_deformation,
             settling_time_s: sim.settling_time,
-            limits: limit_ratios(&run.table, run.motion_time)?,
+            limits: run.limits.clone(),
         })
     }
 }
@@ -232,11 +241,43 @@ pub struct MethodRun {
     pub table: JointTable,
     /// Its simulation on the nominal payload.
     pub sim: SimResult,
+    /// Its peaks against Table 5.2.
+    pub limits: LimitRatios,
 }
 
 impl MethodRun {
     /// Simulates `table` on the nominal payload.
     pub fn new(name: &str, table: JointTable, motion_time: f64) -> Result<Self, RoboticsError> {
+        let limits = limit_ratios(&table, motion_time)?;
+        Self::with_limits(name, table, motion_time, limits)
+    }
+
+    /// An ITEE solution: simulated from its table every 5 ms, its limits checked on its own
+    /// interpolants (the table's jerk is a resampling, ~0.2% off at the peaks).
+    pub fn of_solution(
+        name: &str,
+        sol: &ocp_transcribe::OcpSolution,
+    ) -> Result<Self, RoboticsError> {
+        let table = crate::itee::joint_table(sol, 0.005)?;
+        let motion = |t: f64| {
+            let mut out = [[0.0; 6]; 4];
+            for (k, v) in ["q", "qd", "qdd", "jerk"].iter().enumerate() {
+                for (i, o) in out[k].iter_mut().enumerate() {
+                    *o = sol.value(&format!("{v}{}", i + 1), t).unwrap_or(f64::NAN);
+                }
+            }
+            out
+        };
+        let limits = limit_ratios_of(&motion, sol.tf)?;
+        Self::with_limits(name, table, sol.tf, limits)
+    }
+
+    fn with_limits(
+        name: &str,
+        table: JointTable,
+        motion_time: f64,
+        limits: LimitRatios,
+    ) -> Result<Self, RoboticsError> {
         let chain = m16ib20()?;
         let sim = simulate(
             &chain,
@@ -250,6 +291,7 @@ impl MethodRun {
             motion_time,
             table,
             sim,
+            limits,
         })
     }
 
@@ -409,6 +451,8 @@ pub struct IteeReport {
     pub methods: Vec<MethodResult>,
     /// The robust ITEE problem's solve (payload models at [`ROBUST_RATIOS`] × 2.55 Hz).
     pub robust: SolveSummary,
+    /// Knots of the robust ITEE problem.
+    pub robust_knots: usize,
     /// The payload models of the robust variant (× 2.55 Hz).
     pub robust_models: Vec<f64>,
     /// Every method simulated with the payload's true frequency at [`STUDY_RATIOS`] × the
@@ -416,12 +460,30 @@ pub struct IteeReport {
     pub robustness: Vec<Robustness>,
 }
 
-/// The payload frequencies of the robust ITEE variant, × the nominal 2.55 Hz; the nominal
-/// model is held at rest at `t_f`, the others pay their ITEE cost after `t_f`
-/// ([`crate::itee::tail_cost`]). Three models: with five (0.8, 0.9, 1.0, 1.1, 1.2) or four
-/// (without 1.1) the interior point stalls at a primal infeasibility of ~3e-4 and reports
-/// local infeasibility (measured at N+1 = 15), although the nominal optimum is feasible for it.
-pub const ROBUST_RATIOS: [f64; 3] = [0.8, 1.0, 1.2];
+/// The payload frequencies of the robust ITEE variant, × the nominal 2.55 Hz. The nominal
+/// model is held at rest at `t_f`; the others pay their ITEE cost after `t_f` too
+/// ([`crate::itee::tail_cost`], weight [`ROBUST_TAIL_WEIGHT`]); each model's `r̈₁` has a
+/// collocation-defect control bounded by [`ROBUST_DEFECT_BOUND`] (see
+/// [`crate::itee::IteeSettings::defect_bound`]).
+pub const ROBUST_RATIOS: [f64; 5] = [0.8, 0.9, 1.0, 1.1, 1.2];
+/// Weight of the off-nominal models' cost after `t_f` (the residual vibration is the point of
+/// the robust variant; measured at N+1 = 15: weights 1 to 100 give the same motion).
+pub const ROBUST_TAIL_WEIGHT: f64 = 100.0;
+/// Bound on the collocation-defect controls (m/s², 1e-4 of the peak acceleration).
+pub const ROBUST_DEFECT_BOUND: f64 = 1e-3;
+/// Default knots of the robust variant: at the thesis's N+1 = 15 the motion has too little
+/// freedom for five payload models (worst residual over ±20% 6.2 m/s², measured); at 20 it is
+/// 0.7 m/s².
+pub const ROBUST_KNOTS: usize = 20;
+
+/// The robust ITEE settings over `tf`.
+pub fn robust_settings(tf: f64) -> crate::itee::IteeSettings {
+    crate::itee::IteeSettings {
+        tail_weight: ROBUST_TAIL_WEIGHT,
+        defect_bound: ROBUST_DEFECT_BOUND,
+        ..crate::itee::IteeSettings::robust(Payload::default(), tf, &ROBUST_RATIOS)
+    }
+}
 
 /// The true payload frequencies of the robustness study, × the model's 2.55 Hz.
 pub const STUDY_RATIOS: [f64; 9] = [0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.15, 1.2];
@@ -484,6 +546,23 @@ pub fn itee_options() -> ocp_transcribe::SolverOptions {
     }
 }
 
+/// [`itee_options`] with the NLP tolerance `tol` (the dense verification stays at 1e-3).
+pub fn itee_options_tol(tol: f64) -> ocp_transcribe::SolverOptions {
+    let mut o = itee_options();
+    o.nlp.tol = tol;
+    o.nlp.acceptable_tol = o.nlp.acceptable_tol.max(tol);
+    o
+}
+
+/// Dense verification samples per knot of the robust variant: ~0.75 ms at 20 knots. Its
+/// torque-rate limits are active and their peaks narrow: the default 20 per knot left the
+/// optimum 0.25% over between the samples (measured with 1 ms samples).
+pub const ROBUST_DENSE_FACTOR: usize = 60;
+
+/// NLP tolerance of the robust variant: measured at N+1 = 20, 1e-4 takes 93 iterations where
+/// 1e-6 takes 410, for the same robustness (worst residual over ±20% 0.716 vs 0.715 m/s²).
+pub const ROBUST_NLP_TOL: f64 = 1e-4;
+
 /// Solves the ITEE problem `s` at `knots` points from the reference (its deformation guess
 /// from the reference simulated on each payload model).
 pub fn solve_itee(
@@ -515,20 +594,26 @@ pub fn solve_itee_with(
         .map_err(|e| RoboticsError::InvalidModel(format!("ITEE solve: {e}")))
 }
 
-/// Solves the nominal ITEE problem at `knots` points and simulates it with the shapers.
-pub fn run_itee(knots: usize) -> Result<IteeRun, RoboticsError> {
+/// Solves the nominal ITEE problem at `knots` points and the robust one at `robust_knots`,
+/// and simulates them with the shapers.
+pub fn run_itee(knots: usize, robust_knots: usize) -> Result<IteeRun, RoboticsError> {
     let (_, sc, reference) = chapter6_reference(0.01)?;
     let tf = sc.duration();
     let s = crate::itee::IteeSettings::nominal(Payload::default(), tf);
     let sol = solve_itee(&s, &reference, knots)?;
-    let opt = crate::itee::joint_table(&sol, 0.005)?;
-    let rs = crate::itee::IteeSettings::robust(Payload::default(), tf, &ROBUST_RATIOS);
-    let robust_sol = solve_itee(&rs, &reference, knots)?;
+    let robust_sol = solve_itee_with(
+        &robust_settings(tf),
+        &reference,
+        robust_knots,
+        &ocp_transcribe::SolverOptions {
+            dense_factor: ROBUST_DENSE_FACTOR,
+            ..itee_options_tol(ROBUST_NLP_TOL)
+        },
+    )?;
 
     let mut runs = shaping_runs()?;
-    runs.push(MethodRun::new("ITEE-optimal", opt, tf)?);
-    let robust = crate::itee::joint_table(&robust_sol, 0.005)?;
-    runs.push(MethodRun::new("robust ITEE", robust, tf)?);
+    runs.push(MethodRun::of_solution("ITEE-optimal", &sol)?);
+    runs.push(MethodRun::of_solution("robust ITEE", &robust_sol)?);
     Ok(IteeRun {
         report: IteeReport {
             status: format!("{:?}", sol.status),
@@ -543,6 +628,7 @@ pub fn run_itee(knots: usize) -> Result<IteeRun, RoboticsError> {
                 .map(MethodResult::of)
                 .collect::<Result<_, _>>()?,
             robust: SolveSummary::of(&robust_sol),
+            robust_knots,
             robust_models: ROBUST_RATIOS.to_vec(),
             robustness: runs
                 .iter()

@@ -108,6 +108,9 @@ enum Command {
         /// Pseudospectral points N + 1.
         #[arg(long, default_value_t = 15)]
         knots: usize,
+        /// Pseudospectral points of the robust variant (five payload models).
+        #[arg(long, default_value_t = robotics::thesis_ch6::ROBUST_KNOTS)]
+        robust_knots: usize,
         /// Write the JSON result here.
         #[arg(long)]
         json: Option<PathBuf>,
@@ -842,8 +845,14 @@ fn main() -> ExitCode {
         })(),
         Command::Table53 { json } => run_table53(json.as_deref()),
         Command::Poses { json, plot } => run_poses(json.as_deref(), plot.as_deref()),
-        Command::Itee { knots, json, plot } => (|| -> Result<(), String> {
-            let run = robotics::thesis_ch6::run_itee(knots).map_err(|e| e.to_string())?;
+        Command::Itee {
+            knots,
+            robust_knots,
+            json,
+            plot,
+        } => (|| -> Result<(), String> {
+            let run =
+                robotics::thesis_ch6::run_itee(knots, robust_knots).map_err(|e| e.to_string())?;
             let r = &run.report;
             println!(
                 "ITEE N+1 = {knots}: {} J {:.4e}, {} iterations, solve {:.3} s, total {:.3} s, dense violation {:.2e}",
@@ -851,8 +860,8 @@ fn main() -> ExitCode {
             );
             let b = &r.robust;
             println!(
-                "robust ITEE (payloads {:?} x 2.55 Hz): {} J {:.4e}, {} iterations, solve {:.3} s, total {:.3} s, dense violation {:.2e}",
-                r.robust_models, b.status, b.objective, b.iterations, b.solve_time_s, b.total_time_s, b.max_violation_dense
+                "robust ITEE N+1 = {} (payloads {:?} x 2.55 Hz): {} J {:.4e}, {} iterations, solve {:.3} s, total {:.3} s, dense violation {:.2e}",
+                r.robust_knots, r.robust_models, b.status, b.objective, b.iterations, b.solve_time_s, b.total_time_s, b.max_violation_dense
             );
             print!("{}", itee_methods_text(r));
             if let Some(p) = json {
