@@ -305,14 +305,15 @@ pub fn itee_ocp(
 /// The rest of the ITEE cost after `t_f`, `∫_{t_f}^∞ t ½ ω₀² r₁² dt`, of the payload ringing
 /// out freely from `(r₁, ṙ₁)(t_f)` (the robot at rest, tool X horizontal: `g·i = 0`): the
 /// quadratic form `[P₁₁, P₁₂, P₂₂]` in `(r₁, ṙ₁)(t_f)`, by quadrature of the free response
-/// `r₁(t_f + s) = a(s) r₁ + b(s) ṙ₁` until it has decayed by `e⁻²⁵`.
+/// `r₁(t_f + s) = a(s) r₁ + b(s) ṙ₁` (Simpson, 64 points a period) until it has decayed by
+/// `e⁻²⁵`.
 pub fn tail_cost(p: &Payload, tf: f64) -> [f64; 3] {
     let w0 = 2.0 * std::f64::consts::PI * p.f_hz;
     let z = p.zeta.clamp(1e-3, 0.999);
     let wd = w0 * (1.0 - z * z).sqrt();
     let sigma = z * w0;
     let end = 25.0 / sigma;
-    let n = ((end * wd / (2.0 * std::f64::consts::PI)) * 64.0).ceil() as usize;
+    let n = 2 * ((end * wd / (2.0 * std::f64::consts::PI)) * 32.0).ceil() as usize;
     let h = end / n as f64;
     let mut out = [0.0; 3];
     for k in 0..=n {
@@ -320,8 +321,15 @@ pub fn tail_cost(p: &Payload, tf: f64) -> [f64; 3] {
         let e = (-sigma * sk).exp();
         let a = e * ((wd * sk).cos() + sigma / wd * (wd * sk).sin());
         let b = e * (wd * sk).sin() / wd;
-        // Trapezoid weights.
-        let wgt = if k == 0 || k == n { 0.5 } else { 1.0 } * h * (tf + sk) * 0.5 * w0 * w0;
+        // Simpson weights.
+        let simpson = if k == 0 || k == n {
+            1.0
+        } else if k % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        let wgt = simpson * h / 3.0 * (tf + sk) * 0.5 * w0 * w0;
         out[0] += wgt * a * a;
         out[1] += wgt * a * b;
         out[2] += wgt * b * b;
