@@ -597,10 +597,19 @@ pub fn solve_itee_with(
 /// Solves the nominal ITEE problem at `knots` points and the robust one at `robust_knots`,
 /// and simulates them with the shapers.
 pub fn run_itee(knots: usize, robust_knots: usize) -> Result<IteeRun, RoboticsError> {
+    run_itee_with(knots, robust_knots, &itee_options())
+}
+
+/// [`run_itee`] with the nominal problem's solver options `opts`.
+pub fn run_itee_with(
+    knots: usize,
+    robust_knots: usize,
+    opts: &ocp_transcribe::SolverOptions,
+) -> Result<IteeRun, RoboticsError> {
     let (_, sc, reference) = chapter6_reference(0.01)?;
     let tf = sc.duration();
     let s = crate::itee::IteeSettings::nominal(Payload::default(), tf);
-    let sol = solve_itee(&s, &reference, knots)?;
+    let sol = solve_itee_with(&s, &reference, knots, opts)?;
     let robust_sol = solve_itee_with(
         &robust_settings(tf),
         &reference,

@@ -4,6 +4,10 @@
 //! - `thesis sixaxis [--knots 12] [--mu 0.3] [--init naive|intuitive] [--no-refine] [--json OUT]
 //!   [--plot DIR]`, `thesis table53 [--json OUT]`, `thesis poses [--json OUT] [--plot DIR]`:
 //!   the 6-axis robot of Section 5.4 (the grid of Table 5.3 runs in parallel with rayon);
+//! - `thesis shapers [--json OUT]`: the shaper checks of Sections 3.4 and 4.4 and the
+//!   sensitivity curves; `thesis itee [--knots 15] [--nlp-tol 1e-6] [--robust-knots 20]
+//!   [--json OUT] [--plot DIR]`: the ITEE problem of Section 6.3, its robust variant, the
+//!   shapers, the robustness study and the Figs. 6.5-6.10 analogues;
 //! - `thesis all --out DIR`: every example, a progress line each, a summary table, and
 //!   `DIR/index.md` with the tables and the SVG plots.
 
@@ -108,6 +112,9 @@ enum Command {
         /// Pseudospectral points N + 1.
         #[arg(long, default_value_t = 15)]
         knots: usize,
+        /// NLP tolerance of the nominal problem (1e-4: ~10x fewer iterations, J ~1% higher).
+        #[arg(long, default_value_t = 1e-6)]
+        nlp_tol: f64,
         /// Pseudospectral points of the robust variant (five payload models).
         #[arg(long, default_value_t = robotics::thesis_ch6::ROBUST_KNOTS)]
         robust_knots: usize,
@@ -696,6 +703,86 @@ fn itee_methods_text(r: &robotics::thesis_ch6::IteeReport) -> String {
     s
 }
 
+/// The `all` report's Chapters 3, 4 and 6 section: the shaper checks, the ITEE problem at
+/// N+1 = 15 beside the shapers and the robust variant, the robustness study, the plots.
+fn chapter6_section(out: &Path) -> Result<String, String> {
+    let mut md =
+        String::from("## Input shaping and optimal vibration suppression (Chapters 3, 4, 6)\n\n");
+    let sh = robotics::thesis_ch6::run_shapers().map_err(|e| e.to_string())?;
+    let _ = writeln!(
+        md,
+        "Shaper checks: (a) our SI shaper A = {:.4?}, t = {:.4?} s, dense in-band residual {:.4} (the thesis's printed design: {:.4}); (b) ZVD 2.55 Hz, damping 0.04: delay {:.4} s, motion length {:.4} s, α = {:.4}, α' = {:.4}.\n",
+        sh.si.amplitudes, sh.si.times, sh.si.max_residual_in_band, sh.thesis_si.max_residual_in_band,
+        sh.ztd.delay_s, sh.ztd.motion_length_s, sh.ztd.alpha, sh.ztd.alpha_prime
+    );
+    write(
+        &out.join("shapers.json"),
+        &serde_json::to_string_pretty(&sh).map_err(|e| e.to_string())?,
+    )?;
+    let run = robotics::thesis_ch6::run_itee(15, robotics::thesis_ch6::ROBUST_KNOTS)
+        .map_err(|e| e.to_string())?;
+    let r = &run.report;
+    println!(
+        "ITEE N+1 = 15: {} J {:.4e}, {} iterations, total {:.3} s",
+        r.status, r.objective, r.iterations, r.total_time_s
+    );
+    let _ = writeln!(
+        md,
+        "ITEE at N+1 = 15: {} J = {:.4e}, {} iterations, solve {:.3} s, dense violation {:.2e}. Robust ITEE (payload models {:?} × 2.55 Hz, N+1 = {}): {} J = {:.4e}, {} iterations, solve {:.3} s, dense violation {:.2e}. Ideal tracking; residuals are the largest |tip acceleration| in the 2 s after the motion. Table 5.2 ratios are peaks over 1 ms samples (shaped references as they come, no limit imposed).\n",
+        r.status, r.objective, r.iterations, r.solve_time_s, r.max_violation_dense,
+        r.robust_models, r.robust_knots, r.robust.status, r.robust.objective, r.robust.iterations,
+        r.robust.solve_time_s, r.robust.max_violation_dense
+    );
+    md.push_str("| method | motion (s) | peak accel (m/s²) | residual tip accel (m/s²) | settling (s) | speed | torque | torque rate | within limits |\n|---|---|---|---|---|---|---|---|---|\n");
+    let mx = |a: &[f64; 6]| a.iter().cloned().fold(0.0, f64::max);
+    for m in &r.methods {
+        let l = &m.limits;
+        let _ = writeln!(
+            md,
+            "| {} | {:.3} | {:.3} | {:.5} | {:.3} | {:.3} | {:.3} | {:.3} | {} |",
+            m.name,
+            m.motion_time_s,
+            m.peak_accel_mps2,
+            m.residual_tip_accel_mps2,
+            m.settling_time_s,
+            mx(&l.joint_velocity_ratio),
+            mx(&l.motor_torque_ratio),
+            mx(&l.torque_rate_ratio),
+            if l.within_limits { "yes" } else { "no" }
+        );
+    }
+    md.push_str("\nRobustness: residual tip acceleration (m/s²) with the payload's true frequency at ratio × the model's.\n\n| method |");
+    let ratios = r
+        .robustness
+        .first()
+        .map(|x| x.frequency_ratio.clone())
+        .unwrap_or_default();
+    for f in &ratios {
+        let _ = write!(md, " {f:.2} |");
+    }
+    md.push_str(" worst ±20% |\n|---|");
+    for _ in 0..=ratios.len() {
+        md.push_str("---|");
+    }
+    md.push('\n');
+    for rb in &r.robustness {
+        let _ = write!(md, "| {} |", rb.name);
+        for x in &rb.residual_tip_accel_mps2 {
+            let _ = write!(md, " {x:.4} |");
+        }
+        let _ = writeln!(md, " {:.4} |", rb.worst(0.8, 1.2));
+    }
+    md.push('\n');
+    write(
+        &out.join("itee.json"),
+        &serde_json::to_string_pretty(r).map_err(|e| e.to_string())?,
+    )?;
+    for p in itee_plots(&run, out)? {
+        let _ = writeln!(md, "![{p}]({p})\n");
+    }
+    Ok(md)
+}
+
 /// The analogues of Figs. 6.5-6.10; returns the file names.
 fn itee_plots(run: &robotics::thesis_ch6::IteeRun, dir: &Path) -> Result<Vec<String>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
@@ -847,12 +934,17 @@ fn main() -> ExitCode {
         Command::Poses { json, plot } => run_poses(json.as_deref(), plot.as_deref()),
         Command::Itee {
             knots,
+            nlp_tol,
             robust_knots,
             json,
             plot,
         } => (|| -> Result<(), String> {
-            let run =
-                robotics::thesis_ch6::run_itee(knots, robust_knots).map_err(|e| e.to_string())?;
+            let run = robotics::thesis_ch6::run_itee_with(
+                knots,
+                robust_knots,
+                &robotics::thesis_ch6::itee_options_tol(nlp_tol),
+            )
+            .map_err(|e| e.to_string())?;
             let r = &run.report;
             println!(
                 "ITEE N+1 = {knots}: {} J {:.4e}, {} iterations, solve {:.3} s, total {:.3} s, dense violation {:.2e}",
@@ -934,6 +1026,7 @@ fn main() -> ExitCode {
                 let _ = writeln!(md, "![{p}]({p})\n");
             }
             md.push_str("\nThe thesis reports t_f = 1.266 s at N + 1 = 8 and 1.251 s at N + 1 = 35 with joint 1's speed and joint 2's torque active, for FANUC's real (unpublished) inertias; ours are estimates, so t_f and the active set may differ.\n\n");
+            md.push_str(&chapter6_section(&out)?);
             write(&out.join("index.md"), &md)?;
             println!("wrote {}", out.join("index.md").display());
             Ok(())
