@@ -783,6 +783,9 @@ fn chapter6_section(out: &Path) -> Result<String, String> {
     Ok(md)
 }
 
+/// A plotted series: name, times, values.
+type Series = (String, Vec<f64>, Vec<f64>);
+
 /// The analogues of Figs. 6.5-6.10; returns the file names.
 fn itee_plots(run: &robotics::thesis_ch6::IteeRun, dir: &Path) -> Result<Vec<String>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
@@ -797,7 +800,7 @@ fn itee_plots(run: &robotics::thesis_ch6::IteeRun, dir: &Path) -> Result<Vec<Str
     };
     let all: Vec<&str> = run.runs.iter().map(|r| r.name.as_str()).collect();
     let knots = &run.sol.times;
-    let figs: [(&str, &str, &str, Vec<(String, Vec<f64>, Vec<f64>)>, &[f64]); 4] = [
+    let figs: [(&str, &str, &str, Vec<Series>, &[f64]); 4] = [
         (
             "itee_tcp_acceleration.svg",
             "Fig. 6.5: TCP acceleration along the motion (tool X), reference and optimised",
