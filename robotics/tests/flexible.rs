@@ -177,3 +177,31 @@ fn shaping_methods_compare_on_the_chapter_6_line() {
     assert!(!c.methods[2].limits.within_limits && !c.methods[3].limits.within_limits);
     assert!(c.methods[1].limits.max_ratio < c.methods[0].limits.max_ratio);
 }
+
+#[test]
+fn joint_table_jerk_is_the_derivative_of_its_acceleration() {
+    let (line, sc) = reference();
+    let table = JointTable::from_line(
+        &line,
+        |t| {
+            let s = sc.eval(t);
+            [s[0], s[1], s[2]]
+        },
+        0.01,
+        sc.duration(),
+    )
+    .unwrap();
+    let h = 1e-6;
+    for t in [0.0123, 0.2345, 0.5555, 0.8421] {
+        let j = table.with_jerk(t)[3];
+        let (a, b) = (table.at(t - h).2, table.at(t + h).2);
+        for i in 0..6 {
+            let fd = (b[i] - a[i]) / (2.0 * h);
+            assert!(
+                (j[i] - fd).abs() <= 1e-4 * (1.0 + fd.abs()),
+                "{t} {i}: {} vs {fd}",
+                j[i]
+            );
+        }
+    }
+}
