@@ -171,12 +171,14 @@ pub fn sixaxis_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError> {
     }
     let torque = drives.scaled_motor_torque(&chain, &q, &qd, &qdd)?;
     let torque_rate = drives.scaled_torque_rate_expr(&chain, &q, &qd, &qdd, &jerk)?;
+    // The rows are the torque and torque rate as fractions of Table 5.2's limits: the
+    // verification's absolute tolerance then means the same share of every limit (in N m/s a
+    // tolerance of 1e-3 would ask for 1e-7 of a torque-rate limit), and the NLP rows are O(1).
+    let bound = s.torque_fraction * scale;
     for i in 0..6 {
-        let t = tmax[i] * s.torque_fraction * scale;
-        ocp.path(&torque[i], (-t, t));
+        ocp.path(&(&torque[i] / tmax[i]), (-bound, bound));
         ocp.name_last_path(&format!("motor torque {}", i + 1));
-        let r = rmax[i] * s.torque_fraction * scale;
-        ocp.path(&torque_rate[i], (-r, r));
+        ocp.path(&(&torque_rate[i] / rmax[i]), (-bound, bound));
         ocp.name_last_path(&format!("motor torque rate {}", i + 1));
     }
     let rows = spheres.constraints(&chain, &q)?;
@@ -298,11 +300,17 @@ pub fn check_solution(
             }
         }
     }
+    // The grid (with its differentiation matrix) once, not per sample and variable.
+    let grid = sol.grid();
+    let names: Vec<Vec<String>> = ["q", "qd", "qdd", "jerk"]
+        .iter()
+        .map(|v| (1..=6).map(|i| format!("{v}{i}")).collect())
+        .collect();
     let f = |t: f64| -> [[f64; 6]; 4] {
         let mut out = [[0.0; 6]; 4];
-        for (k, v) in ["q", "qd", "qdd", "jerk"].iter().enumerate() {
-            for i in 0..6 {
-                out[k][i] = sol.value(&format!("{v}{}", i + 1), t).unwrap_or(f64::NAN);
+        for (k, row) in names.iter().enumerate() {
+            for (i, name) in row.iter().enumerate() {
+                out[k][i] = sol.value_on(&grid, name, t).unwrap_or(f64::NAN);
             }
         }
         out

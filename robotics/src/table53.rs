@@ -56,6 +56,24 @@ pub struct SixAxisRun {
     pub time_s: f64,
 }
 
+/// The solver settings of every 6-axis solve: verification tolerance 1e-3 (0.1 % of a limit on
+/// the normalised torque rows, 1 mm on the sphere rows); NLP tolerance 1e-6; barrier
+/// parameter starting at 1e-4 (the problem is well scaled and the refinement rounds are warm
+/// starts, which a start at 0.1 would throw away: 130 iterations instead of 53 at N + 1 = 12).
+pub fn sixaxis_options(refine: bool) -> SolverOptions {
+    let mut opts = SolverOptions {
+        refine,
+        tolerance: 1e-3,
+        ..Default::default()
+    };
+    opts.nlp.tol = 1e-6;
+    opts.nlp.mu_init = 1e-4;
+    // Failing naive starts would otherwise run to 3000 iterations; the thesis's table marks
+    // them as failures too.
+    opts.nlp.max_iter = 1000;
+    opts
+}
+
 /// Solves the problem of `s` at `knots` CGL knots, raw (`refine = false`) or verified.
 pub fn solve_sixaxis(
     s: &SixAxisSettings,
@@ -64,14 +82,7 @@ pub fn solve_sixaxis(
 ) -> Result<SixAxisRun, RoboticsError> {
     let t = Instant::now();
     let w = sixaxis_ocp(s)?;
-    let mut opts = SolverOptions {
-        refine,
-        tolerance: 1e-3,
-        ..Default::default()
-    };
-    // Failing naive starts would otherwise run to 3000 iterations; the thesis's table marks
-    // them as failures too.
-    opts.nlp.max_iter = 1000;
+    let opts = sixaxis_options(refine);
     let sol = w
         .ocp
         .solve(&Transcription::chebyshev_lobatto(knots), &opts)
@@ -79,6 +90,40 @@ pub fn solve_sixaxis(
     let time_s = t.elapsed().as_secs_f64();
     let check = check_solution(s, &sol, DENSE_SAMPLES)?;
     Ok(SixAxisRun { sol, check, time_s })
+}
+
+/// Verifies a raw run: `None` if its own dense verification already meets the tolerance (it is
+/// then the verified result); otherwise the refinement loop (check points at the worst
+/// samples, then more knots) starts warm from it, with at most `max_rounds` rounds of at most
+/// `round_s` seconds each. The time is the whole computation, the raw solve's included.
+pub fn verify_sixaxis(
+    s: &SixAxisSettings,
+    knots: usize,
+    raw: &SixAxisRun,
+    max_rounds: usize,
+    round_s: f64,
+) -> Result<Option<SixAxisRun>, RoboticsError> {
+    let mut opts = sixaxis_options(true);
+    if is_solved(&raw.sol.status) && raw.sol.verification.max_violation_dense <= opts.tolerance {
+        return Ok(None);
+    }
+    let t = Instant::now();
+    opts.max_rounds = max_rounds;
+    opts.nlp.max_wall_time = round_s;
+    let model = sixaxis_ocp(s)?
+        .ocp
+        .build()
+        .map_err(|e| RoboticsError::InvalidModel(e.to_string()))?;
+    let sol = ocp_transcribe::solve_warm(
+        &model,
+        &Transcription::chebyshev_lobatto(knots),
+        &opts,
+        &raw.sol,
+    )
+    .map_err(|e| RoboticsError::InvalidModel(e.to_string()))?;
+    let time_s = raw.time_s + t.elapsed().as_secs_f64();
+    let check = check_solution(s, &sol, DENSE_SAMPLES)?;
+    Ok(Some(SixAxisRun { sol, check, time_s }))
 }
 
 /// Whether a status counts as solved.
@@ -114,7 +159,9 @@ pub struct Table53Cell {
     pub verified_status: String,
     /// Verified: final time (s).
     pub verified_tf: f64,
-    /// Verified: computation time (s).
+    /// Verified: NLP iterations after the raw solve.
+    pub verified_iterations: usize,
+    /// Verified: computation time (s), the raw solve it starts from included.
     pub verified_time_s: f64,
     /// Verified: check points added.
     pub verified_check_points: usize,
@@ -124,8 +171,30 @@ pub struct Table53Cell {
     pub error: Option<String>,
 }
 
-/// Solves one cell (raw, then verified).
-pub fn table53_cell(knots: usize, mu: f64, init: &str) -> Table53Cell {
+/// Limits of a cell's verification. μ = 0 has no jerk penalty, so wherever no limit is active
+/// the jerk is free and the raw interpolant swings between the knots (to several times a limit
+/// at N + 1 = 14): each round's check points fix a peak and the next one appears, and every
+/// check point on a torque row couples all knots densely in the KKT matrix. Those cells get a
+/// budget; the others the solver's default rounds.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct CellBudget {
+    /// Most refinement rounds for μ = 0.
+    pub mu0_rounds: usize,
+    /// Most seconds per refinement round for μ = 0.
+    pub mu0_round_s: f64,
+}
+
+impl Default for CellBudget {
+    fn default() -> Self {
+        CellBudget {
+            mu0_rounds: 3,
+            mu0_round_s: 0.5,
+        }
+    }
+}
+
+/// Solves one cell (raw, then verified from it).
+pub fn table53_cell(knots: usize, mu: f64, init: &str, budget: &CellBudget) -> Table53Cell {
     let mut cell = Table53Cell {
         knots,
         mu,
@@ -138,6 +207,7 @@ pub fn table53_cell(knots: usize, mu: f64, init: &str) -> Table53Cell {
         raw_min_clearance_m: f64::NAN,
         verified_status: "Error".into(),
         verified_tf: f64::NAN,
+        verified_iterations: 0,
         verified_time_s: f64::NAN,
         verified_check_points: 0,
         verified_passes_dense: false,
@@ -154,7 +224,7 @@ pub fn table53_cell(knots: usize, mu: f64, init: &str) -> Table53Cell {
             return cell;
         }
     };
-    match solve_sixaxis(&s, knots, false) {
+    let raw = match solve_sixaxis(&s, knots, false) {
         Ok(r) => {
             cell.status = format!("{:?}", r.sol.status);
             cell.time_s = r.time_s;
@@ -162,12 +232,25 @@ pub fn table53_cell(knots: usize, mu: f64, init: &str) -> Table53Cell {
             cell.iterations = r.sol.iterations;
             cell.raw_passes_dense = is_solved(&r.sol.status) && passes(&r.check);
             cell.raw_min_clearance_m = r.check.min_clearance_m;
+            r
         }
-        Err(e) => cell.error = Some(e.to_string()),
-    }
-    match solve_sixaxis(&s, knots, true) {
-        Ok(r) => {
+        Err(e) => {
+            cell.error = Some(e.to_string());
+            return cell;
+        }
+    };
+    let (rounds, round_s) = if mu == 0.0 {
+        (budget.mu0_rounds, budget.mu0_round_s)
+    } else {
+        let d = sixaxis_options(true);
+        (d.max_rounds, d.nlp.max_wall_time)
+    };
+    match verify_sixaxis(&s, knots, &raw, rounds, round_s) {
+        Ok(v) => {
+            let extra = v.as_ref().map_or(0, |r| r.sol.iterations);
+            let r = v.as_ref().unwrap_or(&raw);
             cell.verified_status = format!("{:?}", r.sol.status);
+            cell.verified_iterations = extra;
             cell.verified_tf = r.sol.tf;
             cell.verified_time_s = r.time_s;
             cell.verified_check_points = r.sol.check_points.len();
@@ -183,6 +266,7 @@ pub fn table53_cell(knots: usize, mu: f64, init: &str) -> Table53Cell {
 pub fn table53(
     knots: &[usize],
     mus: &[f64],
+    budget: &CellBudget,
     progress: &(dyn Fn(&Table53Cell) + Sync),
 ) -> Vec<Table53Cell> {
     let mut jobs = Vec::new();
@@ -195,7 +279,7 @@ pub fn table53(
     }
     jobs.par_iter()
         .map(|&(n, mu, init)| {
-            let c = table53_cell(n, mu, init);
+            let c = table53_cell(n, mu, init, budget);
             progress(&c);
             c
         })

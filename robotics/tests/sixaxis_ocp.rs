@@ -124,7 +124,7 @@ fn jerk_penalty_only_lengthens_the_motion() {
 
 #[test]
 fn table53_cell_raw_and_verified_at_8_knots() {
-    let c = robotics::table53::table53_cell(8, 0.3, "intuitive");
+    let c = robotics::table53::table53_cell(8, 0.3, "intuitive", &Default::default());
     assert!(c.error.is_none(), "{:?}", c.error);
     assert!(c.status.starts_with("Solved"), "{}", c.status);
     assert!(c.verified_passes_dense, "{c:?}");

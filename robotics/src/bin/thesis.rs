@@ -17,13 +17,10 @@ use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
 use robotics::models::m16ib20_spheres;
 use robotics::models::{wafer_robot, wafer_spheres, WAFER_LIMITS, WAFER_LINKS};
 use robotics::pvd::wafer_baseline;
-use robotics::sixaxis::{
-    check_solution as six_check, sixaxis_middle, sixaxis_ocp, Init, SixAxisClearance,
-    SixAxisSettings,
-};
+use robotics::sixaxis::{sixaxis_middle, Init, SixAxisClearance, SixAxisSettings};
 use robotics::table53::{
-    format_table53, init_by_name, is_solved, passes, solve_sixaxis, table53, TABLE53_KNOTS,
-    TABLE53_MU,
+    format_table53, init_by_name, is_solved, passes, solve_sixaxis, table53, CellBudget,
+    TABLE53_KNOTS, TABLE53_MU,
 };
 use robotics::wafer::{check_dense, check_solution, wafer_case, wafer_ocp, DenseCheck, Peaks};
 use serde::Serialize;
@@ -87,6 +84,12 @@ enum Command {
         /// Write the JSON cells here.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Most refinement rounds of a μ = 0 cell's verification.
+        #[arg(long, default_value_t = CellBudget::default().mu0_rounds)]
+        mu0_rounds: usize,
+        /// Most seconds per refinement round of a μ = 0 cell's verification.
+        #[arg(long, default_value_t = CellBudget::default().mu0_round_s)]
+        mu0_round_s: f64,
     },
     /// Several start/target pairs of the 6-axis robot (Fig. 5.20), N + 1 = 12, μ = 0.3.
     Poses {
@@ -243,7 +246,6 @@ struct SixAxisPeaks {
 }
 
 fn run_sixaxis(knots: usize, mu: f64, init: &str, refine: bool) -> Result<SixAxisResult, String> {
-    let t = Instant::now();
     let init_kind = match init {
         "naive" => Init::Naive,
         "intuitive" => Init::Intuitive(sixaxis_middle()),
@@ -254,18 +256,11 @@ fn run_sixaxis(knots: usize, mu: f64, init: &str, refine: bool) -> Result<SixAxi
         init: init_kind,
         ..Default::default()
     };
-    let w = sixaxis_ocp(&settings).map_err(|e| e.to_string())?;
-    let opts = SolverOptions {
-        refine,
-        tolerance: 1e-3,
-        ..Default::default()
-    };
-    let sol = w
-        .ocp
-        .solve(&Transcription::chebyshev_lobatto(knots), &opts)
-        .map_err(|e| e.to_string())?;
-    let total = t.elapsed().as_secs_f64();
-    let c = six_check(&settings, &sol, 2000).map_err(|e| e.to_string())?;
+    // Total: model, transcription, solves and refinement (the thesis's set-up + solve); the
+    // dense check of the report is not part of it.
+    let run = solve_sixaxis(&settings, knots, refine).map_err(|e| e.to_string())?;
+    let total = run.time_s;
+    let (sol, c) = (run.sol, run.check);
     let mut active = Vec::new();
     for i in 0..6 {
         for (what, r) in [
@@ -718,7 +713,17 @@ fn main() -> ExitCode {
             }
             Ok(())
         })(),
-        Command::Table53 { json } => run_table53(json.as_deref()),
+        Command::Table53 {
+            json,
+            mu0_rounds,
+            mu0_round_s,
+        } => run_table53(
+            json.as_deref(),
+            &CellBudget {
+                mu0_rounds,
+                mu0_round_s,
+            },
+        ),
         Command::Poses { json, plot } => run_poses(json.as_deref(), plot.as_deref()),
         Command::Itee { knots, json } => (|| -> Result<(), String> {
             let r = robotics::thesis_ch6::run_itee(knots).map_err(|e| e.to_string())?;
@@ -814,21 +819,22 @@ fn main() -> ExitCode {
 // ---------------------------------------------------------------------------------------------
 // 6-axis robot: Table 5.3, poses (Fig. 5.20), plots (Figs. 5.16-5.19)
 
-fn run_table53(json: Option<&Path>) -> Result<(), String> {
+fn run_table53(json: Option<&Path>, budget: &CellBudget) -> Result<(), String> {
     let t = Instant::now();
     let total = TABLE53_KNOTS.len() * TABLE53_MU.len() * 2;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let progress = |c: &robotics::table53::Table53Cell| {
         let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
         println!(
-            "[{k}/{total}] N+1 = {} mu = {} {}: raw {} {:.3} s t_f = {:.4} s, {} it, dense {}; verified {} t_f = {:.4} s ({} check points, {:.3} s){}",
+            "[{k}/{total}] N+1 = {} mu = {} {}: raw {} {:.3} s t_f = {:.4} s, {} it, dense {}; verified {} t_f = {:.4} s ({} check points, +{} it, {:.3} s in all), dense {}{}",
             c.knots, c.mu, c.init, c.status, c.time_s, c.tf, c.iterations,
             if c.raw_passes_dense { "pass" } else { "FAIL" },
-            c.verified_status, c.verified_tf, c.verified_check_points, c.verified_time_s,
+            c.verified_status, c.verified_tf, c.verified_check_points, c.verified_iterations, c.verified_time_s,
+            if c.verified_passes_dense { "pass" } else { "FAIL" },
             c.error.as_deref().map(|e| format!(" error: {e}")).unwrap_or_default()
         );
     };
-    let cells = table53(&TABLE53_KNOTS, &TABLE53_MU, &progress);
+    let cells = table53(&TABLE53_KNOTS, &TABLE53_MU, budget, &progress);
     let wall = t.elapsed().as_secs_f64();
     println!("\nTable 5.3 (raw knot setting): computation time (s) / t_f (s); * = fails the dense check (2 % of a limit or 1 mm into a sphere between knots)\n");
     print!("{}", format_table53(&cells, &TABLE53_KNOTS, &TABLE53_MU));
@@ -860,7 +866,11 @@ fn run_table53(json: Option<&Path>) -> Result<(), String> {
                         );
                     }
                     Some(c) => {
-                        let _ = write!(v, " failed ({}) |", c.verified_status);
+                        let _ = write!(
+                            v,
+                            " not verified ({}, {:.4}, {} cp) |",
+                            c.verified_status, c.verified_tf, c.verified_check_points
+                        );
                     }
                     None => v.push_str(" - |"),
                 }
