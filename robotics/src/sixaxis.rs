@@ -43,13 +43,76 @@ pub fn sixaxis_middle() -> [f64; 6] {
     deg([0.0, 0.0, -20.0, 0.0, -70.0, 0.0])
 }
 
-/// How the positions are initialised (the rates start at zero, `t_f` at 10 s).
+/// How the motion is initialised.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Init {
-    /// The straight joint-space line.
+    /// The straight joint-space line, rates zero, `t_f` = 10 s (the thesis's naive start).
     Naive,
-    /// Two straight lines through a middle point, reached at half time.
+    /// A smooth rest-to-rest motion through a middle point, reached at half time, with the
+    /// rates its exact derivatives and `t_f` where its peak joint speed meets the limit (see
+    /// [`intuitive_guess`]).
     Intuitive([f64; 6]),
+}
+
+/// The intuitive initial guess through `q_mid`: `q(s) = q0 + (qf - q0) σ(s) + (q_mid - (q0 +
+/// qf)/2) β(s)` with the minimum-jerk blend `σ = 10 s³ - 15 s⁴ + 6 s⁵` and the bump `β = 64
+/// s³ (1 - s)³` (`β(1/2) = 1`), both with zero rate and acceleration at the ends, so the
+/// guess meets (5.43) and is a consistent triple-integrator trajectory. Its duration is the
+/// shortest at which no joint exceeds its speed limit `vmax`. Returns `t_f` and, per joint,
+/// samples `(s, [q, q̇, q̈, q⃛])` at `n + 1` equally spaced `s`.
+pub fn intuitive_guess(
+    q0: &[f64; 6],
+    qf: &[f64; 6],
+    mid: &[f64; 6],
+    vmax: &[f64],
+    n: usize,
+) -> (f64, Vec<Vec<(f64, [f64; 4])>>) {
+    // Derivatives in s of σ and β, orders 0..=3.
+    let sigma = |s: f64| {
+        [
+            s * s * s * (10.0 - 15.0 * s + 6.0 * s * s),
+            30.0 * s * s * (1.0 - s) * (1.0 - s),
+            60.0 * s * (1.0 - s) * (1.0 - 2.0 * s),
+            60.0 * (1.0 - 6.0 * s + 6.0 * s * s),
+        ]
+    };
+    let beta = |s: f64| {
+        let (a, b) = (s * (1.0 - s), 1.0 - 2.0 * s);
+        // β = 64 a³ with a' = b, b' = -2.
+        [
+            64.0 * a * a * a,
+            192.0 * a * a * b,
+            384.0 * a * b * b - 384.0 * a * a,
+            384.0 * b * b * b - 2304.0 * a * b,
+        ]
+    };
+    let samples: Vec<f64> = (0..=n).map(|k| k as f64 / n as f64).collect();
+    let ds = |i: usize, s: f64| -> [f64; 4] {
+        let (a, b) = (qf[i] - q0[i], mid[i] - 0.5 * (q0[i] + qf[i]));
+        let (sg, bt) = (sigma(s), beta(s));
+        std::array::from_fn(|k| a * sg[k] + b * bt[k] + if k == 0 { q0[i] } else { 0.0 })
+    };
+    let mut tf: f64 = 0.2;
+    for i in 0..6 {
+        for &s in &samples {
+            tf = tf.max(ds(i, s)[1].abs() / vmax[i]);
+        }
+    }
+    let joints = (0..6)
+        .map(|i| {
+            samples
+                .iter()
+                .map(|&s| {
+                    let d = ds(i, s);
+                    (
+                        s,
+                        [d[0], d[1] / tf, d[2] / (tf * tf), d[3] / (tf * tf * tf)],
+                    )
+                })
+                .collect()
+        })
+        .collect();
+    (tf, joints)
 }
 
 /// Settings of the problem.
@@ -132,7 +195,11 @@ pub fn sixaxis_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError> {
     let qd: Vec<Expr> = (1..=6).map(|i| ocp.state(&format!("qd{i}"))).collect();
     let qdd: Vec<Expr> = (1..=6).map(|i| ocp.state(&format!("qdd{i}"))).collect();
     let jerk: Vec<Expr> = (1..=6).map(|i| ocp.control(&format!("jerk{i}"))).collect();
-    ocp.free_final_time((0.2, 10.0), 10.0);
+    let intuitive = match &s.init {
+        Init::Naive => None,
+        Init::Intuitive(m) => Some(intuitive_guess(&s.q0, &s.qf, m, &vmax, 64)),
+    };
+    ocp.free_final_time((0.2, 10.0), intuitive.as_ref().map_or(10.0, |g| g.0));
     ocp.minimize(ocp.final_time());
     ocp.dynamics(
         qd.iter()
@@ -154,14 +221,22 @@ pub fn sixaxis_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError> {
         ocp.bounds(&qd[i], (-v, v));
         ocp.initial([(&q[i], s.q0[i]), (&qd[i], 0.0), (&qdd[i], 0.0)]);
         ocp.final_([(&q[i], s.qf[i]), (&qd[i], 0.0), (&qdd[i], 0.0)]);
-        let guess = match &s.init {
-            Init::Naive => Guess::Linear(s.q0[i], s.qf[i]),
-            Init::Intuitive(m) => Guess::Via(vec![(0.0, s.q0[i]), (0.5, m[i]), (1.0, s.qf[i])]),
-        };
-        ocp.guess(&q[i], guess);
-        ocp.guess(&qd[i], Guess::Constant(0.0));
-        ocp.guess(&qdd[i], Guess::Constant(0.0));
-        ocp.guess(&jerk[i], Guess::Constant(0.0));
+        match &intuitive {
+            None => {
+                ocp.guess(&q[i], Guess::Linear(s.q0[i], s.qf[i]));
+                for v in [&qd[i], &qdd[i], &jerk[i]] {
+                    ocp.guess(v, Guess::Constant(0.0));
+                }
+            }
+            Some((_, joints)) => {
+                for (k, v) in [&q[i], &qd[i], &qdd[i], &jerk[i]].into_iter().enumerate() {
+                    ocp.guess(
+                        v,
+                        Guess::Via(joints[i].iter().map(|p| (p.0, p.1[k])).collect()),
+                    );
+                }
+            }
+        }
         ocp.scale(&qd[i], vmax[i]);
         // Typical accelerations and jerks: what the torque limit allows against the reflected
         // inertia, and 15 x that (the torque-rate limits are 15 x the torque limits).

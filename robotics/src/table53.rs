@@ -57,7 +57,8 @@ pub struct SixAxisRun {
 }
 
 /// The solver settings of every 6-axis solve: verification tolerance 1e-3 (0.1 % of a limit on
-/// the normalised torque rows, 1 mm on the sphere rows); NLP tolerance 1e-6; barrier
+/// the normalised torque rows, 1 mm on the sphere rows); NLP tolerance 1e-6 (acceptable level
+/// 1e-4 over 5 iterations); barrier
 /// parameter starting at 1e-4 (the problem is well scaled and the refinement rounds are warm
 /// starts, which a start at 0.1 would throw away: 130 iterations instead of 53 at N + 1 = 12).
 pub fn sixaxis_options(refine: bool) -> SolverOptions {
@@ -68,6 +69,12 @@ pub fn sixaxis_options(refine: bool) -> SolverOptions {
     };
     opts.nlp.tol = 1e-6;
     opts.nlp.mu_init = 1e-4;
+    // μ = 0 leaves the jerk free off the active arcs: the IPM then creeps along a flat valley
+    // (N + 1 = 18: t_f falls by 7e-5 s over 300 iterations at a dual infeasibility of 3e-6).
+    // Ipopt's acceptable-point rule stops there (368 -> 63 iterations, t_f 1e-4 s higher),
+    // reported as SolvedToAcceptableLevel.
+    opts.nlp.acceptable_tol = 1e-4;
+    opts.nlp.acceptable_iter = 5;
     // Failing naive starts would otherwise run to 3000 iterations; the thesis's table marks
     // them as failures too.
     opts.nlp.max_iter = 1000;
