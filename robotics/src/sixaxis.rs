@@ -54,6 +54,9 @@ pub enum Init {
     Intuitive([f64; 6]),
 }
 
+/// Samples `(s, [q, q̇, q̈, q⃛])` of one joint's initial guess at fractions `s` of the horizon.
+pub type GuessSamples = Vec<(f64, [f64; 4])>;
+
 /// The intuitive initial guess through `q_mid`: `q(s) = q0 + (qf - q0) σ(s) + (q_mid - (q0 +
 /// qf)/2) β(s)` with the minimum-jerk blend `σ = 10 s³ - 15 s⁴ + 6 s⁵` and the bump `β = 64
 /// s³ (1 - s)³` (`β(1/2) = 1`), both with zero rate and acceleration at the ends, so the
@@ -66,7 +69,7 @@ pub fn intuitive_guess(
     mid: &[f64; 6],
     vmax: &[f64],
     n: usize,
-) -> (f64, Vec<Vec<(f64, [f64; 4])>>) {
+) -> (f64, Vec<GuessSamples>) {
     // Derivatives in s of σ and β, orders 0..=3.
     let sigma = |s: f64| {
         [

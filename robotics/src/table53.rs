@@ -56,15 +56,19 @@ pub struct SixAxisRun {
     pub time_s: f64,
 }
 
-/// The solver settings of every 6-axis solve: verification tolerance 1e-3 (0.1 % of a limit on
-/// the normalised torque rows, 1 mm on the sphere rows); NLP tolerance 1e-6 (acceptable level
+/// The solver settings of every 6-axis solve: verification tolerance 5e-3 in each row's units,
+/// i.e. 0.5 % of a limit on the normalised torque rows, at most 0.2 % of a joint-speed limit,
+/// and at most half the clearance ε = 10 mm on the sphere rows (never closer than 5 mm to a
+/// sphere): inside the margins (2 % of a limit, 1 mm into a sphere) with room to
+/// spare, and at N + 1 = 12 one refinement round fewer than 1e-3 (whose last round only
+/// moved a 0.12 % speed excess). NLP tolerance 1e-6 (acceptable level
 /// 1e-4 over 5 iterations); barrier
 /// parameter starting at 1e-4 (the problem is well scaled and the refinement rounds are warm
 /// starts, which a start at 0.1 would throw away: 130 iterations instead of 53 at N + 1 = 12).
 pub fn sixaxis_options(refine: bool) -> SolverOptions {
     let mut opts = SolverOptions {
         refine,
-        tolerance: 1e-3,
+        tolerance: 5e-3,
         ..Default::default()
     };
     opts.nlp.tol = 1e-6;
@@ -102,13 +106,14 @@ pub fn solve_sixaxis(
 /// Verifies a raw run: `None` if its own dense verification already meets the tolerance (it is
 /// then the verified result); otherwise the refinement loop (check points at the worst
 /// samples, then more knots) starts warm from it, with at most `max_rounds` rounds of at most
-/// `round_s` seconds each. The time is the whole computation, the raw solve's included.
+/// `round_iter` NLP iterations each. The time is the whole computation, the raw solve's
+/// included.
 pub fn verify_sixaxis(
     s: &SixAxisSettings,
     knots: usize,
     raw: &SixAxisRun,
     max_rounds: usize,
-    round_s: f64,
+    round_iter: usize,
 ) -> Result<Option<SixAxisRun>, RoboticsError> {
     let mut opts = sixaxis_options(true);
     if is_solved(&raw.sol.status) && raw.sol.verification.max_violation_dense <= opts.tolerance {
@@ -116,7 +121,7 @@ pub fn verify_sixaxis(
     }
     let t = Instant::now();
     opts.max_rounds = max_rounds;
-    opts.nlp.max_wall_time = round_s;
+    opts.nlp.max_iter = round_iter;
     let model = sixaxis_ocp(s)?
         .ocp
         .build()
@@ -182,20 +187,21 @@ pub struct Table53Cell {
 /// the jerk is free and the raw interpolant swings between the knots (to several times a limit
 /// at N + 1 = 14): each round's check points fix a peak and the next one appears, and every
 /// check point on a torque row couples all knots densely in the KKT matrix. Those cells get a
-/// budget; the others the solver's default rounds.
+/// budget in iterations (reproducible, unlike seconds on a shared machine); the others the
+/// solver's default rounds.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct CellBudget {
     /// Most refinement rounds for μ = 0.
     pub mu0_rounds: usize,
-    /// Most seconds per refinement round for μ = 0.
-    pub mu0_round_s: f64,
+    /// Most NLP iterations per refinement round for μ = 0.
+    pub mu0_round_iter: usize,
 }
 
 impl Default for CellBudget {
     fn default() -> Self {
         CellBudget {
             mu0_rounds: 3,
-            mu0_round_s: 0.5,
+            mu0_round_iter: 40,
         }
     }
 }
@@ -246,13 +252,13 @@ pub fn table53_cell(knots: usize, mu: f64, init: &str, budget: &CellBudget) -> T
             return cell;
         }
     };
-    let (rounds, round_s) = if mu == 0.0 {
-        (budget.mu0_rounds, budget.mu0_round_s)
+    let (rounds, round_iter) = if mu == 0.0 {
+        (budget.mu0_rounds, budget.mu0_round_iter)
     } else {
         let d = sixaxis_options(true);
-        (d.max_rounds, d.nlp.max_wall_time)
+        (d.max_rounds, d.nlp.max_iter)
     };
-    match verify_sixaxis(&s, knots, &raw, rounds, round_s) {
+    match verify_sixaxis(&s, knots, &raw, rounds, round_iter) {
         Ok(v) => {
             let extra = v.as_ref().map_or(0, |r| r.sol.iterations);
             let r = v.as_ref().unwrap_or(&raw);

@@ -74,20 +74,15 @@ fn sixaxis_problem_solves_at_12_knots_within_every_limit_at_the_knots() {
 /// checked with this crate's own dense sampling, torque rate by dual numbers.
 #[test]
 fn verified_sixaxis_solution_is_safe_between_knots() {
-    use ocp_transcribe::{Solve, SolverOptions, Transcription};
+    // The planner as `thesis sixaxis` runs it (verification tolerance 5e-3 in row units).
     let s = SixAxisSettings::default();
-    let w = sixaxis_ocp(&s).unwrap();
-    let opts = SolverOptions {
-        refine: true,
-        tolerance: 1e-3,
-        ..Default::default()
-    };
-    let sol = w
-        .ocp
-        .solve(&Transcription::chebyshev_lobatto(12), &opts)
-        .unwrap();
+    let run = robotics::table53::solve_sixaxis(&s, 12, true).unwrap();
+    let sol = &run.sol;
     assert!(sol.status.is_success(), "{:?}", sol.status);
-    let c = check_solution(&s, &sol, 2000).unwrap();
+    assert!(sol.verification.max_violation_dense <= 5e-3);
+    // Its own check agrees with a fresh one.
+    let c = check_solution(&s, sol, 2000).unwrap();
+    assert_eq!(c, run.check);
     println!("verified: tf {:.4}, {c:?}", sol.tf);
     for r in c
         .joint_velocity_ratio
@@ -254,4 +249,54 @@ fn tau_control_and_qdd_control_reach_the_same_optimum_from_each_others_solution(
         "qdd-control t_f {:.4} J {:.4} ({} it); tau-control from it t_f {:.4} J {:.4} ({} it); qdd-control from that t_f {:.4} ({} it)",
         a.tf, a.objective, a.iterations, b.tf, b.objective, b.iterations, c.tf, c.iterations
     );
+}
+
+/// The intuitive start is a consistent rest-to-rest motion through q_mid: end points and the
+/// middle point met, rates the derivatives of the positions (central differences), zero rate
+/// and acceleration at both ends, and t_f where the fastest joint just reaches its speed limit.
+#[test]
+fn intuitive_guess_is_a_consistent_motion_through_the_middle_point() {
+    let (q0, qf, mid) = (sixaxis_start(), sixaxis_target(), sixaxis_middle());
+    let vmax = m16ib20_drives().unwrap().velocity_limits();
+    let n = 2000;
+    let (tf, joints) = intuitive_guess(&q0, &qf, &mid, &vmax, n);
+    assert!(tf > 0.2 && tf < 10.0, "{tf}");
+    let mut peak: f64 = 0.0;
+    for (i, samples) in joints.iter().enumerate() {
+        let first = samples[0].1;
+        let last = samples[n].1;
+        assert!((first[0] - q0[i]).abs() < 1e-12 && (last[0] - qf[i]).abs() < 1e-12);
+        assert!((samples[n / 2].1[0] - mid[i]).abs() < 1e-12);
+        for d in [first, last] {
+            assert!(d[1].abs() < 1e-12 && d[2].abs() < 1e-12, "joint {i}: {d:?}");
+        }
+        let h = tf / n as f64;
+        for k in 1..n {
+            let (a, b, c) = (samples[k - 1].1, samples[k].1, samples[k + 1].1);
+            for o in 0..3 {
+                let fd = (c[o] - a[o]) / (2.0 * h);
+                let scale = 1.0 + b[o + 1].abs();
+                assert!(
+                    (fd - b[o + 1]).abs() < 1e-3 * scale,
+                    "joint {i} order {o} at {k}: {fd} vs {}",
+                    b[o + 1]
+                );
+            }
+            peak = peak.max(b[1].abs() / vmax[i]);
+        }
+    }
+    assert!((peak - 1.0).abs() < 1e-3, "peak speed ratio {peak}");
+}
+
+/// A μ = 0 cell at N + 1 = 8: the raw solve succeeds and the verification, within its
+/// iteration budget, passes the dense check; its t_f is no shorter than the raw one.
+#[test]
+fn table53_mu0_cell_at_8_knots_is_verified_within_its_budget() {
+    let c = robotics::table53::table53_cell(8, 0.0, "intuitive", &Default::default());
+    assert!(c.error.is_none(), "{:?}", c.error);
+    assert!(c.status.starts_with("Solved"), "{}", c.status);
+    assert!(c.verified_passes_dense, "{c:?}");
+    assert!(c.verified_tf >= c.tf - 1e-3, "{c:?}");
+    let budget = robotics::table53::CellBudget::default();
+    assert!(c.verified_iterations <= (budget.mu0_rounds + 1) * budget.mu0_round_iter);
 }

@@ -87,9 +87,9 @@ enum Command {
         /// Most refinement rounds of a μ = 0 cell's verification.
         #[arg(long, default_value_t = CellBudget::default().mu0_rounds)]
         mu0_rounds: usize,
-        /// Most seconds per refinement round of a μ = 0 cell's verification.
-        #[arg(long, default_value_t = CellBudget::default().mu0_round_s)]
-        mu0_round_s: f64,
+        /// Most NLP iterations per refinement round of a μ = 0 cell's verification.
+        #[arg(long, default_value_t = CellBudget::default().mu0_round_iter)]
+        mu0_round_iter: usize,
     },
     /// Several start/target pairs of the 6-axis robot (Fig. 5.20), N + 1 = 12, μ = 0.3.
     Poses {
@@ -716,12 +716,12 @@ fn main() -> ExitCode {
         Command::Table53 {
             json,
             mu0_rounds,
-            mu0_round_s,
+            mu0_round_iter,
         } => run_table53(
             json.as_deref(),
             &CellBudget {
                 mu0_rounds,
-                mu0_round_s,
+                mu0_round_iter,
             },
         ),
         Command::Poses { json, plot } => run_poses(json.as_deref(), plot.as_deref()),
