@@ -14,6 +14,9 @@
 //! | trapezoidal | mesh points | `X_{k+1} - X_k = h/2 (G_k + G_{k+1})` | 3-point finite differences |
 //! | Hermite–Simpson | mesh points and midpoints | Simpson + Hermite midpoint (separated form) | 3-point finite differences |
 
+use std::collections::HashMap;
+use std::sync::{Mutex, OnceLock};
+
 use serde::{Deserialize, Serialize};
 
 use crate::chebyshev::{self, ChebyshevLobatto};
@@ -93,29 +96,17 @@ impl Grid {
         }
         match method {
             Method::ChebyshevLobatto => {
-                let cgl = ChebyshevLobatto::new(knots)?;
-                let n = cgl.len();
-                let s: Vec<f64> = cgl.zeta.iter().map(|z| 0.5 * (z + 1.0)).collect();
-                // d/ds = 2 d/dzeta.
-                let diff: Vec<Row> = (0..n)
-                    .map(|i| (0..n).map(|j| (j, 2.0 * cgl.d(i, j))).collect())
-                    .collect();
-                let defects = (0..n)
-                    .map(|i| DefectRow {
-                        a: diff[i].clone(),
-                        b: vec![(i, 1.0)],
-                    })
-                    .collect();
-                let quad = cgl.w.iter().map(|w| 0.5 * w).collect();
-                Some(Grid {
-                    method,
-                    mesh: s.clone(),
-                    s,
-                    defects,
-                    diff,
-                    quad,
-                    cgl: Some(cgl),
-                })
+                // The rule costs O(N^2) cosines and divisions: built once per size per process.
+                static CACHE: OnceLock<Mutex<HashMap<usize, Grid>>> = OnceLock::new();
+                let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
+                if let Some(g) = cache.lock().ok().and_then(|c| c.get(&knots).cloned()) {
+                    return Some(g);
+                }
+                let g = Self::chebyshev_lobatto(knots)?;
+                if let Ok(mut c) = cache.lock() {
+                    c.insert(knots, g.clone());
+                }
+                Some(g)
             }
             Method::Trapezoidal => {
                 let mesh = uniform(knots);
@@ -126,6 +117,34 @@ impl Grid {
                 Some(Self::hermite_simpson(mesh))
             }
         }
+    }
+
+    /// The Chebyshev–Lobatto grid, built from scratch (see the cache in [`Grid::new`]).
+    fn chebyshev_lobatto(knots: usize) -> Option<Grid> {
+        let method = Method::ChebyshevLobatto;
+        let cgl = ChebyshevLobatto::new(knots)?;
+        let n = cgl.len();
+        let s: Vec<f64> = cgl.zeta.iter().map(|z| 0.5 * (z + 1.0)).collect();
+        // d/ds = 2 d/dzeta.
+        let diff: Vec<Row> = (0..n)
+            .map(|i| (0..n).map(|j| (j, 2.0 * cgl.d(i, j))).collect())
+            .collect();
+        let defects = (0..n)
+            .map(|i| DefectRow {
+                a: diff[i].clone(),
+                b: vec![(i, 1.0)],
+            })
+            .collect();
+        let quad = cgl.w.iter().map(|w| 0.5 * w).collect();
+        Some(Grid {
+            method,
+            mesh: s.clone(),
+            s,
+            defects,
+            diff,
+            quad,
+            cgl: Some(cgl),
+        })
     }
 
     /// Trapezoidal collocation on a given mesh (increasing, from 0 to 1).
@@ -271,6 +290,10 @@ impl Grid {
 
     /// Interpolates grid values with [`Grid::interpolation_row`].
     pub fn interpolate(&self, values: &[f64], s: f64) -> f64 {
+        if let (Method::ChebyshevLobatto, Some(cgl)) = (self.method, &self.cgl) {
+            // Barycentric, without building the row.
+            return cgl.interpolate(values, 2.0 * s.clamp(0.0, 1.0) - 1.0);
+        }
         self.interpolation_row(s)
             .iter()
             .map(|&(j, l)| l * values[j])

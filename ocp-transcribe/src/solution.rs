@@ -192,6 +192,13 @@ impl OcpSolution {
     /// The interpolated value of a state, control or derivative at time `t` (barycentric for
     /// pseudospectral; the method's own interpolants for local collocation).
     pub fn value(&self, name: &str, t: f64) -> Option<f64> {
+        if self.method == Method::ChebyshevLobatto && self.s.len() >= 2 {
+            // The barycentric interpolant needs only the points and the closed-form weights
+            // (5.21), invariant under the affine map zeta -> s: no grid is built per call.
+            let (traj, _) = self.find(name)?;
+            let s = self.normalised(t).clamp(0.0, 1.0);
+            return Some(barycentric_cgl(&self.s, &traj.values, s));
+        }
         let grid = self.grid();
         self.value_on(&grid, name, t)
     }
@@ -200,6 +207,10 @@ impl OcpSolution {
     pub fn value_on(&self, grid: &Grid, name: &str, t: f64) -> Option<f64> {
         let (traj, is_state) = self.find(name)?;
         let s = self.normalised(t);
+        if grid.method == Method::ChebyshevLobatto {
+            // Pseudospectral states are the polynomial interpolant too (rates not needed).
+            return Some(grid.interpolate_state(&traj.values, &traj.values, s));
+        }
         Some(if is_state && traj.rates.len() == traj.values.len() {
             let g: Vec<f64> = traj.rates.iter().map(|r| r * (self.tf - self.t0)).collect();
             grid.interpolate_state(&traj.values, &g, s)
@@ -418,4 +429,24 @@ mod tests {
         assert!((x[1] + 10f64.sin()).abs() < 1e-8);
         assert!(steps < 2000);
     }
+}
+
+/// The barycentric interpolant through the Chebyshev–Lobatto points `s` (ascending, on
+/// `[0, 1]`) of `values` at `x`, with the weights `(-1)^j`, halved at the ends (5.21).
+fn barycentric_cgl(s: &[f64], values: &[f64], x: f64) -> f64 {
+    let n = s.len().min(values.len());
+    let (mut num, mut den) = (0.0, 0.0);
+    for j in 0..n {
+        if x == s[j] {
+            return values[j];
+        }
+        let mut w = if j % 2 == 0 { 1.0 } else { -1.0 };
+        if j == 0 || j + 1 == n {
+            w *= 0.5;
+        }
+        let c = w / (x - s[j]);
+        num += c * values[j];
+        den += c;
+    }
+    num / den
 }
