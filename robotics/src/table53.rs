@@ -200,8 +200,8 @@ pub struct CellBudget {
 impl Default for CellBudget {
     fn default() -> Self {
         CellBudget {
-            mu0_rounds: 3,
-            mu0_round_iter: 40,
+            mu0_rounds: 2,
+            mu0_round_iter: 30,
         }
     }
 }
