@@ -2,8 +2,10 @@
 //!
 //! - `thesis wafer --case 1|2 [--knots 20] [--margin M] [--no-refine] [--json OUT] [--plot DIR]`
 //! - `thesis sixaxis [--knots 12] [--mu 0.3] [--init naive|intuitive] [--no-refine] [--json OUT]
-//!   [--plot DIR]`, `thesis table53 [--json OUT]`, `thesis poses [--json OUT] [--plot DIR]`:
-//!   the 6-axis robot of Section 5.4 (the grid of Table 5.3 runs in parallel with rayon);
+//!   [--plot DIR]`, `thesis table53 [--json OUT] [--mu0-rounds 2] [--mu0-round-iter 30]`,
+//!   `thesis poses [--json OUT] [--plot DIR]`: the 6-axis robot of Section 5.4 (the grid of
+//!   Table 5.3 runs in parallel with rayon; the μ = 0 verifications get a budget of refinement
+//!   rounds and iterations per round, see `robotics::table53::CellBudget`);
 //! - `thesis all --out DIR`: every example, a progress line each, a summary table, and
 //!   `DIR/index.md` with the tables and the SVG plots.
 
