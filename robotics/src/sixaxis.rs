@@ -167,25 +167,48 @@ pub struct SixAxisOcp {
     pub torque_rate: Vec<Expr>,
 }
 
+impl SixAxisSettings {
+    /// Checks the settings: margin in [0, 1), torque fraction in (0, 1], μ ≥ 0.
+    pub fn validate(&self) -> Result<(), RoboticsError> {
+        let fraction_ok = self.torque_fraction > 0.0 && self.torque_fraction <= 1.0;
+        if !((0.0..1.0).contains(&self.margin) && fraction_ok) {
+            return Err(RoboticsError::InvalidModel(format!(
+                "margin must be in [0, 1) and torque_fraction in (0, 1], got {} and {}",
+                self.margin, self.torque_fraction
+            )));
+        }
+        if self.mu.is_nan() || self.mu < 0.0 {
+            return Err(RoboticsError::InvalidModel(format!(
+                "mu must be >= 0, got {}",
+                self.mu
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// The sphere model's rows (5.41c)-(5.41e) as named path constraints on `q`.
+fn add_sphere_rows(ocp: &mut Ocp, q: &[Expr]) -> Result<(), RoboticsError> {
+    let rows = m16ib20_spheres().constraints(&m16ib20()?, q)?;
+    for (((e, lo), hi), label) in rows
+        .values
+        .iter()
+        .zip(&rows.lower)
+        .zip(&rows.upper)
+        .zip(&rows.labels)
+    {
+        ocp.path(e, (*lo, *hi));
+        ocp.name_last_path(label);
+    }
+    Ok(())
+}
+
 /// Builds the problem.
 pub fn sixaxis_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError> {
-    let fraction_ok = s.torque_fraction > 0.0 && s.torque_fraction <= 1.0;
-    if !((0.0..1.0).contains(&s.margin) && fraction_ok) {
-        return Err(RoboticsError::InvalidModel(format!(
-            "margin must be in [0, 1) and torque_fraction in (0, 1], got {} and {}",
-            s.margin, s.torque_fraction
-        )));
-    }
-    if s.mu.is_nan() || s.mu < 0.0 {
-        return Err(RoboticsError::InvalidModel(format!(
-            "mu must be >= 0, got {}",
-            s.mu
-        )));
-    }
+    s.validate()?;
     let chain = m16ib20()?;
     let drives = m16ib20_drives()?;
     drives.check(&chain)?;
-    let spheres = m16ib20_spheres();
     let scale = 1.0 - s.margin;
     let (qmin, qmax) = drives.position_limits();
     let vmax = drives.velocity_limits();
@@ -259,17 +282,7 @@ pub fn sixaxis_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError> {
         ocp.path(&(&torque_rate[i] / rmax[i]), (-bound, bound));
         ocp.name_last_path(&format!("motor torque rate {}", i + 1));
     }
-    let rows = spheres.constraints(&chain, &q)?;
-    for (((e, lo), hi), label) in rows
-        .values
-        .iter()
-        .zip(&rows.lower)
-        .zip(&rows.upper)
-        .zip(&rows.labels)
-    {
-        ocp.path(e, (*lo, *hi));
-        ocp.name_last_path(label);
-    }
+    add_sphere_rows(&mut ocp, &q)?;
     Ok(SixAxisOcp {
         ocp,
         q,
@@ -408,11 +421,10 @@ pub fn check_solution(
 /// In the returned [`SixAxisOcp`], `qdd` and `jerk` are the expressions above and `torque`,
 /// `torque_rate` the state and control (named `tau{i}` and `taud{i}`).
 pub fn sixaxis_tau_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError> {
-    // Validates the settings the same way.
-    sixaxis_ocp(s)?;
+    s.validate()?;
     let chain = m16ib20()?;
     let drives = m16ib20_drives()?;
-    let spheres = m16ib20_spheres();
+    drives.check(&chain)?;
     let scale = 1.0 - s.margin;
     let (qmin, qmax) = drives.position_limits();
     let vmax = drives.velocity_limits();
@@ -470,17 +482,7 @@ pub fn sixaxis_tau_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError>
         ocp.scale(&tau[i], tmax[i]);
         ocp.scale(&taud[i], rmax[i]);
     }
-    let rows = spheres.constraints(&chain, &q)?;
-    for (((e, lo), hi), label) in rows
-        .values
-        .iter()
-        .zip(&rows.lower)
-        .zip(&rows.upper)
-        .zip(&rows.labels)
-    {
-        ocp.path(e, (*lo, *hi));
-        ocp.name_last_path(label);
-    }
+    add_sphere_rows(&mut ocp, &q)?;
     Ok(SixAxisOcp {
         ocp,
         q,

@@ -19,7 +19,7 @@ use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
 use robotics::models::m16ib20_spheres;
 use robotics::models::{wafer_robot, wafer_spheres, WAFER_LIMITS, WAFER_LINKS};
 use robotics::pvd::wafer_baseline;
-use robotics::sixaxis::{sixaxis_middle, Init, SixAxisClearance, SixAxisSettings};
+use robotics::sixaxis::{SixAxisClearance, SixAxisSettings};
 use robotics::table53::{
     format_table53, init_by_name, is_solved, passes, solve_sixaxis, table53, CellBudget,
     TABLE53_KNOTS, TABLE53_MU,
@@ -251,11 +251,7 @@ struct SixAxisPeaks {
 }
 
 fn run_sixaxis(knots: usize, mu: f64, init: &str, refine: bool) -> Result<SixAxisResult, String> {
-    let init_kind = match init {
-        "naive" => Init::Naive,
-        "intuitive" => Init::Intuitive(sixaxis_middle()),
-        other => return Err(format!("--init must be naive or intuitive, got `{other}`")),
-    };
+    let init_kind = init_by_name(init).map_err(|e| format!("--init: {e}"))?;
     let settings = SixAxisSettings {
         mu,
         init: init_kind,
