@@ -92,6 +92,12 @@ enum Command {
         /// Most NLP iterations per refinement round of a μ = 0 cell's verification.
         #[arg(long, default_value_t = CellBudget::default().mu0_round_iter)]
         mu0_round_iter: usize,
+        /// Only these N + 1 (repeat the flag; default: Table 5.3's).
+        #[arg(long = "knots")]
+        knots: Vec<usize>,
+        /// Only these μ (repeat the flag; default: 0, 0.3, 10).
+        #[arg(long = "mu")]
+        mus: Vec<f64>,
     },
     /// Several start/target pairs of the 6-axis robot (Fig. 5.20), N + 1 = 12, μ = 0.3.
     Poses {
@@ -837,12 +843,20 @@ fn main() -> ExitCode {
             json,
             mu0_rounds,
             mu0_round_iter,
+            knots,
+            mus,
         } => run_table53(
             json.as_deref(),
             &CellBudget {
                 mu0_rounds,
                 mu0_round_iter,
             },
+            if knots.is_empty() {
+                &TABLE53_KNOTS
+            } else {
+                &knots
+            },
+            if mus.is_empty() { &TABLE53_MU } else { &mus },
         ),
         Command::Poses { json, plot } => run_poses(json.as_deref(), plot.as_deref()),
         Command::Itee { knots, json, plot } => (|| -> Result<(), String> {
@@ -945,9 +959,14 @@ fn main() -> ExitCode {
 // ---------------------------------------------------------------------------------------------
 // 6-axis robot: Table 5.3, poses (Fig. 5.20), plots (Figs. 5.16-5.19)
 
-fn run_table53(json: Option<&Path>, budget: &CellBudget) -> Result<(), String> {
+fn run_table53(
+    json: Option<&Path>,
+    budget: &CellBudget,
+    knots: &[usize],
+    mus: &[f64],
+) -> Result<(), String> {
     let t = Instant::now();
-    let total = TABLE53_KNOTS.len() * TABLE53_MU.len() * 2;
+    let total = knots.len() * mus.len() * 2;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let progress = |c: &robotics::table53::Table53Cell| {
         let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
@@ -960,25 +979,25 @@ fn run_table53(json: Option<&Path>, budget: &CellBudget) -> Result<(), String> {
             c.error.as_deref().map(|e| format!(" error: {e}")).unwrap_or_default()
         );
     };
-    let cells = table53(&TABLE53_KNOTS, &TABLE53_MU, budget, &progress);
+    let cells = table53(knots, mus, budget, &progress);
     let wall = t.elapsed().as_secs_f64();
     println!("\nTable 5.3 (raw knot setting): computation time (s) / t_f (s); * = fails the dense check (2 % of a limit or 1 mm into a sphere between knots)\n");
-    print!("{}", format_table53(&cells, &TABLE53_KNOTS, &TABLE53_MU));
+    print!("{}", format_table53(&cells, knots, mus));
     println!(
         "\nVerified t_f (s) and check points added (refinement until the dense check passes):\n"
     );
     let mut v = String::from("| N+1 |");
-    for mu in TABLE53_MU {
+    for mu in mus {
         for init in ["naive", "intuitive"] {
             let _ = write!(v, " μ={mu} {init} |");
         }
     }
     v.push('\n');
-    v.push_str(&"|---".repeat(1 + 2 * TABLE53_MU.len()));
+    v.push_str(&"|---".repeat(1 + 2 * mus.len()));
     v.push_str("|\n");
-    for n in TABLE53_KNOTS {
+    for &n in knots {
         let _ = write!(v, "| {n} |");
-        for mu in TABLE53_MU {
+        for &mu in mus {
             for init in ["naive", "intuitive"] {
                 let c = cells
                     .iter()
