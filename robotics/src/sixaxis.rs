@@ -12,8 +12,10 @@
 //! Cost `t_f + μ ∫ q⃛ᵀ Q q⃛ dt`, `Q = diag(1/R_i²)` (5.39)-(5.40); path constraints: joint
 //! positions and speeds of Table 5.2 (5.41a)-(5.41b), the sphere model's workspace,
 //! self-collision and obstacle rows (5.41c)-(5.41e), and the scaled motor torque and torque
-//! rate within `torque_fraction` (0.8 in the thesis) of Table 5.2 (5.42a)-(5.42b); rest to
-//! rest with zero acceleration (5.43); `t_f ∈ [0.2, 10]` s.
+//! rate within `torque_fraction` (0.8 in the thesis) of Table 5.2 (5.42a)-(5.42b), as rows
+//! divided by their Table 5.2 limits; rest to rest with zero acceleration (5.43);
+//! `t_f ∈ [0.2, 10]` s. The solver settings used with it are
+//! [`crate::table53::sixaxis_options`].
 
 use ocp_ad::Expr;
 use ocp_core::{Guess, Ocp};
