@@ -68,9 +68,18 @@ pub struct SolverOptions {
     pub refine: bool,
     /// Tolerance of the dense verification (absolute, in the constraint's units).
     pub tolerance: f64,
+    /// Tolerance of the dense verification for variable bounds, relative to the variable's
+    /// scale (`Variable::scale`, e.g. the limit itself): a bound counts as met when its
+    /// violation is at most `max(tolerance, bound_tolerance * scale)`. 0 (the default): the
+    /// absolute `tolerance` alone. The reported violations are the raw ones either way.
+    pub bound_tolerance: f64,
+    /// Barrier parameter at the start of the warm-started re-solves of the refinement loop
+    /// (the previous iterate is nearly optimal: a large `mu` would only push it away).
+    pub refine_mu_init: f64,
     /// Most refinement rounds (solves after the first).
     pub max_rounds: usize,
-    /// Most check points added per violated constraint per round.
+    /// Most check points added per violated constraint per round (one per grid interval: the
+    /// worst local maximum of the violation in it).
     pub points_per_round: usize,
     /// Raise the number of knots when check points stop helping.
     pub mesh_refinement: bool,
@@ -98,12 +107,18 @@ pub enum RunningCost {
 impl Default for SolverOptions {
     fn default() -> Self {
         SolverOptions {
-            nlp: ocp_nlp::Options::default(),
+            // Transcribed problems are indefinite at nearly every iterate: see the option.
+            nlp: ocp_nlp::Options {
+                reuse_hessian_perturbation: true,
+                ..Default::default()
+            },
             check_points: 0,
             refine: false,
             tolerance: 1e-6,
+            bound_tolerance: 0.0,
+            refine_mu_init: 1e-5,
             max_rounds: 8,
-            points_per_round: 6,
+            points_per_round: 64,
             mesh_refinement: true,
             max_knots: 200,
             dense_factor: 20,
@@ -260,8 +275,12 @@ fn solve_from(
         timings.derivatives_s += nlp.times.derivatives_s;
         let t_solve = Instant::now();
         let warm = prev_owned.as_ref().and_then(|p| warm_start(&nlp, p));
+        let mut nlp_opts = std::borrow::Cow::Borrowed(&opts.nlp);
+        if !rounds.is_empty() && warm.is_some() {
+            nlp_opts.to_mut().mu_init = opts.refine_mu_init;
+        }
         let res = match &warm {
-            Some(w) => ocp_nlp::solve_warm(&mut nlp, &opts.nlp, w),
+            Some(w) => ocp_nlp::solve_warm(&mut nlp, &nlp_opts, w),
             None => ocp_nlp::solve(&mut nlp, &opts.nlp),
         }
         .map_err(|e| TranscribeError::Nlp(e.to_string()))?;
@@ -277,9 +296,10 @@ fn solve_from(
             objective: res.objective,
             max_violation_dense: sol.verification.max_violation_dense,
         });
-        let v = sol.verification.max_violation_dense;
+        // Violation relative to what is accepted: <= 1 means verified.
+        let v = excess(model, &sol.verification, &sim, opts);
         let done = !opts.refine
-            || v <= opts.tolerance
+            || v <= 1.0
             || rounds.len() > opts.max_rounds
             || !res.status.is_success() && rounds.len() > 1;
         if done {
@@ -320,6 +340,40 @@ fn solve_from(
         }
         prev_owned = Some(sol);
     }
+}
+
+/// The worst ratio of a dense violation to its accepted level (see
+/// [`SolverOptions::bound_tolerance`]): at most 1 when everything is verified.
+fn excess(model: &Model, ver: &Verification, sim: &Simulator, opts: &SolverOptions) -> f64 {
+    let bounded = bounded_variables(model);
+    let mut worst = 0.0f64;
+    for (i, w) in ver.worst.iter().enumerate() {
+        let allowed = match i.checked_sub(sim.path_index.len()) {
+            Some(b) => bound_allowance(opts, bounded.get(b).map(|v| v.1)),
+            None => opts.tolerance,
+        };
+        worst = worst.max(w.violation / allowed);
+    }
+    // Anything not in the per-constraint list (e.g. NaN samples) counts at the absolute level.
+    if ver.max_violation_dense.is_nan() {
+        return f64::INFINITY;
+    }
+    worst
+}
+
+/// Accepted dense violation of a variable's bounds.
+fn bound_allowance(opts: &SolverOptions, var: Option<&ocp_core::Variable>) -> f64 {
+    let rel = var.map_or(0.0, |v| opts.bound_tolerance * v.scale.abs());
+    opts.tolerance.max(rel)
+}
+
+/// Grid variables with a finite bound, with their index in the grid layout.
+fn bounded_variables(model: &Model) -> Vec<(usize, &ocp_core::Variable)> {
+    model
+        .grid()
+        .enumerate()
+        .filter(|(_, v)| v.bounds.lo.is_finite() || v.bounds.hi.is_finite())
+        .collect()
 }
 
 fn dedup_check_points(cps: &mut Vec<CheckPoint>) {
@@ -615,11 +669,7 @@ pub fn verify(
         .iter()
         .map(|&c| model.path[c].name.clone())
         .collect();
-    let bounded: Vec<(usize, &ocp_core::Variable)> = model
-        .grid()
-        .enumerate()
-        .filter(|(_, v)| v.bounds.lo.is_finite() || v.bounds.hi.is_finite())
-        .collect();
+    let bounded = bounded_variables(model);
     for n in path_names
         .iter()
         .chain(bounded.iter().map(|(_, v)| &v.name))
@@ -715,11 +765,7 @@ fn worst_samples(
 ) -> Vec<CheckPoint> {
     let grid = sol.grid();
     let n_samples = (opts.dense_factor.max(1) * sol.s.len()).max(3);
-    let bounded: Vec<(usize, &ocp_core::Variable)> = model
-        .grid()
-        .enumerate()
-        .filter(|(_, v)| v.bounds.lo.is_finite() || v.bounds.hi.is_finite())
-        .collect();
+    let bounded = bounded_variables(model);
     let nc = sim.path_index.len();
     let mut viol = vec![vec![0.0; n_samples]; nc + bounded.len()];
     let mut ss = vec![0.0; n_samples];
@@ -738,13 +784,34 @@ fn worst_samples(
             viol[nc + b][k] = var.bounds.violation(input[*vi]);
         }
     }
+    // Grid interval of each sample: the knots split the violation into separate bumps.
+    let interval: Vec<usize> = ss
+        .iter()
+        .map(|&s| grid.s.partition_point(|&g| g <= s))
+        .collect();
     let mut out = Vec::new();
     for (i, v) in viol.iter().enumerate() {
-        // Local maxima above tolerance, strictly inside (the ends are knots), worst first.
-        let mut peaks: Vec<(f64, usize)> = (1..n_samples - 1)
-            .filter(|&k| v[k] > opts.tolerance && v[k] >= v[k - 1] && v[k] >= v[k + 1])
-            .map(|k| (v[k], k))
-            .collect();
+        let allowed = match i.checked_sub(nc) {
+            Some(b) => bound_allowance(opts, Some(bounded[b].1)),
+            None => opts.tolerance,
+        };
+        // Local maxima above the accepted level, strictly inside (the ends are knots): the
+        // worst of each grid interval (the others of the same bump move once it is imposed),
+        // worst first.
+        let mut peaks: Vec<(f64, usize)> = Vec::new();
+        for k in 1..n_samples - 1 {
+            if !(v[k] > allowed && v[k] >= v[k - 1] && v[k] >= v[k + 1]) {
+                continue;
+            }
+            match peaks.last_mut() {
+                Some(last) if interval[last.1] == interval[k] => {
+                    if v[k] > last.0 {
+                        *last = (v[k], k);
+                    }
+                }
+                _ => peaks.push((v[k], k)),
+            }
+        }
         peaks.sort_by(|a, b| b.0.total_cmp(&a.0));
         for &(_, k) in peaks.iter().take(opts.points_per_round) {
             let s = ss[k];

@@ -39,7 +39,24 @@ pub(crate) struct Kkt {
     pub last_residual: f64,
     res: Vec<f64>,
     corr: Vec<f64>,
+    /// Whether the Jacobian is deemed degenerate (Ipopt's `jac_degenerate`): then every
+    /// factorisation starts with `delta_c > 0` instead of failing first at `delta_c = 0`.
+    jac_degenerate: Degeneracy,
+    /// Consecutive steps that needed `delta_c > 0` while undetermined.
+    degen_iters: usize,
 }
+
+/// Degeneracy status of the Jacobian, as Ipopt's perturbation handler keeps it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Degeneracy {
+    NotYetDetermined,
+    NotDegenerate,
+    Degenerate,
+}
+
+/// Steps that must need `delta_c > 0` in a row before the Jacobian counts as degenerate
+/// (Ipopt's `degen_iters_max`).
+const DEGEN_ITERS_MAX: usize = 3;
 
 /// Why no step could be computed.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,6 +113,8 @@ impl Kkt {
             last_residual: 0.0,
             res: vec![0.0; dim],
             corr: vec![0.0; dim],
+            jac_degenerate: Degeneracy::NotYetDetermined,
+            degen_iters: 0,
         })
     }
 
@@ -170,7 +189,16 @@ impl Kkt {
         sol: &mut [f64],
     ) -> Result<(), KktFailure> {
         let mut dw = 0.0;
+        if opts.reuse_hessian_perturbation && hess.is_some() && self.delta_w > 0.0 {
+            // The last iteration needed a perturbation: start from it, decreased.
+            dw = (opts.perturb_dec_fact * self.delta_w_last).max(opts.min_hessian_perturbation);
+        }
+        let main_step = hess.is_some();
         let mut dc = 0.0;
+        if main_step && self.m > 0 && self.jac_degenerate == Degeneracy::Degenerate {
+            dc =
+                opts.jacobian_regularization_value * mu.powf(opts.jacobian_regularization_exponent);
+        }
         loop {
             self.assemble(hess, jac, sigma, dw, dc);
             let fact = self.factor_once(dw, dc);
@@ -197,6 +225,16 @@ impl Kkt {
             };
             match class {
                 Ok(true) => {
+                    if main_step && self.jac_degenerate == Degeneracy::NotYetDetermined {
+                        if dc == 0.0 {
+                            self.jac_degenerate = Degeneracy::NotDegenerate;
+                        } else if dw == 0.0 {
+                            self.degen_iters += 1;
+                            if self.degen_iters >= DEGEN_ITERS_MAX {
+                                self.jac_degenerate = Degeneracy::Degenerate;
+                            }
+                        }
+                    }
                     self.delta_w = dw;
                     self.delta_c = dc;
                     if dw > 0.0 {
