@@ -7,7 +7,8 @@
 
 use std::time::Instant;
 
-use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
+use ocp_core::Model;
+use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription, Verification};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -56,19 +57,19 @@ pub struct SixAxisRun {
     pub time_s: f64,
 }
 
-/// The solver settings of every 6-axis solve: verification tolerance 5e-3 in each row's units,
-/// i.e. 0.5 % of a limit on the normalised torque rows, at most 0.2 % of a joint-speed limit,
-/// and at most half the clearance ε = 10 mm on the sphere rows (never closer than 5 mm to a
-/// sphere): inside the margins (2 % of a limit, 1 mm into a sphere) with room to
-/// spare, and at N + 1 = 12 one refinement round fewer than 1e-3 (whose last round only
-/// moved a 0.12 % speed excess). NLP tolerance 1e-6 (acceptable level
-/// 1e-4 over 5 iterations); barrier
-/// parameter starting at 1e-4 (the problem is well scaled and the refinement rounds are warm
-/// starts, which a start at 0.1 would throw away: 130 iterations instead of 53 at N + 1 = 12).
+/// The solver settings of every 6-axis solve. Verification: 1e-3 in each row's units, i.e.
+/// 0.1 % of a limit on the normalised torque rows and 1 mm on the sphere rows (which keep
+/// ε = 10 mm), and on the variable bounds 0.2 % of the variable's scale (the speed limit for
+/// q̇): inside the margins (2 % of a limit, 1 mm into a sphere) with room to spare. An
+/// absolute 1e-3 rad/s on the speeds would cost N + 1 = 12 a third round that only moves a
+/// 0.12 % speed excess. NLP tolerance 1e-6 (acceptable level 1e-4 over 5 iterations); barrier
+/// parameter starting at 1e-4 (the problem is well scaled; the refinement rounds' warm starts
+/// use the transcription's `refine_mu_init`).
 pub fn sixaxis_options(refine: bool) -> SolverOptions {
     let mut opts = SolverOptions {
         refine,
-        tolerance: 5e-3,
+        tolerance: 1e-3,
+        bound_tolerance: 2e-3,
         ..Default::default()
     };
     opts.nlp.tol = 1e-6;
@@ -115,17 +116,17 @@ pub fn verify_sixaxis(
     max_rounds: usize,
     round_iter: usize,
 ) -> Result<Option<SixAxisRun>, RoboticsError> {
-    let mut opts = sixaxis_options(true);
-    if is_solved(&raw.sol.status) && raw.sol.verification.max_violation_dense <= opts.tolerance {
-        return Ok(None);
-    }
     let t = Instant::now();
-    opts.max_rounds = max_rounds;
-    opts.nlp.max_iter = round_iter;
+    let mut opts = sixaxis_options(true);
     let model = sixaxis_ocp(s)?
         .ocp
         .build()
         .map_err(|e| RoboticsError::InvalidModel(e.to_string()))?;
+    if is_solved(&raw.sol.status) && meets_tolerance(&model, &raw.sol.verification, &opts) {
+        return Ok(None);
+    }
+    opts.max_rounds = max_rounds;
+    opts.nlp.max_iter = round_iter;
     let sol = ocp_transcribe::solve_warm(
         &model,
         &Transcription::chebyshev_lobatto(knots),
@@ -136,6 +137,20 @@ pub fn verify_sixaxis(
     let time_s = raw.time_s + t.elapsed().as_secs_f64();
     let check = check_solution(s, &sol, DENSE_SAMPLES)?;
     Ok(Some(SixAxisRun { sol, check, time_s }))
+}
+
+/// The refinement loop's acceptance rule applied to a verification: every constraint's worst
+/// dense violation within `tolerance`, a variable bound's within `max(tolerance,
+/// bound_tolerance * scale)`.
+pub fn meets_tolerance(model: &Model, v: &Verification, opts: &SolverOptions) -> bool {
+    !v.max_violation_dense.is_nan()
+        && v.worst.iter().all(|w| {
+            let scale = model
+                .grid()
+                .find(|x| x.name == w.name)
+                .map_or(0.0, |x| x.scale.abs());
+            w.violation <= opts.tolerance.max(opts.bound_tolerance * scale)
+        })
 }
 
 /// Whether a status counts as solved.

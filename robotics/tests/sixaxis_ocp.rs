@@ -74,12 +74,20 @@ fn sixaxis_problem_solves_at_12_knots_within_every_limit_at_the_knots() {
 /// checked with this crate's own dense sampling, torque rate by dual numbers.
 #[test]
 fn verified_sixaxis_solution_is_safe_between_knots() {
-    // The planner as `thesis sixaxis` runs it (verification tolerance 5e-3 in row units).
+    // The planner as `thesis sixaxis` runs it: its own acceptance rule holds (1e-3 in row
+    // units, 0.2 % of the speed limits on the speeds).
     let s = SixAxisSettings::default();
     let run = robotics::table53::solve_sixaxis(&s, 12, true).unwrap();
     let sol = &run.sol;
     assert!(sol.status.is_success(), "{:?}", sol.status);
-    assert!(sol.verification.max_violation_dense <= 5e-3);
+    let model = sixaxis_ocp(&s).unwrap().ocp.build().unwrap();
+    let opts = robotics::table53::sixaxis_options(true);
+    assert!(robotics::table53::meets_tolerance(
+        &model,
+        &sol.verification,
+        &opts
+    ));
+    assert!(sol.verification.max_violation_dense <= 2e-3 * 9.1);
     // Its own check agrees with a fresh one.
     let c = check_solution(&s, sol, 2000).unwrap();
     assert_eq!(c, run.check);
