@@ -52,6 +52,18 @@ pub struct IteeSettings {
     /// the motion).
     #[serde(default = "one")]
     pub tail_weight: f64,
+    /// Per payload model, the weight of its cost (empty: all 1). Weight 0 for all but one
+    /// model gives that model's ITEE problem with the others as passive states: the start
+    /// of a warm-started robust solve with the same NLP layout.
+    #[serde(default)]
+    pub weights: Vec<f64>,
+    /// Bound (m/s²) on a collocation-defect control `e_k` added to each model's `r̈₁` (0: none).
+    /// Chebyshev–Lobatto collocation asks each state polynomial of degree N to meet its ODE at
+    /// all N + 1 knots, which for a passive oscillator costs the robot's motion two conditions
+    /// per payload model; with several models these crowd out the motion's own freedom.
+    /// A small `e_k` absorbs them; the simulator measures the true response.
+    #[serde(default)]
+    pub defect_bound: f64,
 }
 
 fn one() -> f64 {
@@ -69,6 +81,8 @@ impl IteeSettings {
             planar: false,
             end_rest: Vec::new(),
             tail_weight: 1.0,
+            weights: Vec::new(),
+            defect_bound: 0.0,
         }
     }
 
@@ -147,24 +161,37 @@ pub fn itee_ocp(
     let r: Vec<Expr> = (0..np).map(|k| ocp.state(&format!("r{k}"))).collect();
     let v: Vec<Expr> = (0..np).map(|k| ocp.state(&format!("v{k}"))).collect();
     let jerk: Vec<Expr> = (1..=6).map(|i| ocp.control(&format!("jerk{i}"))).collect();
+    let defect: Vec<Expr> = if s.defect_bound > 0.0 {
+        (0..np)
+            .map(|k| {
+                let e = ocp.control(&format!("e{k}"));
+                ocp.bounds(&e, (-s.defect_bound, s.defect_bound));
+                ocp.scale(&e, s.defect_bound);
+                e
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     ocp.fixed_final_time(s.tf);
     let tool = tool_inputs(&chain, &q, &qd, &qdd)?;
     let mut f: Vec<Expr> = qd.iter().chain(&qdd).chain(&jerk).cloned().collect();
     f.extend(v.iter().cloned());
     for (k, p) in s.payloads.iter().enumerate() {
-        f.push(p.deformation_acceleration(
-            &r[k],
-            &v[k],
-            &tool.omega_perp_sq,
-            &tool.x1dd,
-            &tool.g_i,
-        ));
+        f.push(
+            p.deformation_acceleration(&r[k], &v[k], &tool.omega_perp_sq, &tool.x1dd, &tool.g_i)
+                + defect
+                    .get(k)
+                    .cloned()
+                    .unwrap_or_else(|| Expr::constant(0.0)),
+        );
     }
     ocp.dynamics(f);
     let t = ocp.time();
     let mut l = Expr::constant(0.0);
     for (k, p) in s.payloads.iter().enumerate() {
-        l += &t * r[k].square() * (0.5 * p.stiffness());
+        let w = s.weights.get(k).copied().unwrap_or(1.0);
+        l += &t * r[k].square() * (0.5 * p.stiffness() * w);
     }
     ocp.minimize_integral(l);
 
@@ -222,7 +249,8 @@ pub fn itee_ocp(
             ocp.final_([(&r[k], 0.0), (&v[k], 0.0)]);
         } else {
             // Not at rest at t_f: its cost continues while it rings out.
-            let [p11, p12, p22] = tail_cost(&s.payloads[k], s.tf).map(|p| p * s.tail_weight);
+            let [p11, p12, p22] = tail_cost(&s.payloads[k], s.tf)
+                .map(|p| p * s.tail_weight * s.weights.get(k).copied().unwrap_or(1.0));
             let (rf, vf) = (ocp.final_value(&r[k]), ocp.final_value(&v[k]));
             ocp.minimize(rf.square() * p11 + &rf * &vf * (2.0 * p12) + vf.square() * p22);
         }
@@ -277,14 +305,15 @@ pub fn itee_ocp(
 /// The rest of the ITEE cost after `t_f`, `∫_{t_f}^∞ t ½ ω₀² r₁² dt`, of the payload ringing
 /// out freely from `(r₁, ṙ₁)(t_f)` (the robot at rest, tool X horizontal: `g·i = 0`): the
 /// quadratic form `[P₁₁, P₁₂, P₂₂]` in `(r₁, ṙ₁)(t_f)`, by quadrature of the free response
-/// `r₁(t_f + s) = a(s) r₁ + b(s) ṙ₁` until it has decayed by `e⁻²⁵`.
+/// `r₁(t_f + s) = a(s) r₁ + b(s) ṙ₁` (Simpson, 64 points a period) until it has decayed by
+/// `e⁻²⁵`.
 pub fn tail_cost(p: &Payload, tf: f64) -> [f64; 3] {
     let w0 = 2.0 * std::f64::consts::PI * p.f_hz;
     let z = p.zeta.clamp(1e-3, 0.999);
     let wd = w0 * (1.0 - z * z).sqrt();
     let sigma = z * w0;
     let end = 25.0 / sigma;
-    let n = ((end * wd / (2.0 * std::f64::consts::PI)) * 64.0).ceil() as usize;
+    let n = 2 * ((end * wd / (2.0 * std::f64::consts::PI)) * 32.0).ceil() as usize;
     let h = end / n as f64;
     let mut out = [0.0; 3];
     for k in 0..=n {
@@ -292,8 +321,15 @@ pub fn tail_cost(p: &Payload, tf: f64) -> [f64; 3] {
         let e = (-sigma * sk).exp();
         let a = e * ((wd * sk).cos() + sigma / wd * (wd * sk).sin());
         let b = e * (wd * sk).sin() / wd;
-        // Trapezoid weights.
-        let wgt = if k == 0 || k == n { 0.5 } else { 1.0 } * h * (tf + sk) * 0.5 * w0 * w0;
+        // Simpson weights.
+        let simpson = if k == 0 || k == n {
+            1.0
+        } else if k % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        let wgt = simpson * h / 3.0 * (tf + sk) * 0.5 * w0 * w0;
         out[0] += wgt * a * a;
         out[1] += wgt * a * b;
         out[2] += wgt * b * b;
