@@ -2,8 +2,10 @@
 //!
 //! - `thesis wafer --case 1|2 [--knots 20] [--margin M] [--no-refine] [--json OUT] [--plot DIR]`
 //! - `thesis sixaxis [--knots 12] [--mu 0.3] [--init naive|intuitive] [--no-refine] [--json OUT]
-//!   [--plot DIR]`, `thesis table53 [--json OUT]`, `thesis poses [--json OUT] [--plot DIR]`:
-//!   the 6-axis robot of Section 5.4 (the grid of Table 5.3 runs in parallel with rayon);
+//!   [--plot DIR]`, `thesis table53 [--json OUT] [--mu0-rounds 2] [--mu0-round-iter 30]`,
+//!   `thesis poses [--json OUT] [--plot DIR]`: the 6-axis robot of Section 5.4 (the grid of
+//!   Table 5.3 runs in parallel with rayon; the μ = 0 verifications get a budget of refinement
+//!   rounds and iterations per round, see `robotics::table53::CellBudget`);
 //! - `thesis shapers [--json OUT]`: the shaper checks of Sections 3.4 and 4.4 and the
 //!   sensitivity curves; `thesis itee [--knots 15] [--nlp-tol 1e-6] [--robust-knots 20]
 //!   [--json OUT] [--plot DIR]`: the ITEE problem of Section 6.3, its robust variant, the
@@ -21,13 +23,10 @@ use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
 use robotics::models::m16ib20_spheres;
 use robotics::models::{wafer_robot, wafer_spheres, WAFER_LIMITS, WAFER_LINKS};
 use robotics::pvd::wafer_baseline;
-use robotics::sixaxis::{
-    check_solution as six_check, sixaxis_middle, sixaxis_ocp, Init, SixAxisClearance,
-    SixAxisSettings,
-};
+use robotics::sixaxis::{SixAxisClearance, SixAxisSettings};
 use robotics::table53::{
-    format_table53, init_by_name, is_solved, passes, solve_sixaxis, table53, TABLE53_KNOTS,
-    TABLE53_MU,
+    format_table53, init_by_name, is_solved, passes, solve_sixaxis, table53, CellBudget,
+    TABLE53_KNOTS, TABLE53_MU,
 };
 use robotics::wafer::{check_dense, check_solution, wafer_case, wafer_ocp, DenseCheck, Peaks};
 use serde::Serialize;
@@ -91,6 +90,18 @@ enum Command {
         /// Write the JSON cells here.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Most refinement rounds of a μ = 0 cell's verification.
+        #[arg(long, default_value_t = CellBudget::default().mu0_rounds)]
+        mu0_rounds: usize,
+        /// Most NLP iterations per refinement round of a μ = 0 cell's verification.
+        #[arg(long, default_value_t = CellBudget::default().mu0_round_iter)]
+        mu0_round_iter: usize,
+        /// Only these N + 1 (repeat the flag; default: Table 5.3's).
+        #[arg(long = "knots")]
+        knots: Vec<usize>,
+        /// Only these μ (repeat the flag; default: 0, 0.3, 10).
+        #[arg(long = "mu")]
+        mus: Vec<f64>,
     },
     /// Several start/target pairs of the 6-axis robot (Fig. 5.20), N + 1 = 12, μ = 0.3.
     Poses {
@@ -166,12 +177,15 @@ fn run_wafer(case: u8, knots: usize, margin: f64, refine: bool) -> Result<WaferR
     let t = Instant::now();
     let (q0, qf) = wafer_case(case).map_err(|e| e.to_string())?;
     let w = wafer_ocp(q0, qf, margin).map_err(|e| e.to_string())?;
-    // Verified safe by default: check points until the dense violation is at most 1e-3 in the
-    // constraint's units (0.01 % of the jerk limit, 0.1 % of the wafer limit, about 1 mm of
-    // squared distance, inside the clearance ε = 5 mm).
+    // Verified safe by default: check points until, on the dense samples, the joint rates
+    // exceed their Table 5.1 limits by at most 1 % (the variables are scaled by their limits;
+    // the check allows 2 %) and the path constraints are violated by at most 1e-3 in
+    // their units (0.1 % of the wafer limit, about 1 mm of squared distance, inside the
+    // clearance ε = 5 mm).
     let opts = SolverOptions {
         refine,
         tolerance: 1e-3,
+        bound_tolerance: 0.01,
         ..Default::default()
     };
     let sol = w
@@ -256,29 +270,17 @@ struct SixAxisPeaks {
 }
 
 fn run_sixaxis(knots: usize, mu: f64, init: &str, refine: bool) -> Result<SixAxisResult, String> {
-    let t = Instant::now();
-    let init_kind = match init {
-        "naive" => Init::Naive,
-        "intuitive" => Init::Intuitive(sixaxis_middle()),
-        other => return Err(format!("--init must be naive or intuitive, got `{other}`")),
-    };
+    let init_kind = init_by_name(init).map_err(|e| format!("--init: {e}"))?;
     let settings = SixAxisSettings {
         mu,
         init: init_kind,
         ..Default::default()
     };
-    let w = sixaxis_ocp(&settings).map_err(|e| e.to_string())?;
-    let opts = SolverOptions {
-        refine,
-        tolerance: 1e-3,
-        ..Default::default()
-    };
-    let sol = w
-        .ocp
-        .solve(&Transcription::chebyshev_lobatto(knots), &opts)
-        .map_err(|e| e.to_string())?;
-    let total = t.elapsed().as_secs_f64();
-    let c = six_check(&settings, &sol, 2000).map_err(|e| e.to_string())?;
+    // Total: model, transcription, solves and refinement (the thesis's set-up + solve); the
+    // dense check of the report is not part of it.
+    let run = solve_sixaxis(&settings, knots, refine).map_err(|e| e.to_string())?;
+    let total = run.time_s;
+    let (sol, c) = (run.sol, run.check);
     let mut active = Vec::new();
     for i in 0..6 {
         for (what, r) in [
@@ -933,7 +935,25 @@ fn main() -> ExitCode {
             }
             Ok(())
         })(),
-        Command::Table53 { json } => run_table53(json.as_deref()),
+        Command::Table53 {
+            json,
+            mu0_rounds,
+            mu0_round_iter,
+            knots,
+            mus,
+        } => run_table53(
+            json.as_deref(),
+            &CellBudget {
+                mu0_rounds,
+                mu0_round_iter,
+            },
+            if knots.is_empty() {
+                &TABLE53_KNOTS
+            } else {
+                &knots
+            },
+            if mus.is_empty() { &TABLE53_MU } else { &mus },
+        ),
         Command::Poses { json, plot } => run_poses(json.as_deref(), plot.as_deref()),
         Command::Itee {
             knots,
@@ -1047,39 +1067,45 @@ fn main() -> ExitCode {
 // ---------------------------------------------------------------------------------------------
 // 6-axis robot: Table 5.3, poses (Fig. 5.20), plots (Figs. 5.16-5.19)
 
-fn run_table53(json: Option<&Path>) -> Result<(), String> {
+fn run_table53(
+    json: Option<&Path>,
+    budget: &CellBudget,
+    knots: &[usize],
+    mus: &[f64],
+) -> Result<(), String> {
     let t = Instant::now();
-    let total = TABLE53_KNOTS.len() * TABLE53_MU.len() * 2;
+    let total = knots.len() * mus.len() * 2;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let progress = |c: &robotics::table53::Table53Cell| {
         let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
         println!(
-            "[{k}/{total}] N+1 = {} mu = {} {}: raw {} {:.3} s t_f = {:.4} s, {} it, dense {}; verified {} t_f = {:.4} s ({} check points, {:.3} s){}",
+            "[{k}/{total}] N+1 = {} mu = {} {}: raw {} {:.3} s t_f = {:.4} s, {} it, dense {}; verified {} t_f = {:.4} s ({} check points, +{} it, {:.3} s in all), dense {}{}",
             c.knots, c.mu, c.init, c.status, c.time_s, c.tf, c.iterations,
             if c.raw_passes_dense { "pass" } else { "FAIL" },
-            c.verified_status, c.verified_tf, c.verified_check_points, c.verified_time_s,
+            c.verified_status, c.verified_tf, c.verified_check_points, c.verified_iterations, c.verified_time_s,
+            if c.verified_passes_dense { "pass" } else { "FAIL" },
             c.error.as_deref().map(|e| format!(" error: {e}")).unwrap_or_default()
         );
     };
-    let cells = table53(&TABLE53_KNOTS, &TABLE53_MU, &progress);
+    let cells = table53(knots, mus, budget, &progress);
     let wall = t.elapsed().as_secs_f64();
     println!("\nTable 5.3 (raw knot setting): computation time (s) / t_f (s); * = fails the dense check (2 % of a limit or 1 mm into a sphere between knots)\n");
-    print!("{}", format_table53(&cells, &TABLE53_KNOTS, &TABLE53_MU));
+    print!("{}", format_table53(&cells, knots, mus));
     println!(
         "\nVerified t_f (s) and check points added (refinement until the dense check passes):\n"
     );
     let mut v = String::from("| N+1 |");
-    for mu in TABLE53_MU {
+    for mu in mus {
         for init in ["naive", "intuitive"] {
             let _ = write!(v, " μ={mu} {init} |");
         }
     }
     v.push('\n');
-    v.push_str(&"|---".repeat(1 + 2 * TABLE53_MU.len()));
+    v.push_str(&"|---".repeat(1 + 2 * mus.len()));
     v.push_str("|\n");
-    for n in TABLE53_KNOTS {
+    for &n in knots {
         let _ = write!(v, "| {n} |");
-        for mu in TABLE53_MU {
+        for &mu in mus {
             for init in ["naive", "intuitive"] {
                 let c = cells
                     .iter()
@@ -1093,7 +1119,11 @@ fn run_table53(json: Option<&Path>) -> Result<(), String> {
                         );
                     }
                     Some(c) => {
-                        let _ = write!(v, " failed ({}) |", c.verified_status);
+                        let _ = write!(
+                            v,
+                            " not verified ({}, {:.4}, {} cp) |",
+                            c.verified_status, c.verified_tf, c.verified_check_points
+                        );
                     }
                     None => v.push_str(" - |"),
                 }
