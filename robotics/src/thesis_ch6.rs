@@ -542,6 +542,9 @@ pub fn itee_options() -> ocp_transcribe::SolverOptions {
             tol: 1e-6,
             ..Default::default()
         },
+        // The refinement re-solves from mu 1e-3 (measured at N+1 = 15: 228 iterations over
+        // 4 rounds; the transcription's default 1e-5 takes 412 over 6, 0.1 takes 247).
+        refine_mu_init: 1e-3,
         ..Default::default()
     }
 }
