@@ -787,6 +787,8 @@ fn chapter6_section(out: &Path) -> Result<String, String> {
 
 /// A plotted series: name, times, values.
 type Series = (String, Vec<f64>, Vec<f64>);
+/// A figure: file name, title, unit, series, knot times to mark.
+type Figure<'a> = (&'a str, &'a str, &'a str, Vec<Series>, &'a [f64]);
 
 /// The analogues of Figs. 6.5-6.10; returns the file names.
 fn itee_plots(run: &robotics::thesis_ch6::IteeRun, dir: &Path) -> Result<Vec<String>, String> {
@@ -802,7 +804,7 @@ fn itee_plots(run: &robotics::thesis_ch6::IteeRun, dir: &Path) -> Result<Vec<Str
     };
     let all: Vec<&str> = run.runs.iter().map(|r| r.name.as_str()).collect();
     let knots = &run.sol.times;
-    let figs: [(&str, &str, &str, Vec<Series>, &[f64]); 4] = [
+    let figs: [Figure; 4] = [
         (
             "itee_tcp_acceleration.svg",
             "Fig. 6.5: TCP acceleration along the motion (tool X), reference and optimised",
