@@ -227,12 +227,6 @@ pub struct Options {
     pub perturb_inc_fact: f64,
     /// Decrease factor applied to the last delta_w (1/3).
     pub perturb_dec_fact: f64,
-    /// Start each iteration's inertia correction from the previous iteration's perturbation
-    /// (`max(min_hessian_perturbation, perturb_dec_fact * last)`) instead of trying
-    /// `delta_w = 0` first, when the previous iteration needed one (false, as Ipopt). On
-    /// problems whose Hessian is indefinite at every iterate (e.g. transcribed optimal control
-    /// problems with a free final time) this saves the factorisation that is bound to fail.
-    pub reuse_hessian_perturbation: bool,
     /// delta_c base value (1e-8).
     pub jacobian_regularization_value: f64,
     /// delta_c = value * mu^exponent (0.25).
@@ -329,7 +323,6 @@ impl Default for Options {
             perturb_inc_fact_first: 100.0,
             perturb_inc_fact: 8.0,
             perturb_dec_fact: 1.0 / 3.0,
-            reuse_hessian_perturbation: false,
             jacobian_regularization_value: 1e-8,
             jacobian_regularization_exponent: 0.25,
             nlp_scaling_method: ScalingMethod::GradientBased,

@@ -107,11 +107,7 @@ pub enum RunningCost {
 impl Default for SolverOptions {
     fn default() -> Self {
         SolverOptions {
-            // Transcribed problems are indefinite at nearly every iterate: see the option.
-            nlp: ocp_nlp::Options {
-                reuse_hessian_perturbation: true,
-                ..Default::default()
-            },
+            nlp: ocp_nlp::Options::default(),
             check_points: 0,
             refine: false,
             tolerance: 1e-6,

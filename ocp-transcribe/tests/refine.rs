@@ -46,6 +46,42 @@ fn bang_bang_jerk_overshoots_between_knots_and_refinement_cures_it() {
 }
 
 #[test]
+fn bound_tolerance_relative_to_the_scale_accepts_small_overshoots_in_fewer_rounds() {
+    // The jerk is a bounded control here (a variable bound, where `bound_tolerance` applies).
+    let m = model("triple_integrator_jerk.toml");
+    let tr = Transcription::chebyshev_lobatto(20);
+    let strict = SolverOptions {
+        refine: true,
+        tolerance: 1e-3,
+        ..SolverOptions::default()
+    };
+    let loose = SolverOptions {
+        bound_tolerance: 0.02,
+        ..strict.clone()
+    };
+    let a = solve(&m, &tr, &strict).unwrap();
+    let b = solve(&m, &tr, &loose).unwrap();
+    assert!(a.status.is_success() && b.status.is_success());
+    // |jerk| <= 1 with scale 1: 2 % of the limit is accepted, and the report stays the raw
+    // violation on the dense samples.
+    let jerk = m.variable("j").expect("the model has a jerk");
+    let allowed = 0.02 * jerk.scale.abs();
+    assert!(
+        b.verification.max_violation_dense <= allowed.max(1e-3),
+        "{:?}",
+        b.rounds
+    );
+    assert!(a.verification.max_violation_dense <= 1e-3, "{:?}", a.rounds);
+    assert!(
+        b.rounds.len() <= a.rounds.len(),
+        "{:?} vs {:?}",
+        b.rounds,
+        a.rounds
+    );
+    assert!(b.check_points.len() <= a.check_points.len());
+}
+
+#[test]
 fn uniform_check_points_are_imposed_from_the_start() {
     let m = model("bryson_denham.toml");
     let tr = Transcription::chebyshev_lobatto(16);

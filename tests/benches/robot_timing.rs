@@ -14,11 +14,20 @@ use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
 use robotics::sixaxis::{sixaxis_middle, sixaxis_ocp, Init, SixAxisSettings};
 use robotics::wafer::{wafer_case, wafer_ocp};
 
-/// Best of `reps` end-to-end solves (model construction included) and the last solution.
-fn time(reps: usize, make: &dyn Fn() -> Ocp, knots: usize, refine: bool) -> (f64, OcpSolution) {
+/// Best of `reps` end-to-end solves (model construction included) and the last solution,
+/// with the settings of the `thesis` command (`bound_tolerance`: relative to the variables'
+/// scales, 1 % for the wafer robot, whose rates are scaled by their limits).
+fn time(
+    reps: usize,
+    make: &dyn Fn() -> Ocp,
+    knots: usize,
+    refine: bool,
+    bound_tolerance: f64,
+) -> (f64, OcpSolution) {
     let opts = SolverOptions {
         refine,
         tolerance: 1e-3,
+        bound_tolerance,
         ..Default::default()
     };
     let mut best = f64::INFINITY;
@@ -79,18 +88,18 @@ fn main() {
         .expect("6-axis model")
         .ocp
     };
-    let (base, sol) = time(reps, &wafer(1), 20, false);
+    let (base, sol) = time(reps, &wafer(1), 20, false, 0.01);
     report("wafer 1 raw (baseline)", base, &sol, base);
     for case in [1u8, 2] {
         if case == 2 {
-            let (b, s) = time(reps, &wafer(2), 20, false);
+            let (b, s) = time(reps, &wafer(2), 20, false, 0.01);
             report("wafer 2 raw", b, &s, base);
         }
-        let (b, s) = time(reps, &wafer(case), 20, true);
+        let (b, s) = time(reps, &wafer(case), 20, true, 0.01);
         report(&format!("wafer {case} verified"), b, &s, base);
     }
-    let (b, s) = time(reps.min(3), &six, 12, false);
+    let (b, s) = time(reps.min(3), &six, 12, false, 0.0);
     report("sixaxis 12/0.3 raw", b, &s, base);
-    let (b, s) = time(reps.min(3), &six, 12, true);
+    let (b, s) = time(reps.min(3), &six, 12, true, 0.0);
     report("sixaxis 12/0.3 verified", b, &s, base);
 }

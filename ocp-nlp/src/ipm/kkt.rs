@@ -189,10 +189,6 @@ impl Kkt {
         sol: &mut [f64],
     ) -> Result<(), KktFailure> {
         let mut dw = 0.0;
-        if opts.reuse_hessian_perturbation && hess.is_some() && self.delta_w > 0.0 {
-            // The last iteration needed a perturbation: start from it, decreased.
-            dw = (opts.perturb_dec_fact * self.delta_w_last).max(opts.min_hessian_perturbation);
-        }
         let main_step = hess.is_some();
         let mut dc = 0.0;
         if main_step && self.m > 0 && self.jac_degenerate == Degeneracy::Degenerate {
@@ -228,7 +224,7 @@ impl Kkt {
                     if main_step && self.jac_degenerate == Degeneracy::NotYetDetermined {
                         if dc == 0.0 {
                             self.jac_degenerate = Degeneracy::NotDegenerate;
-                        } else if dw == 0.0 {
+                        } else {
                             self.degen_iters += 1;
                             if self.degen_iters >= DEGEN_ITERS_MAX {
                                 self.jac_degenerate = Degeneracy::Degenerate;
