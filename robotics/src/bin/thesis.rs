@@ -2,8 +2,14 @@
 //!
 //! - `thesis wafer --case 1|2 [--knots 20] [--margin M] [--no-refine] [--json OUT] [--plot DIR]`
 //! - `thesis sixaxis [--knots 12] [--mu 0.3] [--init naive|intuitive] [--no-refine] [--json OUT]
-//!   [--plot DIR]`, `thesis table53 [--json OUT]`, `thesis poses [--json OUT] [--plot DIR]`:
-//!   the 6-axis robot of Section 5.4 (the grid of Table 5.3 runs in parallel with rayon);
+//!   [--plot DIR]`, `thesis table53 [--json OUT] [--mu0-rounds 2] [--mu0-round-iter 30]`,
+//!   `thesis poses [--json OUT] [--plot DIR]`: the 6-axis robot of Section 5.4 (the grid of
+//!   Table 5.3 runs in parallel with rayon; the μ = 0 verifications get a budget of refinement
+//!   rounds and iterations per round, see `robotics::table53::CellBudget`);
+//! - `thesis shapers [--json OUT]`: the shaper checks of Sections 3.4 and 4.4 and the
+//!   sensitivity curves; `thesis itee [--knots 15] [--nlp-tol 1e-6] [--robust-knots 20]
+//!   [--json OUT] [--plot DIR]`: the ITEE problem of Section 6.3, its robust variant, the
+//!   shapers, the robustness study and the Figs. 6.5-6.10 analogues;
 //! - `thesis all --out DIR`: every example, a progress line each, a summary table, and
 //!   `DIR/index.md` with the tables and the SVG plots.
 
@@ -17,13 +23,10 @@ use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
 use robotics::models::m16ib20_spheres;
 use robotics::models::{wafer_robot, wafer_spheres, WAFER_LIMITS, WAFER_LINKS};
 use robotics::pvd::wafer_baseline;
-use robotics::sixaxis::{
-    check_solution as six_check, sixaxis_middle, sixaxis_ocp, Init, SixAxisClearance,
-    SixAxisSettings,
-};
+use robotics::sixaxis::{SixAxisClearance, SixAxisSettings};
 use robotics::table53::{
-    format_table53, init_by_name, is_solved, passes, solve_sixaxis, table53, TABLE53_KNOTS,
-    TABLE53_MU,
+    format_table53, init_by_name, is_solved, passes, solve_sixaxis, table53, CellBudget,
+    TABLE53_KNOTS, TABLE53_MU,
 };
 use robotics::wafer::{check_dense, check_solution, wafer_case, wafer_ocp, DenseCheck, Peaks};
 use serde::Serialize;
@@ -87,6 +90,18 @@ enum Command {
         /// Write the JSON cells here.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Most refinement rounds of a μ = 0 cell's verification.
+        #[arg(long, default_value_t = CellBudget::default().mu0_rounds)]
+        mu0_rounds: usize,
+        /// Most NLP iterations per refinement round of a μ = 0 cell's verification.
+        #[arg(long, default_value_t = CellBudget::default().mu0_round_iter)]
+        mu0_round_iter: usize,
+        /// Only these N + 1 (repeat the flag; default: Table 5.3's).
+        #[arg(long = "knots")]
+        knots: Vec<usize>,
+        /// Only these μ (repeat the flag; default: 0, 0.3, 10).
+        #[arg(long = "mu")]
+        mus: Vec<f64>,
     },
     /// Several start/target pairs of the 6-axis robot (Fig. 5.20), N + 1 = 12, μ = 0.3.
     Poses {
@@ -108,9 +123,18 @@ enum Command {
         /// Pseudospectral points N + 1.
         #[arg(long, default_value_t = 15)]
         knots: usize,
+        /// NLP tolerance of the nominal problem (1e-4: ~10x fewer iterations, J ~1% higher).
+        #[arg(long, default_value_t = 1e-6)]
+        nlp_tol: f64,
+        /// Pseudospectral points of the robust variant (five payload models).
+        #[arg(long, default_value_t = robotics::thesis_ch6::ROBUST_KNOTS)]
+        robust_knots: usize,
         /// Write the JSON result here.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Write the SVG plots (Figs. 6.5-6.10 analogues) into this directory.
+        #[arg(long)]
+        plot: Option<PathBuf>,
     },
     /// Every example; writes OUT/index.md with tables and plots.
     All {
@@ -246,29 +270,17 @@ struct SixAxisPeaks {
 }
 
 fn run_sixaxis(knots: usize, mu: f64, init: &str, refine: bool) -> Result<SixAxisResult, String> {
-    let t = Instant::now();
-    let init_kind = match init {
-        "naive" => Init::Naive,
-        "intuitive" => Init::Intuitive(sixaxis_middle()),
-        other => return Err(format!("--init must be naive or intuitive, got `{other}`")),
-    };
+    let init_kind = init_by_name(init).map_err(|e| format!("--init: {e}"))?;
     let settings = SixAxisSettings {
         mu,
         init: init_kind,
         ..Default::default()
     };
-    let w = sixaxis_ocp(&settings).map_err(|e| e.to_string())?;
-    let opts = SolverOptions {
-        refine,
-        tolerance: 1e-3,
-        ..Default::default()
-    };
-    let sol = w
-        .ocp
-        .solve(&Transcription::chebyshev_lobatto(knots), &opts)
-        .map_err(|e| e.to_string())?;
-    let total = t.elapsed().as_secs_f64();
-    let c = six_check(&settings, &sol, 2000).map_err(|e| e.to_string())?;
+    // Total: model, transcription, solves and refinement (the thesis's set-up + solve); the
+    // dense check of the report is not part of it.
+    let run = solve_sixaxis(&settings, knots, refine).map_err(|e| e.to_string())?;
+    let total = run.time_s;
+    let (sol, c) = (run.sol, run.check);
     let mut active = Vec::new();
     for i in 0..6 {
         for (what, r) in [
@@ -333,7 +345,9 @@ fn six_summary(r: &SixAxisResult) -> String {
 // ---------------------------------------------------------------------------------------------
 // SVG plots
 
-const COLORS: [&str; 4] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"];
+const COLORS: [&str; 7] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf",
+];
 
 /// A line plot of several series with optional ± limits and knot markers.
 fn line_plot(
@@ -445,11 +459,12 @@ fn line_plot(
             r#"<polyline fill="none" stroke="{c}" stroke-width="1.5" points="{}"/>"#,
             pts.join(" ")
         );
+        // Legend: three entries a row.
         let _ = writeln!(
             s,
             r#"<text x="{}" y="{}" fill="{c}">{name}</text>"#,
-            m + 10.0 + 200.0 * k as f64,
-            0.7 * m - 6.0
+            m + 10.0 + 200.0 * (k % 3) as f64,
+            0.7 * m - 6.0 + 14.0 * (k / 3) as f64
         );
         // Knot markers on the interpolant.
         for &tk in knots {
@@ -651,6 +666,202 @@ fn wafer_plots(run: &WaferRun, dir: &Path) -> Result<Vec<String>, String> {
     Ok(files)
 }
 
+/// One line per method: motion time, peaks, residual, Table 5.2 ratios.
+fn itee_methods_text(r: &robotics::thesis_ch6::IteeReport) -> String {
+    let mut s = String::new();
+    let mx = |a: &[f64; 6]| a.iter().cloned().fold(0.0, f64::max);
+    for m in &r.methods {
+        let l = &m.limits;
+        let _ = writeln!(
+            s,
+            "  {:<24} motion {:.3} s, peak accel {:.3} m/s², residual tip accel {:.5} m/s², settling {:.3} s; Table 5.2 peaks: speed {:.3}, torque {:.3}, torque rate {:.3}{}",
+            m.name, m.motion_time_s, m.peak_accel_mps2, m.residual_tip_accel_mps2, m.settling_time_s,
+            mx(&l.joint_velocity_ratio), mx(&l.motor_torque_ratio), mx(&l.torque_rate_ratio),
+            if l.within_limits { "" } else { "  BREAKS THE LIMITS" }
+        );
+    }
+    let _ = write!(
+        s,
+        "  robustness: residual tip accel (m/s²) at true/model frequency"
+    );
+    if let Some(first) = r.robustness.first() {
+        for f in &first.frequency_ratio {
+            let _ = write!(s, " {f:>8.2}");
+        }
+    }
+    s.push('\n');
+    for rb in &r.robustness {
+        let _ = write!(s, "  {:<24}", rb.name);
+        for x in &rb.residual_tip_accel_mps2 {
+            let _ = write!(s, " {x:>8.4}");
+        }
+        let _ = writeln!(
+            s,
+            "   worst ±10% {:.4}, ±20% {:.4}",
+            rb.worst(0.9, 1.1),
+            rb.worst(0.8, 1.2)
+        );
+    }
+    s
+}
+
+/// The `all` report's Chapters 3, 4 and 6 section: the shaper checks, the ITEE problem at
+/// N+1 = 15 beside the shapers and the robust variant, the robustness study, the plots.
+fn chapter6_section(out: &Path) -> Result<String, String> {
+    let mut md =
+        String::from("## Input shaping and optimal vibration suppression (Chapters 3, 4, 6)\n\n");
+    let sh = robotics::thesis_ch6::run_shapers().map_err(|e| e.to_string())?;
+    let _ = writeln!(
+        md,
+        "Shaper checks: (a) our SI shaper A = {:.4?}, t = {:.4?} s, dense in-band residual {:.4} (the thesis's printed design: {:.4}); (b) ZVD 2.55 Hz, damping 0.04: delay {:.4} s, motion length {:.4} s, α = {:.4}, α' = {:.4}.\n",
+        sh.si.amplitudes, sh.si.times, sh.si.max_residual_in_band, sh.thesis_si.max_residual_in_band,
+        sh.ztd.delay_s, sh.ztd.motion_length_s, sh.ztd.alpha, sh.ztd.alpha_prime
+    );
+    write(
+        &out.join("shapers.json"),
+        &serde_json::to_string_pretty(&sh).map_err(|e| e.to_string())?,
+    )?;
+    let run = robotics::thesis_ch6::run_itee(15, robotics::thesis_ch6::ROBUST_KNOTS)
+        .map_err(|e| e.to_string())?;
+    let r = &run.report;
+    println!(
+        "ITEE N+1 = 15: {} J {:.4e}, {} iterations, total {:.3} s",
+        r.status, r.objective, r.iterations, r.total_time_s
+    );
+    let _ = writeln!(
+        md,
+        "ITEE at N+1 = 15: {} J = {:.4e}, {} iterations, solve {:.3} s, dense violation {:.2e}. Robust ITEE (payload models {:?} × 2.55 Hz, N+1 = {}): {} J = {:.4e}, {} iterations, solve {:.3} s, dense violation {:.2e}. Ideal tracking; residuals are the largest |tip acceleration| in the 2 s after the motion. Table 5.2 ratios are peaks over 1 ms samples (shaped references as they come, no limit imposed).\n",
+        r.status, r.objective, r.iterations, r.solve_time_s, r.max_violation_dense,
+        r.robust_models, r.robust_knots, r.robust.status, r.robust.objective, r.robust.iterations,
+        r.robust.solve_time_s, r.robust.max_violation_dense
+    );
+    md.push_str("| method | motion (s) | peak accel (m/s²) | residual tip accel (m/s²) | settling (s) | speed | torque | torque rate | within limits |\n|---|---|---|---|---|---|---|---|---|\n");
+    let mx = |a: &[f64; 6]| a.iter().cloned().fold(0.0, f64::max);
+    for m in &r.methods {
+        let l = &m.limits;
+        let _ = writeln!(
+            md,
+            "| {} | {:.3} | {:.3} | {:.5} | {:.3} | {:.3} | {:.3} | {:.3} | {} |",
+            m.name,
+            m.motion_time_s,
+            m.peak_accel_mps2,
+            m.residual_tip_accel_mps2,
+            m.settling_time_s,
+            mx(&l.joint_velocity_ratio),
+            mx(&l.motor_torque_ratio),
+            mx(&l.torque_rate_ratio),
+            if l.within_limits { "yes" } else { "no" }
+        );
+    }
+    md.push_str("\nRobustness: residual tip acceleration (m/s²) with the payload's true frequency at ratio × the model's.\n\n| method |");
+    let ratios = r
+        .robustness
+        .first()
+        .map(|x| x.frequency_ratio.clone())
+        .unwrap_or_default();
+    for f in &ratios {
+        let _ = write!(md, " {f:.2} |");
+    }
+    md.push_str(" worst ±20% |\n|---|");
+    for _ in 0..=ratios.len() {
+        md.push_str("---|");
+    }
+    md.push('\n');
+    for rb in &r.robustness {
+        let _ = write!(md, "| {} |", rb.name);
+        for x in &rb.residual_tip_accel_mps2 {
+            let _ = write!(md, " {x:.4} |");
+        }
+        let _ = writeln!(md, " {:.4} |", rb.worst(0.8, 1.2));
+    }
+    md.push('\n');
+    write(
+        &out.join("itee.json"),
+        &serde_json::to_string_pretty(r).map_err(|e| e.to_string())?,
+    )?;
+    for p in itee_plots(&run, out)? {
+        let _ = writeln!(md, "![{p}]({p})\n");
+    }
+    Ok(md)
+}
+
+/// The analogues of Figs. 6.5-6.10; returns the file names.
+fn itee_plots(run: &robotics::thesis_ch6::IteeRun, dir: &Path) -> Result<Vec<String>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+    let mut files = Vec::new();
+    let by = |name: &str| run.runs.iter().find(|r| r.name == name);
+    let sim_series = |names: &[&str], f: &dyn Fn(&robotics::flexible::SimResult) -> &Vec<f64>| {
+        names
+            .iter()
+            .filter_map(|n| by(n))
+            .map(|r| (r.name.clone(), r.sim.t.clone(), f(&r.sim).clone()))
+            .collect::<Vec<_>>()
+    };
+    let all: Vec<&str> = run.runs.iter().map(|r| r.name.as_str()).collect();
+    let knots = &run.sol.times;
+    let figs: [(&str, &str, &str, Vec<(String, Vec<f64>, Vec<f64>)>, &[f64]); 4] = [
+        (
+            "itee_tcp_acceleration.svg",
+            "Fig. 6.5: TCP acceleration along the motion (tool X), reference and optimised",
+            "m/s²",
+            sim_series(&["reference", "ITEE-optimal", "robust ITEE"], &|s| &s.x1dd),
+            knots,
+        ),
+        (
+            "itee_x_acceleration_all.svg",
+            "Fig. 6.6: TCP acceleration (tool X) of all methods",
+            "m/s²",
+            sim_series(&all, &|s| &s.x1dd),
+            &[],
+        ),
+        (
+            "itee_deformation.svg",
+            "Fig. 6.8: simulated payload deformation r1 (2.55 Hz)",
+            "m",
+            sim_series(&all, &|s| &s.r),
+            &[],
+        ),
+        (
+            "itee_tip_acceleration.svg",
+            "Figs. 6.9-6.10: simulated tip acceleration (tool X)",
+            "m/s²",
+            sim_series(&all, &|s| &s.tip_accel),
+            &[],
+        ),
+    ];
+    for (name, title, unit, series, kn) in figs {
+        write(&dir.join(name), &line_plot(title, unit, &series, &[], kn))?;
+        files.push(name.to_string());
+    }
+    // Fig. 6.7: joint velocities of the in-plane joints, reference and ITEE-optimal.
+    let mut series = Vec::new();
+    for name in ["reference", "ITEE-optimal"] {
+        if let Some(r) = by(name) {
+            let n = (r.motion_time / 0.002).ceil() as usize;
+            let t: Vec<f64> = (0..=n)
+                .map(|k| k as f64 * r.motion_time / n as f64)
+                .collect();
+            for j in [1usize, 2, 4] {
+                let v = t.iter().map(|&tk| r.table.at(tk).1[j]).collect();
+                series.push((format!("{name} q{}'", j + 1), t.clone(), v));
+            }
+        }
+    }
+    let name = "itee_joint_velocity.svg";
+    write(
+        &dir.join(name),
+        &line_plot(
+            "Fig. 6.7: joint velocities (q1, q4, q6 stay near 0)",
+            "rad/s",
+            &series,
+            &[],
+            knots,
+        ),
+    )?;
+    files.push(name.to_string());
+    Ok(files)
+}
+
 fn summary_line(r: &WaferResult) -> String {
     format!(
         "wafer case {}: {} t_f = {:.4} s (baseline {:.4} s), {} iterations, {} check points, total {:.3} s, dense violation {:.2e}, clearance {:.4} m, peaks v {:.3} a {:.3} j {:.3} wafer {:.3}",
@@ -721,23 +932,58 @@ fn main() -> ExitCode {
             }
             Ok(())
         })(),
-        Command::Table53 { json } => run_table53(json.as_deref()),
+        Command::Table53 {
+            json,
+            mu0_rounds,
+            mu0_round_iter,
+            knots,
+            mus,
+        } => run_table53(
+            json.as_deref(),
+            &CellBudget {
+                mu0_rounds,
+                mu0_round_iter,
+            },
+            if knots.is_empty() {
+                &TABLE53_KNOTS
+            } else {
+                &knots
+            },
+            if mus.is_empty() { &TABLE53_MU } else { &mus },
+        ),
         Command::Poses { json, plot } => run_poses(json.as_deref(), plot.as_deref()),
-        Command::Itee { knots, json } => (|| -> Result<(), String> {
-            let r = robotics::thesis_ch6::run_itee(knots).map_err(|e| e.to_string())?;
+        Command::Itee {
+            knots,
+            nlp_tol,
+            robust_knots,
+            json,
+            plot,
+        } => (|| -> Result<(), String> {
+            let run = robotics::thesis_ch6::run_itee_with(
+                knots,
+                robust_knots,
+                &robotics::thesis_ch6::itee_options_tol(nlp_tol),
+            )
+            .map_err(|e| e.to_string())?;
+            let r = &run.report;
             println!(
                 "ITEE N+1 = {knots}: {} J {:.4e}, {} iterations, solve {:.3} s, total {:.3} s, dense violation {:.2e}",
                 r.status, r.objective, r.iterations, r.solve_time_s, r.total_time_s, r.max_violation_dense
             );
-            for m in &r.methods {
-                println!(
-                    "  {:<24} motion {:.3} s, peak accel {:.3} m/s², residual tip accel {:.5} m/s², settling {:.3} s",
-                    m.name, m.motion_time_s, m.peak_accel_mps2, m.residual_tip_accel_mps2, m.settling_time_s
-                );
-            }
+            let b = &r.robust;
+            println!(
+                "robust ITEE N+1 = {} (payloads {:?} x 2.55 Hz): {} J {:.4e}, {} iterations, solve {:.3} s, total {:.3} s, dense violation {:.2e}",
+                r.robust_knots, r.robust_models, b.status, b.objective, b.iterations, b.solve_time_s, b.total_time_s, b.max_violation_dense
+            );
+            print!("{}", itee_methods_text(r));
             if let Some(p) = json {
-                let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
+                let text = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
                 write(&p, &text)?;
+            }
+            if let Some(dir) = plot {
+                for f in itee_plots(&run, &dir)? {
+                    println!("wrote {}", dir.join(f).display());
+                }
             }
             Ok(())
         })(),
@@ -800,6 +1046,7 @@ fn main() -> ExitCode {
                 let _ = writeln!(md, "![{p}]({p})\n");
             }
             md.push_str("\nThe thesis reports t_f = 1.266 s at N + 1 = 8 and 1.251 s at N + 1 = 35 with joint 1's speed and joint 2's torque active, for FANUC's real (unpublished) inertias; ours are estimates, so t_f and the active set may differ.\n\n");
+            md.push_str(&chapter6_section(&out)?);
             write(&out.join("index.md"), &md)?;
             println!("wrote {}", out.join("index.md").display());
             Ok(())
@@ -817,39 +1064,45 @@ fn main() -> ExitCode {
 // ---------------------------------------------------------------------------------------------
 // 6-axis robot: Table 5.3, poses (Fig. 5.20), plots (Figs. 5.16-5.19)
 
-fn run_table53(json: Option<&Path>) -> Result<(), String> {
+fn run_table53(
+    json: Option<&Path>,
+    budget: &CellBudget,
+    knots: &[usize],
+    mus: &[f64],
+) -> Result<(), String> {
     let t = Instant::now();
-    let total = TABLE53_KNOTS.len() * TABLE53_MU.len() * 2;
+    let total = knots.len() * mus.len() * 2;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let progress = |c: &robotics::table53::Table53Cell| {
         let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
         println!(
-            "[{k}/{total}] N+1 = {} mu = {} {}: raw {} {:.3} s t_f = {:.4} s, {} it, dense {}; verified {} t_f = {:.4} s ({} check points, {:.3} s){}",
+            "[{k}/{total}] N+1 = {} mu = {} {}: raw {} {:.3} s t_f = {:.4} s, {} it, dense {}; verified {} t_f = {:.4} s ({} check points, +{} it, {:.3} s in all), dense {}{}",
             c.knots, c.mu, c.init, c.status, c.time_s, c.tf, c.iterations,
             if c.raw_passes_dense { "pass" } else { "FAIL" },
-            c.verified_status, c.verified_tf, c.verified_check_points, c.verified_time_s,
+            c.verified_status, c.verified_tf, c.verified_check_points, c.verified_iterations, c.verified_time_s,
+            if c.verified_passes_dense { "pass" } else { "FAIL" },
             c.error.as_deref().map(|e| format!(" error: {e}")).unwrap_or_default()
         );
     };
-    let cells = table53(&TABLE53_KNOTS, &TABLE53_MU, &progress);
+    let cells = table53(knots, mus, budget, &progress);
     let wall = t.elapsed().as_secs_f64();
     println!("\nTable 5.3 (raw knot setting): computation time (s) / t_f (s); * = fails the dense check (2 % of a limit or 1 mm into a sphere between knots)\n");
-    print!("{}", format_table53(&cells, &TABLE53_KNOTS, &TABLE53_MU));
+    print!("{}", format_table53(&cells, knots, mus));
     println!(
         "\nVerified t_f (s) and check points added (refinement until the dense check passes):\n"
     );
     let mut v = String::from("| N+1 |");
-    for mu in TABLE53_MU {
+    for mu in mus {
         for init in ["naive", "intuitive"] {
             let _ = write!(v, " μ={mu} {init} |");
         }
     }
     v.push('\n');
-    v.push_str(&"|---".repeat(1 + 2 * TABLE53_MU.len()));
+    v.push_str(&"|---".repeat(1 + 2 * mus.len()));
     v.push_str("|\n");
-    for n in TABLE53_KNOTS {
+    for &n in knots {
         let _ = write!(v, "| {n} |");
-        for mu in TABLE53_MU {
+        for &mu in mus {
             for init in ["naive", "intuitive"] {
                 let c = cells
                     .iter()
@@ -863,7 +1116,11 @@ fn run_table53(json: Option<&Path>) -> Result<(), String> {
                         );
                     }
                     Some(c) => {
-                        let _ = write!(v, " failed ({}) |", c.verified_status);
+                        let _ = write!(
+                            v,
+                            " not verified ({}, {:.4}, {} cp) |",
+                            c.verified_status, c.verified_tf, c.verified_check_points
+                        );
                     }
                     None => v.push_str(" - |"),
                 }
