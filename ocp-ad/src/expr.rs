@@ -131,6 +131,8 @@ pub(crate) struct Node {
     pub(crate) kind: Kind,
     /// Traversal stamp of the last `topo_order` that visited this node (saves a hash set).
     mark: Cell<u64>,
+    /// Index of this node in the order of that traversal.
+    slot: Cell<u32>,
 }
 
 /// A handle to a node of a hash-consed expression DAG. Cloning is cheap (reference count).
@@ -230,6 +232,7 @@ fn intern(kind: Kind) -> Expr {
             id: next_id(),
             kind,
             mark: Cell::new(0),
+            slot: Cell::new(0),
         }));
     };
     let found = INTERNER.with(|i| {
@@ -241,6 +244,7 @@ fn intern(kind: Kind) -> Expr {
             id: next_id(),
             kind,
             mark: Cell::new(0),
+            slot: Cell::new(0),
         });
         i.map.insert(key, Rc::downgrade(&node));
         if i.map.len() > i.purge_at {
@@ -327,35 +331,59 @@ impl Expr {
 
     /// All nodes reachable from `roots`, children before parents (iterative post-order).
     pub(crate) fn topo_order(roots: &[Expr]) -> Vec<Expr> {
+        Expr::topo_order_stamped(roots).0
+    }
+
+    /// [`Expr::topo_order`] and the stamp of this traversal: until the next traversal that
+    /// visits a node, `node.pos(stamp)` is its index in the order, so that passes over the
+    /// order can index vectors instead of hashing node ids.
+    pub(crate) fn topo_order_stamped(roots: &[Expr]) -> (Vec<Expr>, u64) {
         // Ids are never reused, so a fresh id is a stamp no node carries yet.
         let stamp = next_id();
         let seen = |e: &Expr| e.0.mark.get() == stamp;
         let mut order = Vec::new();
-        let mut stack: Vec<(Expr, bool)> = Vec::new();
+        // References suffice: every node is kept alive by `roots` (no reference-count churn).
+        let mut stack: Vec<(&Expr, bool)> = Vec::with_capacity(64);
         for r in roots.iter().rev() {
-            stack.push((r.clone(), false));
+            stack.push((r, false));
         }
         while let Some((e, expanded)) = stack.pop() {
             if expanded {
-                order.push(e);
+                e.0.slot.set(order.len() as u32);
+                order.push(e.clone());
                 continue;
             }
-            if seen(&e) {
+            if seen(e) {
                 continue;
             }
             e.0.mark.set(stamp);
-            let ch: [Option<Expr>; 3] = {
-                let mut it = e.children();
-                [it.next().cloned(), it.next().cloned(), it.next().cloned()]
-            };
             stack.push((e, true));
+            let mut ch = [None; 3];
+            for (k, c) in e.children().enumerate() {
+                ch[k] = Some(c);
+            }
             for c in ch.into_iter().rev().flatten() {
-                if !seen(&c) {
+                if !seen(c) {
                     stack.push((c, false));
                 }
             }
         }
-        order
+        (order, stamp)
+    }
+
+    /// Index of this node in the order of the traversal `stamp` (see
+    /// [`Expr::topo_order_stamped`]), if that traversal visited it and no later one did.
+    #[inline]
+    pub(crate) fn pos(&self, stamp: u64) -> Option<usize> {
+        (self.0.mark.get() == stamp).then(|| self.0.slot.get() as usize)
+    }
+
+    /// Index of a node known to be in the order of traversal `stamp` (a child of a node of
+    /// that order); see [`Expr::pos`].
+    #[inline]
+    pub(crate) fn ix(&self, stamp: u64) -> usize {
+        debug_assert_eq!(self.0.mark.get(), stamp);
+        self.0.slot.get() as usize
     }
 
     /// Number of distinct nodes in the DAG of `roots`.

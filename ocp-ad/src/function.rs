@@ -10,7 +10,7 @@
 //! dead (liveness from the last reader), so the register file stays small. Evaluation is one
 //! `match` per instruction over a caller-owned register file, generic over [`Scalar`].
 
-use crate::fx::{FxMap as HashMap, FxSet as HashSet};
+use crate::fx::FxMap as HashMap;
 use std::borrow::Borrow;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
@@ -242,7 +242,7 @@ impl Function {
     ) -> Result<Function, AdError> {
         let inputs: Vec<&Expr> = inputs.iter().map(Borrow::borrow).collect();
         let outputs: Vec<Expr> = outputs.iter().map(|o| o.borrow().clone()).collect();
-        let mut reg: HashMap<u64, u32> = HashMap::default();
+        let mut input_index: HashMap<u64, u32> = HashMap::default();
         for (i, x) in inputs.iter().enumerate() {
             if !x.is_symbol() {
                 return Err(AdError::NotASymbol {
@@ -251,7 +251,7 @@ impl Function {
                     expr: x.to_string(),
                 });
             }
-            if let Some(&first) = reg.get(&x.id()) {
+            if let Some(&first) = input_index.get(&x.id()) {
                 return Err(AdError::DuplicateInput {
                     function: name.to_string(),
                     name: x.name().unwrap_or_default(),
@@ -259,17 +259,25 @@ impl Function {
                     second: i,
                 });
             }
-            reg.insert(x.id(), u32::try_from(i).map_err(|_| too_large(name, i))?);
+            input_index.insert(x.id(), u32::try_from(i).map_err(|_| too_large(name, i))?);
         }
-        let order = Expr::topo_order(&outputs);
+        let (order, stamp) = Expr::topo_order_stamped(&outputs);
         if order.len() >= u32::MAX as usize / 2 {
             return Err(too_large(name, order.len()));
         }
+        // Every pass below indexes vectors by position in `order` (no hashing of node ids).
+        const NONE: u32 = u32::MAX;
+        let mut reg: Vec<u32> = vec![NONE; order.len()];
+        for (i, x) in inputs.iter().enumerate() {
+            if let Some(k) = x.pos(stamp) {
+                reg[k] = i as u32;
+            }
+        }
         // Free symbols, constants.
         let mut consts = Vec::new();
-        for e in &order {
+        for (k, e) in order.iter().enumerate() {
             match e.kind() {
-                Kind::Symbol(_) if !reg.contains_key(&e.id()) => {
+                Kind::Symbol(_) if reg[k] == NONE => {
                     let output = outputs
                         .iter()
                         .position(|o| Expr::topo_order(std::slice::from_ref(o)).contains(e))
@@ -281,47 +289,48 @@ impl Function {
                     });
                 }
                 Kind::Const(v) => {
-                    reg.insert(e.id(), (inputs.len() + consts.len()) as u32);
+                    reg[k] = (inputs.len() + consts.len()) as u32;
                     consts.push(*v);
                 }
                 _ => {}
             }
         }
         let n_fixed = inputs.len() + consts.len();
-        let mut ops: Vec<&Expr> = order
-            .iter()
-            .filter(|e| !matches!(e.kind(), Kind::Const(_) | Kind::Symbol(_)))
+        let mut ops: Vec<u32> = (0..order.len() as u32)
+            .filter(|&k| !matches!(order[k as usize].kind(), Kind::Const(_) | Kind::Symbol(_)))
             .collect();
-        schedule(&mut ops);
-        let pinned: HashSet<u64> = outputs.iter().map(Expr::id).collect();
-        let plan = plan_instructions(&ops, &pinned);
+        schedule(&mut ops, &order, stamp);
+        let mut pinned = vec![false; order.len()];
+        for o in &outputs {
+            pinned[o.ix(stamp)] = true;
+        }
+        let plan = plan_instructions(&ops, &order, stamp, &pinned);
         // Liveness: index of the last instruction reading each node.
-        let mut last_use: HashMap<u64, usize> = HashMap::default();
+        let mut last_use: Vec<u32> = vec![NONE; order.len()];
         for (t, p) in plan.iter().enumerate() {
-            for c in p.operands.iter().flatten() {
-                last_use.insert(c.id(), t);
+            for &c in p.operands.iter().filter(|&&c| c != NONE) {
+                last_use[c as usize] = t as u32;
             }
         }
         let mut free: Vec<u32> = Vec::new();
         let mut n_regs = n_fixed as u32;
         let mut instrs = Vec::with_capacity(plan.len());
         for (t, p) in plan.iter().enumerate() {
-            let r = |x: Option<&Expr>| x.map_or(0, |x| reg[&x.id()]);
+            let r = |x: u32| if x == NONE { 0 } else { reg[x as usize] };
             let [a, b, c, d] = p.operands;
             let (a, b, c, d) = (r(a), p.imm.unwrap_or_else(|| r(b)), r(c), r(d));
             // Release operands whose last reader is this instruction (dst may reuse one:
             // operands are read before dst is written).
-            let mut released: [u64; 4] = [0; 4];
-            for (k, ch) in p.operands.iter().flatten().enumerate() {
-                let id = ch.id();
-                let reg_c = reg[&id];
+            let mut released = [NONE; 4];
+            for (k, &ch) in p.operands.iter().enumerate().filter(|(_, &c)| c != NONE) {
+                let reg_c = reg[ch as usize];
                 if reg_c as usize >= n_fixed
-                    && last_use.get(&id) == Some(&t)
-                    && !pinned.contains(&id)
-                    && !released.contains(&id)
+                    && last_use[ch as usize] == t as u32
+                    && !pinned[ch as usize]
+                    && !released.contains(&ch)
                 {
                     free.push(reg_c);
-                    released[k] = id;
+                    released[k] = ch;
                 }
             }
             let mut alloc = || {
@@ -331,15 +340,14 @@ impl Function {
                 })
             };
             let dst = alloc();
-            let c = match p.node2 {
-                Some(n2) => {
-                    let d2 = alloc();
-                    reg.insert(n2.id(), d2);
-                    d2
-                }
-                None => c,
+            let c = if p.node2 != NONE {
+                let d2 = alloc();
+                reg[p.node2 as usize] = d2;
+                d2
+            } else {
+                c
             };
-            reg.insert(p.node.id(), dst);
+            reg[p.node as usize] = dst;
             instrs.push(Instr {
                 op: p.code,
                 dst,
@@ -349,7 +357,7 @@ impl Function {
                 d,
             });
         }
-        let out_regs: Vec<u32> = outputs.iter().map(|o| reg[&o.id()]).collect();
+        let out_regs: Vec<u32> = outputs.iter().map(|o| reg[o.ix(stamp)]).collect();
         // The invariant that lets the interpreter skip bounds checks.
         let in_range = |i: u32| i < n_regs;
         let valid = instrs.iter().all(|ins| {
@@ -508,66 +516,65 @@ impl Function {
     }
 }
 
-/// One instruction to emit: the node it computes, its operation and operand nodes.
-struct Planned<'a> {
-    node: &'a Expr,
+/// One instruction to emit: the node it computes, its operation and operand nodes, all as
+/// positions in the topological order (`u32::MAX` for none).
+struct Planned {
+    node: u32,
     /// Second result (the cosine of `SinCos`).
-    node2: Option<&'a Expr>,
+    node2: u32,
     code: Code,
-    operands: [Option<&'a Expr>; 4],
+    operands: [u32; 4],
     /// Immediate in place of operand b (the exponent of `Powi`).
     imm: Option<u32>,
 }
 
-/// Choose instructions for the scheduled operation nodes, fusing `p * q ± c` and `c - p * q`
-/// into one instruction when the product has no other use (fewer dispatches, same rounding:
-/// the fused instructions still round the product).
-fn plan_instructions<'a>(ops: &[&'a Expr], pinned: &HashSet<u64>) -> Vec<Planned<'a>> {
-    let mut uses: HashMap<u64, u32> =
-        HashMap::with_capacity_and_hasher(ops.len(), Default::default());
-    for e in ops {
-        for c in e.children() {
-            *uses.entry(c.id()).or_insert(0) += 1;
+/// Choose instructions for the scheduled operation nodes (positions in `order`), fusing
+/// `p * q ± c` and `c - p * q` into one instruction when the product has no other use (fewer
+/// dispatches, same rounding: the fused instructions still round the product).
+fn plan_instructions(ops: &[u32], order: &[Expr], stamp: u64, pinned: &[bool]) -> Vec<Planned> {
+    const NONE: u32 = u32::MAX;
+    let ix = |e: &Expr| e.ix(stamp) as u32;
+    let mut uses: Vec<u32> = vec![0; order.len()];
+    for &k in ops {
+        for c in order[k as usize].children() {
+            uses[ix(c) as usize] += 1;
         }
     }
-    let single_mul = |e: &'a Expr| -> Option<(&'a Expr, &'a Expr)> {
-        match e.kind() {
-            Kind::Binary(BinOp::Mul, p, q)
-                if uses.get(&e.id()) == Some(&1) && !pinned.contains(&e.id()) =>
-            {
-                Some((p, q))
+    let single_mul = |k: u32| -> Option<(u32, u32)> {
+        match order[k as usize].kind() {
+            Kind::Binary(BinOp::Mul, p, q) if uses[k as usize] == 1 && !pinned[k as usize] => {
+                Some((ix(p), ix(q)))
             }
             _ => None,
         }
     };
-    let mut absorbed: HashSet<u64> = HashSet::default();
+    let mut absorbed = vec![false; order.len()];
     let mut plan = Vec::with_capacity(ops.len());
-    // sin(a) and cos(a) are computed by one instruction.
-    let mut sin_of: HashMap<u64, &'a Expr> = HashMap::default();
-    let mut cos_of: HashMap<u64, &'a Expr> = HashMap::default();
-    for &e in ops {
-        match e.kind() {
-            Kind::Unary(UnOp::Sin, a) => {
-                sin_of.insert(a.id(), e);
-            }
-            Kind::Unary(UnOp::Cos, a) => {
-                cos_of.insert(a.id(), e);
-            }
+    // sin(a) and cos(a) are computed by one instruction (indexed by the position of a).
+    let mut sin_of: Vec<u32> = vec![NONE; order.len()];
+    let mut cos_of: Vec<u32> = vec![NONE; order.len()];
+    for &k in ops {
+        match order[k as usize].kind() {
+            Kind::Unary(UnOp::Sin, a) => sin_of[ix(a) as usize] = k,
+            Kind::Unary(UnOp::Cos, a) => cos_of[ix(a) as usize] = k,
             _ => {}
         }
     }
-    for &e in ops {
-        if absorbed.contains(&e.id()) {
+    for &k in ops {
+        if absorbed[k as usize] {
             continue;
         }
+        let e = &order[k as usize];
         if let Kind::Unary(op @ (UnOp::Sin | UnOp::Cos), a) = e.kind() {
-            if let (Some(&s), Some(&c)) = (sin_of.get(&a.id()), cos_of.get(&a.id())) {
-                absorbed.insert(if *op == UnOp::Sin { c.id() } else { s.id() });
+            let ia = ix(a);
+            let (s, c) = (sin_of[ia as usize], cos_of[ia as usize]);
+            if s != NONE && c != NONE {
+                absorbed[if *op == UnOp::Sin { c } else { s } as usize] = true;
                 plan.push(Planned {
                     node: s,
-                    node2: Some(c),
+                    node2: c,
                     code: Code::SinCos,
-                    operands: [Some(a), None, None, None],
+                    operands: [ia, NONE, NONE, NONE],
                     imm: None,
                 });
                 continue;
@@ -575,108 +582,94 @@ fn plan_instructions<'a>(ops: &[&'a Expr], pinned: &HashSet<u64>) -> Vec<Planned
         }
         let fused = match e.kind() {
             Kind::Binary(op @ (BinOp::Add | BinOp::Sub), a, b) => {
-                if let (Some((p, q)), Some((r, t))) = (single_mul(a), single_mul(b)) {
-                    absorbed.insert(a.id());
-                    absorbed.insert(b.id());
+                let (ia, ib) = (ix(a), ix(b));
+                if let (Some((p, q)), Some((r, t))) = (single_mul(ia), single_mul(ib)) {
+                    absorbed[ia as usize] = true;
+                    absorbed[ib as usize] = true;
                     let code = if *op == BinOp::Add {
                         Code::Dot2
                     } else {
                         Code::Dot2Sub
                     };
                     plan.push(Planned {
-                        node: e,
-                        node2: None,
+                        node: k,
+                        node2: NONE,
                         code,
-                        operands: [Some(p), Some(q), Some(r), Some(t)],
+                        operands: [p, q, r, t],
                         imm: None,
                     });
                     continue;
                 }
-                if let Some((p, q)) = single_mul(a) {
-                    absorbed.insert(a.id());
+                if let Some((p, q)) = single_mul(ia) {
+                    absorbed[ia as usize] = true;
                     let code = if *op == BinOp::Add {
                         Code::MulAdd
                     } else {
                         Code::MulSub
                     };
-                    Some((code, p, q, b))
-                } else if let Some((p, q)) = single_mul(b) {
-                    absorbed.insert(b.id());
+                    Some((code, p, q, ib))
+                } else if let Some((p, q)) = single_mul(ib) {
+                    absorbed[ib as usize] = true;
                     let code = if *op == BinOp::Add {
                         Code::MulAdd
                     } else {
                         Code::SubMul
                     };
-                    Some((code, p, q, a))
+                    Some((code, p, q, ia))
                 } else {
                     None
                 }
             }
             _ => None,
         };
-        let planned = if let Some((code, p, q, c)) = fused {
-            Planned {
-                node: e,
-                node2: None,
-                code,
-                operands: [Some(p), Some(q), Some(c), None],
-                imm: None,
-            }
+        let (code, operands, imm) = if let Some((code, p, q, c)) = fused {
+            (code, [p, q, c, NONE], None)
         } else {
             match e.kind() {
-                Kind::Unary(op, a) => Planned {
-                    node: e,
-                    node2: None,
-                    code: code_un(*op),
-                    operands: [Some(a), None, None, None],
-                    imm: None,
-                },
-                Kind::Binary(op, a, b) => Planned {
-                    node: e,
-                    node2: None,
-                    code: code_bin(*op),
-                    operands: [Some(a), Some(b), None, None],
-                    imm: None,
-                },
-                Kind::Powi(a, n) => Planned {
-                    node: e,
-                    node2: None,
-                    code: Code::Powi,
-                    operands: [Some(a), None, None, None],
-                    imm: Some(*n as u32),
-                },
-                Kind::Select(c, a, b) => Planned {
-                    node: e,
-                    node2: None,
-                    code: Code::Select,
-                    operands: [Some(c), Some(a), Some(b), None],
-                    imm: None,
-                },
+                Kind::Unary(op, a) => (code_un(*op), [ix(a), NONE, NONE, NONE], None),
+                Kind::Binary(op, a, b) => (code_bin(*op), [ix(a), ix(b), NONE, NONE], None),
+                Kind::Powi(a, n) => (Code::Powi, [ix(a), NONE, NONE, NONE], Some(*n as u32)),
+                Kind::Select(c, a, b) => (Code::Select, [ix(c), ix(a), ix(b), NONE], None),
                 Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => continue,
             }
         };
-        plan.push(planned);
+        plan.push(Planned {
+            node: k,
+            node2: NONE,
+            code,
+            operands,
+            imm,
+        });
     }
     // Products are scheduled before their consumer; drop the absorbed ones (the partner of a
     // SinCos comes at the same level, after it, and was skipped above).
-    plan.retain(|p| p.code == Code::SinCos || !absorbed.contains(&p.node.id()));
+    plan.retain(|p| p.code == Code::SinCos || !absorbed[p.node as usize]);
     plan
 }
 
 /// Reorder a topological order so that runs of the same operation are consecutive, which
 /// makes the interpreter's dispatch branch predictable: sort by (level, operation) where the
 /// level of a node is one more than the highest level of its operands (a valid topological
-/// order, since operands have strictly lower levels).
-fn schedule(ops: &mut [&Expr]) {
-    let mut level: HashMap<u64, u32> =
-        HashMap::with_capacity_and_hasher(ops.len(), Default::default());
-    for e in ops.iter() {
-        let l = e
+/// order, since operands have strictly lower levels). `ops` are positions in `order`, sorted.
+fn schedule(ops: &mut [u32], order: &[Expr], stamp: u64) {
+    // Level 0 for constants and symbols (never written: they are not in `ops`).
+    let mut level: Vec<u32> = vec![0; order.len()];
+    let mut is_op = vec![false; order.len()];
+    for &k in ops.iter() {
+        let l = order[k as usize]
             .children()
-            .map(|c| level.get(&c.id()).map_or(0, |l| l + 1))
+            .map(|c| {
+                let i = c.ix(stamp);
+                if is_op[i] {
+                    level[i] + 1
+                } else {
+                    0
+                }
+            })
             .max()
             .unwrap_or(0);
-        level.insert(e.id(), l);
+        level[k as usize] = l;
+        is_op[k as usize] = true;
     }
     let code = |e: &Expr| match e.kind() {
         Kind::Unary(op, _) => code_un(*op) as u8,
@@ -684,7 +677,8 @@ fn schedule(ops: &mut [&Expr]) {
         Kind::Powi(..) => Code::Powi as u8,
         _ => Code::Select as u8,
     };
-    ops.sort_by_cached_key(|e| (level[&e.id()], code(e)));
+    // Ties keep the topological order (`ops` is sorted), as a stable sort would.
+    ops.sort_unstable_by_key(|&k| (level[k as usize], code(&order[k as usize]), k));
 }
 
 /// The interpreter loop.
