@@ -7,7 +7,7 @@
 //! expressions built with the folding constructors, so derivatives of any order follow and
 //! structural zeros vanish.
 
-use crate::fx::{FxMap as HashMap, FxSet as HashSet};
+use crate::fx::FxMap as HashMap;
 
 use crate::expr::{BinOp, Kind, UnOp};
 use crate::function::Sparsity;
@@ -180,71 +180,76 @@ fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Vec<(Expr, Expr)> {
     }
 }
 
-/// Nodes of `order` (topological) that depend on some node of `wrt`.
-fn active_set(order: &[Expr], wrt: &HashSet<u64>) -> HashSet<u64> {
-    let mut active = HashSet::default();
-    for e in order {
-        if wrt.contains(&e.id()) || e.children().any(|c| active.contains(&c.id())) {
-            active.insert(e.id());
+/// Which nodes of `order` (topological, traversal `stamp`) depend on some node of `wrt`,
+/// indexed by position.
+fn active_set(order: &[Expr], stamp: u64, wrt: &[Expr]) -> Vec<bool> {
+    let mut active = vec![false; order.len()];
+    for x in wrt {
+        if let Some(k) = x.pos(stamp) {
+            active[k] = true;
+        }
+    }
+    for (k, e) in order.iter().enumerate() {
+        if !active[k] && e.children().any(|c| active[c.ix(stamp)]) {
+            active[k] = true;
         }
     }
     active
 }
 
-/// One reverse sweep over `order`, seeded with `(node, adjoint)` pairs; returns the adjoints.
+/// One reverse sweep over `order`, seeded with `(node, adjoint)` pairs; returns the adjoints
+/// by position.
 fn reverse_sweep(
     order: &[Expr],
+    stamp: u64,
     seeds: &[(Expr, Expr)],
-    active: &HashSet<u64>,
-) -> HashMap<u64, Expr> {
-    let mut adj: HashMap<u64, Expr> = HashMap::default();
+    active: &[bool],
+) -> Vec<Option<Expr>> {
+    let mut adj: Vec<Option<Expr>> = vec![None; order.len()];
     for (node, s) in seeds {
-        if active.contains(&node.id()) {
-            accumulate(&mut adj, node.id(), s.clone());
-        }
-    }
-    for e in order.iter().rev() {
-        let Some(a) = adj.get(&e.id()).cloned() else {
-            continue;
-        };
-        if a.is_zero() {
-            continue;
-        }
-        for (child, p) in partials(e, |c| active.contains(&c.id())) {
-            if active.contains(&child.id()) {
-                accumulate(&mut adj, child.id(), &a * &p);
+        if let Some(k) = node.pos(stamp) {
+            if active[k] {
+                accumulate(&mut adj[k], s.clone());
             }
         }
+    }
+    for (k, e) in order.iter().enumerate().rev() {
+        let Some(a) = adj[k].take() else {
+            continue;
+        };
+        if !a.is_zero() {
+            for (child, p) in partials(e, |c| active[c.ix(stamp)]) {
+                let i = child.ix(stamp);
+                if active[i] {
+                    accumulate(&mut adj[i], &a * &p);
+                }
+            }
+        }
+        adj[k] = Some(a);
     }
     adj
 }
 
-fn accumulate(adj: &mut HashMap<u64, Expr>, id: u64, v: Expr) {
+fn accumulate(slot: &mut Option<Expr>, v: Expr) {
     if v.is_zero() {
         return;
     }
-    match adj.get_mut(&id) {
-        Some(x) => *x = &*x + &v,
-        None => {
-            adj.insert(id, v);
-        }
-    }
-}
-
-fn id_set(wrt: &[Expr]) -> HashSet<u64> {
-    wrt.iter().map(Expr::id).collect()
+    *slot = Some(match slot.take() {
+        Some(x) => x + v,
+        None => v,
+    });
 }
 
 /// `wᵀ ∂y/∂x`: the vector-Jacobian product (one reverse sweep). Missing weights count as zero.
 pub fn vjp(outputs: &[Expr], wrt: &[Expr], w: &[Expr]) -> Vec<Expr> {
-    let order = Expr::topo_order(outputs);
-    let active = active_set(&order, &id_set(wrt));
+    let (order, stamp) = Expr::topo_order_stamped(outputs);
+    let active = active_set(&order, stamp, wrt);
     let seeds: Vec<(Expr, Expr)> = outputs.iter().cloned().zip(w.iter().cloned()).collect();
-    let adj = reverse_sweep(&order, &seeds, &active);
+    let adj = reverse_sweep(&order, stamp, &seeds, &active);
     wrt.iter()
         .map(|x| {
-            adj.get(&x.id())
-                .cloned()
+            x.pos(stamp)
+                .and_then(|k| adj[k].clone())
                 .unwrap_or_else(|| Expr::constant(0.0))
         })
         .collect()
@@ -252,30 +257,34 @@ pub fn vjp(outputs: &[Expr], wrt: &[Expr], w: &[Expr]) -> Vec<Expr> {
 
 /// `∂y/∂x v`: the Jacobian-vector product (one forward sweep). Missing tangents count as zero.
 pub fn jvp(outputs: &[Expr], wrt: &[Expr], v: &[Expr]) -> Vec<Expr> {
-    let order = Expr::topo_order(outputs);
-    let active = active_set(&order, &id_set(wrt));
-    let mut tan: HashMap<u64, Expr> = HashMap::default();
+    let (order, stamp) = Expr::topo_order_stamped(outputs);
+    let active = active_set(&order, stamp, wrt);
+    let mut tan: Vec<Option<Expr>> = vec![None; order.len()];
     for (x, vx) in wrt.iter().zip(v) {
-        let t = tan.remove(&x.id()).map_or(vx.clone(), |t| t + vx);
-        tan.insert(x.id(), t);
+        if let Some(k) = x.pos(stamp) {
+            tan[k] = Some(match tan[k].take() {
+                Some(t) => t + vx,
+                None => vx.clone(),
+            });
+        }
     }
-    for e in &order {
-        if !active.contains(&e.id()) || tan.contains_key(&e.id()) {
+    for (k, e) in order.iter().enumerate() {
+        if !active[k] || tan[k].is_some() {
             continue;
         }
         let mut t = Expr::constant(0.0);
-        for (child, p) in partials(e, |c| tan.contains_key(&c.id())) {
-            if let Some(tc) = tan.get(&child.id()) {
+        for (child, p) in partials(e, |c| tan[c.ix(stamp)].is_some()) {
+            if let Some(tc) = &tan[child.ix(stamp)] {
                 t += &p * tc;
             }
         }
-        tan.insert(e.id(), t);
+        tan[k] = Some(t);
     }
     outputs
         .iter()
         .map(|y| {
-            tan.get(&y.id())
-                .cloned()
+            tan[y.ix(stamp)]
+                .clone()
                 .unwrap_or_else(|| Expr::constant(0.0))
         })
         .collect()
@@ -292,7 +301,6 @@ fn jacobian_filtered(
     wrt: &[Expr],
     keep: impl Fn(usize, usize) -> bool,
 ) -> SparseExpr {
-    let wrt_ids = id_set(wrt);
     let mut cols_of: HashMap<u64, Vec<usize>> =
         HashMap::with_capacity_and_hasher(wrt.len(), Default::default());
     for (j, x) in wrt.iter().enumerate() {
@@ -300,18 +308,18 @@ fn jacobian_filtered(
     }
     let mut entries = Vec::new();
     for (i, y) in outputs.iter().enumerate() {
-        let order = Expr::topo_order(std::slice::from_ref(y));
-        let active = active_set(&order, &wrt_ids);
-        if !active.contains(&y.id()) {
+        let (order, stamp) = Expr::topo_order_stamped(std::slice::from_ref(y));
+        let active = active_set(&order, stamp, wrt);
+        if !active[y.ix(stamp)] {
             continue;
         }
-        let adj = reverse_sweep(&order, &[(y.clone(), Expr::constant(1.0))], &active);
+        let adj = reverse_sweep(&order, stamp, &[(y.clone(), Expr::constant(1.0))], &active);
         // Only the variables this row depends on (no pass over all of `wrt` per row).
-        for e in &order {
+        for (k, e) in order.iter().enumerate() {
             let Some(cols) = cols_of.get(&e.id()) else {
                 continue;
             };
-            let Some(d) = adj.get(&e.id()) else {
+            let Some(d) = &adj[k] else {
                 continue;
             };
             if d.is_zero() {
@@ -347,25 +355,25 @@ pub fn jacobian(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
 /// Columns of `∂y/∂x`, one forward sweep per variable over the nodes that depend on it (its
 /// forward cone, found through parent links, so the cost is the size of the cone).
 fn jacobian_forward(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
-    let order = Expr::topo_order(outputs);
-    let pos: HashMap<u64, usize> = order.iter().enumerate().map(|(k, e)| (e.id(), k)).collect();
+    let (order, stamp) = Expr::topo_order_stamped(outputs);
     let mut parents: Vec<Vec<usize>> = vec![Vec::new(); order.len()];
     for (k, e) in order.iter().enumerate() {
         for c in e.children() {
-            let pc = pos[&c.id()];
+            let pc = c.ix(stamp);
             if parents[pc].last() != Some(&k) {
                 parents[pc].push(k);
             }
         }
     }
-    let mut rows_of: HashMap<u64, Vec<usize>> = HashMap::default();
+    let mut rows_of: Vec<Vec<usize>> = vec![Vec::new(); order.len()];
     for (i, y) in outputs.iter().enumerate() {
-        rows_of.entry(y.id()).or_default().push(i);
+        rows_of[y.ix(stamp)].push(i);
     }
     let mut entries = Vec::new();
     let mut in_cone = vec![false; order.len()];
+    let mut tan: Vec<Option<Expr>> = vec![None; order.len()];
     for (j, x) in wrt.iter().enumerate() {
-        let Some(&start) = pos.get(&x.id()) else {
+        let Some(start) = x.pos(stamp) else {
             continue;
         };
         let mut cone = vec![start];
@@ -381,27 +389,30 @@ fn jacobian_forward(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
             k += 1;
         }
         cone.sort_unstable();
-        let mut tan: HashMap<u64, Expr> = HashMap::default();
-        tan.insert(x.id(), Expr::constant(1.0));
+        tan[start] = Some(Expr::constant(1.0));
         for &k in &cone {
             in_cone[k] = false;
             let e = &order[k];
             if k != start {
                 let mut t = Expr::constant(0.0);
-                for (child, p) in partials(e, |c| tan.contains_key(&c.id())) {
-                    if let Some(tc) = tan.get(&child.id()) {
+                for (child, p) in partials(e, |c| tan[c.ix(stamp)].is_some()) {
+                    if let Some(tc) = &tan[child.ix(stamp)] {
                         t += &p * tc;
                     }
                 }
                 if !t.is_zero() {
-                    tan.insert(e.id(), t);
+                    tan[k] = Some(t);
                 }
             }
-            if let (Some(rows), Some(t)) = (rows_of.get(&e.id()), tan.get(&e.id())) {
-                for &i in rows {
+            if let Some(t) = &tan[k] {
+                for &i in &rows_of[k] {
                     entries.push((i, j, t.clone()));
                 }
             }
+        }
+        // Reset this column's tangents (only the cone was touched).
+        for &k in &cone {
+            tan[k] = None;
         }
     }
     entries.sort_by_key(|e| (e.1, e.0));

@@ -1,7 +1,7 @@
 //! A fast non-cryptographic hasher for node ids and interner keys (the Fx hash of rustc):
 //! the maps of this crate are keyed by small integers, where SipHash dominates the cost.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
 #[derive(Default, Clone, Copy)]
@@ -55,4 +55,3 @@ impl Hasher for FxHasher {
 
 pub(crate) type FxBuild = BuildHasherDefault<FxHasher>;
 pub(crate) type FxMap<K, V> = HashMap<K, V, FxBuild>;
-pub(crate) type FxSet<K> = HashSet<K, FxBuild>;
