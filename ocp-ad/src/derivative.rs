@@ -295,38 +295,90 @@ pub fn gradient(f: &Expr, wrt: &[Expr]) -> Vec<Expr> {
     vjp(std::slice::from_ref(f), wrt, &[Expr::constant(1.0)])
 }
 
-/// Rows of `∂y/∂x`, one reverse sweep per output; `keep(row, col)` filters entries.
-fn jacobian_filtered(
-    outputs: &[Expr],
-    wrt: &[Expr],
-    keep: impl Fn(usize, usize) -> bool,
-) -> SparseExpr {
-    let mut cols_of: HashMap<u64, Vec<usize>> =
-        HashMap::with_capacity_and_hasher(wrt.len(), Default::default());
-    for (j, x) in wrt.iter().enumerate() {
-        cols_of.entry(x.id()).or_default().push(j);
-    }
+/// Rows of `∂y/∂x`, one reverse sweep per output; with `lower`, only the entries `col <= row`
+/// (the lower triangle of a Hessian when `outputs` is a gradient).
+///
+/// One topological order of all outputs; `first[k]`, the smallest column node `k` depends on,
+/// restricts the sweep of row `i` to the nodes that depend on some wanted column (`first <=
+/// i` for `lower`), with the other subgraphs pruned. Every parent of such a node is such a
+/// node, and pruning keeps the relative order of the others, so the adjoints are the same
+/// expressions as in a full sweep; only work that cannot reach a wanted column is skipped.
+fn jacobian_rows(outputs: &[Expr], wrt: &[Expr], lower: bool) -> SparseExpr {
     let mut entries = Vec::new();
+    let (order, stamp) = Expr::topo_order_stamped(outputs);
+    let n = order.len();
+    let mut first = vec![usize::MAX; n];
+    let mut cols_of: HashMap<usize, Vec<usize>> = HashMap::default();
+    for (j, x) in wrt.iter().enumerate() {
+        if let Some(k) = x.pos(stamp) {
+            first[k] = first[k].min(j);
+            cols_of.entry(k).or_default().push(j);
+        }
+    }
+    for (k, e) in order.iter().enumerate() {
+        for c in e.children() {
+            first[k] = first[k].min(first[c.ix(stamp)]);
+        }
+    }
+    // Buffers reused across rows (positions in `order`).
+    let mut adj: Vec<Option<Expr>> = vec![None; n];
+    let mut seen: Vec<usize> = vec![usize::MAX; n];
+    let mut row_order: Vec<usize> = Vec::new();
+    let mut stack: Vec<(usize, bool)> = Vec::new();
     for (i, y) in outputs.iter().enumerate() {
-        let (order, stamp) = Expr::topo_order_stamped(std::slice::from_ref(y));
-        let active = active_set(&order, stamp, wrt);
-        if !active[y.ix(stamp)] {
+        let limit = if lower { i } else { usize::MAX - 1 };
+        let active = |k: usize| first[k] <= limit;
+        let ky = y.ix(stamp);
+        if !active(ky) {
             continue;
         }
-        let adj = reverse_sweep(&order, stamp, &[(y.clone(), Expr::constant(1.0))], &active);
-        // Only the variables this row depends on (no pass over all of `wrt` per row).
-        for (k, e) in order.iter().enumerate() {
-            let Some(cols) = cols_of.get(&e.id()) else {
+        // The row's sub-DAG in post-order (as `Expr::topo_order` of `y`), inactive parts pruned.
+        row_order.clear();
+        stack.push((ky, false));
+        while let Some((k, expanded)) = stack.pop() {
+            if expanded {
+                row_order.push(k);
+                continue;
+            }
+            if seen[k] == i {
+                continue;
+            }
+            seen[k] = i;
+            stack.push((k, true));
+            let mut ch = [usize::MAX; 3];
+            for (m, c) in order[k].children().enumerate() {
+                ch[m] = c.ix(stamp);
+            }
+            for &c in ch.iter().rev() {
+                if c != usize::MAX && active(c) && seen[c] != i {
+                    stack.push((c, false));
+                }
+            }
+        }
+        adj[ky] = Some(Expr::constant(1.0));
+        for &k in row_order.iter().rev() {
+            let Some(a) = adj[k].take() else {
                 continue;
             };
-            let Some(d) = &adj[k] else {
+            if !a.is_zero() {
+                for (child, p) in partials(&order[k], |c| active(c.ix(stamp))) {
+                    let m = child.ix(stamp);
+                    if active(m) {
+                        accumulate(&mut adj[m], &a * &p);
+                    }
+                }
+            }
+            adj[k] = Some(a);
+        }
+        for &k in &row_order {
+            let Some(d) = adj[k].take() else {
                 continue;
             };
             if d.is_zero() {
                 continue;
             }
-            for &j in cols {
-                if keep(i, j) {
+            if let Some(cols) = cols_of.get(&k) {
+                for &j in cols.iter().filter(|&&j| j <= limit) {
                     entries.push((i, j, d.clone()));
                 }
             }
@@ -348,7 +400,7 @@ pub fn jacobian(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
     if wrt.len() < outputs.len() {
         jacobian_forward(outputs, wrt)
     } else {
-        jacobian_filtered(outputs, wrt, |_, _| true)
+        jacobian_rows(outputs, wrt, false)
     }
 }
 
@@ -426,7 +478,7 @@ fn jacobian_forward(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
 /// The lower triangle (`row >= col`) of the Hessian `∇²f`: the Jacobian of the gradient graph.
 pub fn hessian(f: &Expr, wrt: &[Expr]) -> SparseExpr {
     let g = gradient(f, wrt);
-    jacobian_filtered(&g, wrt, |i, j| i >= j)
+    jacobian_rows(&g, wrt, true)
 }
 
 /// Replace the nodes `from[i]` (usually symbols) by `to[i]` in `exprs`, rebuilding the graph

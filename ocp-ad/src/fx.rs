@@ -49,7 +49,10 @@ impl Hasher for FxHasher {
     }
     #[inline]
     fn finish(&self) -> u64 {
-        self.hash
+        // The product's high bits are well mixed, its low bits only depend on the inputs' low
+        // bits; hashbrown takes the bucket from the low bits, and constants (f64 bits) differ
+        // mostly in their high bits, so bring those down (as rustc-hash 2 does).
+        self.hash.rotate_left(26)
     }
 }
 
