@@ -224,6 +224,35 @@ fn forward_dynamics(q: &[Expr], qd: &[Expr], tau: &[Expr]) -> Vec<Expr> {
     x
 }
 
+/// A clock for one phase: the thread's on-CPU time from `/proc/thread-self/schedstat` where
+/// available (the machine is shared: time spent descheduled is not the code's), else wall time.
+#[derive(Clone, Copy)]
+struct Clock {
+    wall: Instant,
+    cpu: Option<u64>,
+}
+
+fn cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
+impl Clock {
+    fn now() -> Clock {
+        Clock {
+            wall: Instant::now(),
+            cpu: cpu_ns(),
+        }
+    }
+    /// Seconds since `now()`.
+    fn elapsed(&self) -> f64 {
+        match (self.cpu, cpu_ns()) {
+            (Some(a), Some(b)) => (b - a) as f64 * 1e-9,
+            _ => self.wall.elapsed().as_secs_f64(),
+        }
+    }
+}
+
 /// Minimum over `runs` of each phase, in seconds.
 #[derive(Default, Clone, Copy)]
 struct Phases {
@@ -264,40 +293,40 @@ fn run(name: &str, runs: usize, make: impl Fn() -> (Vec<Expr>, Vec<Expr>)) -> (P
     };
     let mut sizes = None;
     for _ in 0..runs {
-        let t = Instant::now();
+        let t = Clock::now();
         let (x, y) = make();
-        min_into(&mut p.build, t.elapsed().as_secs_f64());
+        min_into(&mut p.build, t.elapsed());
 
-        let t = Instant::now();
+        let t = Clock::now();
         let f = Function::new(name, &x, &y).expect("compiles");
-        min_into(&mut p.compile, t.elapsed().as_secs_f64());
+        min_into(&mut p.compile, t.elapsed());
 
-        let t = Instant::now();
+        let t = Clock::now();
         let j = ocp_ad::jacobian(&y, &x);
-        min_into(&mut p.sym_jac, t.elapsed().as_secs_f64());
-        let t = Instant::now();
+        min_into(&mut p.sym_jac, t.elapsed());
+        let t = Clock::now();
         let jf = Function::new("jac", &x, &j.values()).expect("compiles");
-        min_into(&mut p.sym_jac_compile, t.elapsed().as_secs_f64());
+        min_into(&mut p.sym_jac_compile, t.elapsed());
         drop((j, jf));
 
         let w = Expr::symbols("w", y.len());
         let l: Expr = y.iter().zip(&w).map(|(yk, wk)| yk * wk).sum();
-        let t = Instant::now();
+        let t = Clock::now();
         let h = ocp_ad::hessian(&l, &x);
-        min_into(&mut p.sym_hess, t.elapsed().as_secs_f64());
+        min_into(&mut p.sym_hess, t.elapsed());
         let inputs: Vec<Expr> = x.iter().chain(&w).cloned().collect();
-        let t = Instant::now();
+        let t = Clock::now();
         let hf = Function::new("hess", &inputs, &h.values()).expect("compiles");
-        min_into(&mut p.sym_hess_compile, t.elapsed().as_secs_f64());
+        min_into(&mut p.sym_hess_compile, t.elapsed());
         drop((h, hf, l, w));
         drop((x, y));
 
-        let t = Instant::now();
+        let t = Clock::now();
         let jac = f.jacobian().expect("jacobian");
-        min_into(&mut p.fn_jac, t.elapsed().as_secs_f64());
-        let t = Instant::now();
+        min_into(&mut p.fn_jac, t.elapsed());
+        let t = Clock::now();
         let hess = f.hessian_of_weighted_sum().expect("hessian");
-        min_into(&mut p.fn_hess, t.elapsed().as_secs_f64());
+        min_into(&mut p.fn_hess, t.elapsed());
         sizes = Some(Sizes {
             f: f.n_instructions(),
             jac_nnz: jac.pattern.nnz(),
@@ -333,7 +362,12 @@ fn report(name: &str, p: &Phases, s: &Sizes) {
 }
 
 fn main() {
-    let runs = 7;
+    // `DERIV_RUNS=1 DERIV_SMALL=1` for a single run of the small case (e.g. under valgrind).
+    let runs = std::env::var("DERIV_RUNS")
+        .ok()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or(7);
+    let small_only = std::env::var("DERIV_SMALL").is_ok();
     let (p, s) = run("torque", runs, || {
         let q = Expr::symbols("q", 6);
         let qd = Expr::symbols("qd", 6);
@@ -349,7 +383,10 @@ fn main() {
     });
     report("torque-rate form (tau, d tau/dt of RNEA)", &p, &s);
 
-    let (p, s) = run("jerk_cost", 3, || {
+    if small_only {
+        return;
+    }
+    let (p, s) = run("jerk_cost", runs.min(3), || {
         let q = Expr::symbols("q", 6);
         let qd = Expr::symbols("qd", 6);
         let tau = Expr::symbols("tau", 6);

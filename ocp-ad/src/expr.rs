@@ -9,6 +9,7 @@
 
 use crate::fx::FxMap as HashMap;
 use std::cell::{Cell, RefCell};
+use std::collections::hash_map::Entry;
 use std::fmt;
 use std::hash::{Hash, Hasher};
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -182,6 +183,8 @@ thread_local! {
         RefCell::new(Interner { map: HashMap::with_hasher(crate::fx::FxBuild::new()), purge_at: 1 << 12 })
     };
     static NEXT_ID: Cell<u64> = const { Cell::new(1) };
+    /// The interned constants 0, 1 and -1.
+    static COMMON: [Expr; 3] = [0.0, 1.0, -1.0].map(|v| intern(Kind::Const(v)));
 }
 
 fn next_id() -> u64 {
@@ -235,27 +238,38 @@ fn intern(kind: Kind) -> Expr {
             slot: Cell::new(0),
         }));
     };
-    let found = INTERNER.with(|i| {
+    INTERNER.with(|i| {
         let mut i = i.borrow_mut();
-        if let Some(node) = i.map.get(&key).and_then(Weak::upgrade) {
-            return Err(node);
-        }
-        let node = Rc::new(Node {
-            id: next_id(),
-            kind,
-            mark: Cell::new(0),
-            slot: Cell::new(0),
-        });
-        i.map.insert(key, Rc::downgrade(&node));
+        let new_node = |kind| {
+            Rc::new(Node {
+                id: next_id(),
+                kind,
+                mark: Cell::new(0),
+                slot: Cell::new(0),
+            })
+        };
+        // One hash and probe whether the node exists or not; a dead entry is reused.
+        let node = match i.map.entry(key) {
+            Entry::Occupied(mut o) => {
+                if let Some(node) = o.get().upgrade() {
+                    return Expr(node);
+                }
+                let node = new_node(kind);
+                o.insert(Rc::downgrade(&node));
+                node
+            }
+            Entry::Vacant(v) => {
+                let node = new_node(kind);
+                v.insert(Rc::downgrade(&node));
+                node
+            }
+        };
         if i.map.len() > i.purge_at {
             i.map.retain(|_, w| w.strong_count() > 0);
             i.purge_at = (2 * i.map.len()).max(1 << 12);
         }
-        Ok(node)
-    });
-    match found {
-        Ok(node) | Err(node) => Expr(node),
-    }
+        Expr(node)
+    })
 }
 
 impl Expr {
@@ -273,7 +287,17 @@ impl Expr {
 
     /// A constant.
     pub fn constant(v: f64) -> Expr {
-        intern(Kind::Const(v))
+        // 0, 1 and -1 are built by every derivative sweep: skip the interner for them.
+        let bits = v.to_bits();
+        if bits == 0.0f64.to_bits() {
+            COMMON.with(|c| c[0].clone())
+        } else if bits == 1.0f64.to_bits() {
+            COMMON.with(|c| c[1].clone())
+        } else if bits == (-1.0f64).to_bits() {
+            COMMON.with(|c| c[2].clone())
+        } else {
+            intern(Kind::Const(v))
+        }
     }
 
     /// The unique id of the node (identity; stable while the node lives).

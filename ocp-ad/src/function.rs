@@ -677,8 +677,19 @@ fn schedule(ops: &mut [u32], order: &[Expr], stamp: u64) {
         Kind::Powi(..) => Code::Powi as u8,
         _ => Code::Select as u8,
     };
-    // Ties keep the topological order (`ops` is sorted), as a stable sort would.
-    ops.sort_unstable_by_key(|&k| (level[k as usize], code(&order[k as usize]), k));
+    // Ties keep the topological order (`ops` is sorted), as a stable sort would. Packed keys:
+    // sorting integers is much cheaper than comparing tuples that look into the nodes.
+    let mut keys: Vec<u128> = ops
+        .iter()
+        .map(|&k| {
+            let (l, c) = (level[k as usize], code(&order[k as usize]));
+            (u128::from(l) << 64) | (u128::from(c) << 32) | u128::from(k)
+        })
+        .collect();
+    keys.sort_unstable();
+    for (o, key) in ops.iter_mut().zip(&keys) {
+        *o = *key as u32;
+    }
 }
 
 /// The interpreter loop.
