@@ -654,9 +654,12 @@ fn plan_instructions(ops: &[u32], order: &[Expr], stamp: u64, pinned: &[bool]) -
 fn schedule(ops: &mut [u32], order: &[Expr], stamp: u64) {
     // Level 0 for constants and symbols (never written: they are not in `ops`).
     let mut level: Vec<u32> = vec![0; order.len()];
+    let mut code: Vec<u8> = vec![0; order.len()];
     let mut is_op = vec![false; order.len()];
+    let mut max_level = 0;
     for &k in ops.iter() {
-        let l = order[k as usize]
+        let e = &order[k as usize];
+        let l = e
             .children()
             .map(|c| {
                 let i = c.ix(stamp);
@@ -669,27 +672,42 @@ fn schedule(ops: &mut [u32], order: &[Expr], stamp: u64) {
             .max()
             .unwrap_or(0);
         level[k as usize] = l;
+        max_level = max_level.max(l);
         is_op[k as usize] = true;
+        code[k as usize] = match e.kind() {
+            Kind::Unary(op, _) => code_un(*op) as u8,
+            Kind::Binary(op, _, _) => code_bin(*op) as u8,
+            Kind::Powi(..) => Code::Powi as u8,
+            _ => Code::Select as u8,
+        };
     }
-    let code = |e: &Expr| match e.kind() {
-        Kind::Unary(op, _) => code_un(*op) as u8,
-        Kind::Binary(op, _, _) => code_bin(*op) as u8,
-        Kind::Powi(..) => Code::Powi as u8,
-        _ => Code::Select as u8,
-    };
-    // Ties keep the topological order (`ops` is sorted), as a stable sort would. Packed keys:
-    // sorting integers is much cheaper than comparing tuples that look into the nodes.
-    let mut keys: Vec<u128> = ops
-        .iter()
-        .map(|&k| {
-            let (l, c) = (level[k as usize], code(&order[k as usize]));
-            (u128::from(l) << 64) | (u128::from(c) << 32) | u128::from(k)
-        })
-        .collect();
-    keys.sort_unstable();
-    for (o, key) in ops.iter_mut().zip(&keys) {
-        *o = *key as u32;
+    // Sort by (level, code), ties in topological order (`ops` is sorted): a least-significant
+    // digit radix sort, two stable counting sorts, linear in the number of operations.
+    let by_code = counting_sort(ops, |k| usize::from(code[k as usize]), 256);
+    let by_level = counting_sort(
+        &by_code,
+        |k| level[k as usize] as usize,
+        max_level as usize + 1,
+    );
+    ops.copy_from_slice(&by_level);
+}
+
+/// Stable sort of `items` by `key(item) < n_keys`.
+fn counting_sort(items: &[u32], key: impl Fn(u32) -> usize, n_keys: usize) -> Vec<u32> {
+    let mut start = vec![0usize; n_keys + 1];
+    for &k in items {
+        start[key(k) + 1] += 1;
     }
+    for b in 0..n_keys {
+        start[b + 1] += start[b];
+    }
+    let mut out = vec![0; items.len()];
+    for &k in items {
+        let b = key(k);
+        out[start[b]] = k;
+        start[b] += 1;
+    }
+    out
 }
 
 /// The interpreter loop.
