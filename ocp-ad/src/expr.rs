@@ -9,6 +9,7 @@
 
 use crate::fx::FxMap as HashMap;
 use std::cell::{Cell, RefCell};
+use std::collections::hash_map::Entry;
 use std::fmt;
 use std::hash::{Hash, Hasher};
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -131,6 +132,8 @@ pub(crate) struct Node {
     pub(crate) kind: Kind,
     /// Traversal stamp of the last `topo_order` that visited this node (saves a hash set).
     mark: Cell<u64>,
+    /// Index of this node in the order of that traversal.
+    slot: Cell<u32>,
 }
 
 /// A handle to a node of a hash-consed expression DAG. Cloning is cheap (reference count).
@@ -180,6 +183,8 @@ thread_local! {
         RefCell::new(Interner { map: HashMap::with_hasher(crate::fx::FxBuild::new()), purge_at: 1 << 12 })
     };
     static NEXT_ID: Cell<u64> = const { Cell::new(1) };
+    /// The interned constants 0, 1 and -1.
+    static COMMON: [Expr; 3] = [0.0, 1.0, -1.0].map(|v| intern(Kind::Const(v)));
 }
 
 fn next_id() -> u64 {
@@ -230,28 +235,41 @@ fn intern(kind: Kind) -> Expr {
             id: next_id(),
             kind,
             mark: Cell::new(0),
+            slot: Cell::new(0),
         }));
     };
-    let found = INTERNER.with(|i| {
+    INTERNER.with(|i| {
         let mut i = i.borrow_mut();
-        if let Some(node) = i.map.get(&key).and_then(Weak::upgrade) {
-            return Err(node);
-        }
-        let node = Rc::new(Node {
-            id: next_id(),
-            kind,
-            mark: Cell::new(0),
-        });
-        i.map.insert(key, Rc::downgrade(&node));
+        let new_node = |kind| {
+            Rc::new(Node {
+                id: next_id(),
+                kind,
+                mark: Cell::new(0),
+                slot: Cell::new(0),
+            })
+        };
+        // One hash and probe whether the node exists or not; a dead entry is reused.
+        let node = match i.map.entry(key) {
+            Entry::Occupied(mut o) => {
+                if let Some(node) = o.get().upgrade() {
+                    return Expr(node);
+                }
+                let node = new_node(kind);
+                o.insert(Rc::downgrade(&node));
+                node
+            }
+            Entry::Vacant(v) => {
+                let node = new_node(kind);
+                v.insert(Rc::downgrade(&node));
+                node
+            }
+        };
         if i.map.len() > i.purge_at {
             i.map.retain(|_, w| w.strong_count() > 0);
             i.purge_at = (2 * i.map.len()).max(1 << 12);
         }
-        Ok(node)
-    });
-    match found {
-        Ok(node) | Err(node) => Expr(node),
-    }
+        Expr(node)
+    })
 }
 
 impl Expr {
@@ -269,7 +287,17 @@ impl Expr {
 
     /// A constant.
     pub fn constant(v: f64) -> Expr {
-        intern(Kind::Const(v))
+        // 0, 1 and -1 are built by every derivative sweep: skip the interner for them.
+        let bits = v.to_bits();
+        if bits == 0.0f64.to_bits() {
+            COMMON.with(|c| c[0].clone())
+        } else if bits == 1.0f64.to_bits() {
+            COMMON.with(|c| c[1].clone())
+        } else if bits == (-1.0f64).to_bits() {
+            COMMON.with(|c| c[2].clone())
+        } else {
+            intern(Kind::Const(v))
+        }
     }
 
     /// The unique id of the node (identity; stable while the node lives).
@@ -327,35 +355,59 @@ impl Expr {
 
     /// All nodes reachable from `roots`, children before parents (iterative post-order).
     pub(crate) fn topo_order(roots: &[Expr]) -> Vec<Expr> {
+        Expr::topo_order_stamped(roots).0
+    }
+
+    /// [`Expr::topo_order`] and the stamp of this traversal: until the next traversal that
+    /// visits a node, `node.pos(stamp)` is its index in the order, so that passes over the
+    /// order can index vectors instead of hashing node ids.
+    pub(crate) fn topo_order_stamped(roots: &[Expr]) -> (Vec<Expr>, u64) {
         // Ids are never reused, so a fresh id is a stamp no node carries yet.
         let stamp = next_id();
         let seen = |e: &Expr| e.0.mark.get() == stamp;
         let mut order = Vec::new();
-        let mut stack: Vec<(Expr, bool)> = Vec::new();
+        // References suffice: every node is kept alive by `roots` (no reference-count churn).
+        let mut stack: Vec<(&Expr, bool)> = Vec::with_capacity(64);
         for r in roots.iter().rev() {
-            stack.push((r.clone(), false));
+            stack.push((r, false));
         }
         while let Some((e, expanded)) = stack.pop() {
             if expanded {
-                order.push(e);
+                e.0.slot.set(order.len() as u32);
+                order.push(e.clone());
                 continue;
             }
-            if seen(&e) {
+            if seen(e) {
                 continue;
             }
             e.0.mark.set(stamp);
-            let ch: [Option<Expr>; 3] = {
-                let mut it = e.children();
-                [it.next().cloned(), it.next().cloned(), it.next().cloned()]
-            };
             stack.push((e, true));
+            let mut ch = [None; 3];
+            for (k, c) in e.children().enumerate() {
+                ch[k] = Some(c);
+            }
             for c in ch.into_iter().rev().flatten() {
-                if !seen(&c) {
+                if !seen(c) {
                     stack.push((c, false));
                 }
             }
         }
-        order
+        (order, stamp)
+    }
+
+    /// Index of this node in the order of the traversal `stamp` (see
+    /// [`Expr::topo_order_stamped`]), if that traversal visited it and no later one did.
+    #[inline]
+    pub(crate) fn pos(&self, stamp: u64) -> Option<usize> {
+        (self.0.mark.get() == stamp).then(|| self.0.slot.get() as usize)
+    }
+
+    /// Index of a node known to be in the order of traversal `stamp` (a child of a node of
+    /// that order); see [`Expr::pos`].
+    #[inline]
+    pub(crate) fn ix(&self, stamp: u64) -> usize {
+        debug_assert_eq!(self.0.mark.get(), stamp);
+        self.0.slot.get() as usize
     }
 
     /// Number of distinct nodes in the DAG of `roots`.
