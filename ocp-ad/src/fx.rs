@@ -1,7 +1,7 @@
 //! A fast non-cryptographic hasher for node ids and interner keys (the Fx hash of rustc):
 //! the maps of this crate are keyed by small integers, where SipHash dominates the cost.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
 #[derive(Default, Clone, Copy)]
@@ -49,10 +49,12 @@ impl Hasher for FxHasher {
     }
     #[inline]
     fn finish(&self) -> u64 {
-        self.hash
+        // The product's high bits are well mixed, its low bits only depend on the inputs' low
+        // bits; hashbrown takes the bucket from the low bits, and constants (f64 bits) differ
+        // mostly in their high bits, so bring those down (as rustc-hash 2 does).
+        self.hash.rotate_left(26)
     }
 }
 
 pub(crate) type FxBuild = BuildHasherDefault<FxHasher>;
 pub(crate) type FxMap<K, V> = HashMap<K, V, FxBuild>;
-pub(crate) type FxSet<K> = HashSet<K, FxBuild>;
