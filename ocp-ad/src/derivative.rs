@@ -182,7 +182,7 @@ fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Vec<(Expr, Expr)> {
 
 /// Which nodes of `order` (topological, traversal `stamp`) depend on some node of `wrt`,
 /// indexed by position.
-fn active_set(order: &[Expr], stamp: u64, wrt: &[Expr]) -> Vec<bool> {
+fn active_set(order: &[&Expr], stamp: u64, wrt: &[Expr]) -> Vec<bool> {
     let mut active = vec![false; order.len()];
     for x in wrt {
         if let Some(k) = x.pos(stamp) {
@@ -200,7 +200,7 @@ fn active_set(order: &[Expr], stamp: u64, wrt: &[Expr]) -> Vec<bool> {
 /// One reverse sweep over `order`, seeded with `(node, adjoint)` pairs; returns the adjoints
 /// by position.
 fn reverse_sweep(
-    order: &[Expr],
+    order: &[&Expr],
     stamp: u64,
     seeds: &[(Expr, Expr)],
     active: &[bool],
@@ -361,7 +361,7 @@ fn jacobian_rows(outputs: &[Expr], wrt: &[Expr], lower: bool) -> SparseExpr {
                 continue;
             };
             if !a.is_zero() {
-                for (child, p) in partials(&order[k], |c| active(c.ix(stamp))) {
+                for (child, p) in partials(order[k], |c| active(c.ix(stamp))) {
                     let m = child.ix(stamp);
                     if active(m) {
                         accumulate(&mut adj[m], &a * &p);

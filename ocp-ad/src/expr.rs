@@ -355,13 +355,18 @@ impl Expr {
 
     /// All nodes reachable from `roots`, children before parents (iterative post-order).
     pub(crate) fn topo_order(roots: &[Expr]) -> Vec<Expr> {
-        Expr::topo_order_stamped(roots).0
+        Expr::topo_order_stamped(roots)
+            .0
+            .into_iter()
+            .cloned()
+            .collect()
     }
 
     /// [`Expr::topo_order`] and the stamp of this traversal: until the next traversal that
     /// visits a node, `node.pos(stamp)` is its index in the order, so that passes over the
     /// order can index vectors instead of hashing node ids.
-    pub(crate) fn topo_order_stamped(roots: &[Expr]) -> (Vec<Expr>, u64) {
+    /// The nodes are borrowed from `roots` (no reference counting per node).
+    pub(crate) fn topo_order_stamped(roots: &[Expr]) -> (Vec<&Expr>, u64) {
         // Ids are never reused, so a fresh id is a stamp no node carries yet.
         let stamp = next_id();
         let seen = |e: &Expr| e.0.mark.get() == stamp;
@@ -374,7 +379,7 @@ impl Expr {
         while let Some((e, expanded)) = stack.pop() {
             if expanded {
                 e.0.slot.set(order.len() as u32);
-                order.push(e.clone());
+                order.push(e);
                 continue;
             }
             if seen(e) {

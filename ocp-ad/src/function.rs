@@ -531,7 +531,7 @@ struct Planned {
 /// Choose instructions for the scheduled operation nodes (positions in `order`), fusing
 /// `p * q ± c` and `c - p * q` into one instruction when the product has no other use (fewer
 /// dispatches, same rounding: the fused instructions still round the product).
-fn plan_instructions(ops: &[u32], order: &[Expr], stamp: u64, pinned: &[bool]) -> Vec<Planned> {
+fn plan_instructions(ops: &[u32], order: &[&Expr], stamp: u64, pinned: &[bool]) -> Vec<Planned> {
     const NONE: u32 = u32::MAX;
     let ix = |e: &Expr| e.ix(stamp) as u32;
     let mut uses: Vec<u32> = vec![0; order.len()];
@@ -651,7 +651,7 @@ fn plan_instructions(ops: &[u32], order: &[Expr], stamp: u64, pinned: &[bool]) -
 /// makes the interpreter's dispatch branch predictable: sort by (level, operation) where the
 /// level of a node is one more than the highest level of its operands (a valid topological
 /// order, since operands have strictly lower levels). `ops` are positions in `order`, sorted.
-fn schedule(ops: &mut [u32], order: &[Expr], stamp: u64) {
+fn schedule(ops: &mut [u32], order: &[&Expr], stamp: u64) {
     // Level 0 for constants and symbols (never written: they are not in `ops`).
     let mut level: Vec<u32> = vec![0; order.len()];
     let mut code: Vec<u8> = vec![0; order.len()];
