@@ -195,17 +195,25 @@ fn next_id() -> u64 {
     })
 }
 
+/// Moves the children out of `kind` (leaving `Dead`); those this node owned alone go on
+/// `stack` (they die next), the others are released here, so a node whose children outlive
+/// it allocates nothing.
 fn take_children(kind: &mut Kind, stack: &mut Vec<Expr>) {
+    let mut keep = |e: Expr| {
+        if Rc::strong_count(&e.0) == 1 {
+            stack.push(e);
+        }
+    };
     match std::mem::replace(kind, Kind::Dead) {
-        Kind::Unary(_, a) | Kind::Powi(a, _) => stack.push(a),
+        Kind::Unary(_, a) | Kind::Powi(a, _) => keep(a),
         Kind::Binary(_, a, b) => {
-            stack.push(a);
-            stack.push(b);
+            keep(a);
+            keep(b);
         }
         Kind::Select(c, a, b) => {
-            stack.push(c);
-            stack.push(a);
-            stack.push(b);
+            keep(c);
+            keep(a);
+            keep(b);
         }
         Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => {}
     }
