@@ -61,17 +61,44 @@ impl SparseExpr {
     }
 }
 
+/// The local partials of one node: at most two (no operation has more differentiable
+/// operands), kept inline, since a sweep computes them for every node it visits.
+#[derive(Default)]
+struct Partials {
+    items: [Option<(Expr, Expr)>; 2],
+}
+
+impl Partials {
+    fn of(child: Expr, d: Expr) -> Partials {
+        Partials {
+            items: [Some((child, d)), None],
+        }
+    }
+    fn push(&mut self, x: (Expr, Expr)) {
+        let slot = if self.items[0].is_none() { 0 } else { 1 };
+        self.items[slot] = Some(x);
+    }
+}
+
+impl IntoIterator for Partials {
+    type Item = (Expr, Expr);
+    type IntoIter = std::iter::Flatten<std::array::IntoIter<Option<(Expr, Expr)>, 2>>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.items.into_iter().flatten()
+    }
+}
+
 /// Local partial derivatives `∂e/∂child` of one node, for the children where `need` holds
 /// (children may repeat, e.g. `a * a`). Skipping the others avoids building expressions that
 /// would be thrown away.
-fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Vec<(Expr, Expr)> {
+fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Partials {
     let one = || Expr::constant(1.0);
     let zero = || Expr::constant(0.0);
     match e.kind() {
-        Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => vec![],
+        Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => Partials::default(),
         Kind::Unary(op, a) => {
             if !need(a) {
-                return vec![];
+                return Partials::default();
             }
             let d = match op {
                 UnOp::Neg => Expr::constant(-1.0),
@@ -88,24 +115,24 @@ fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Vec<(Expr, Expr)> {
                 UnOp::Ln => 1.0 / a,
                 UnOp::Sqrt => 0.5 / e,
                 UnOp::Abs => a.sign(),
-                UnOp::Sign => return vec![],
+                UnOp::Sign => return Partials::default(),
             };
-            vec![(a.clone(), d)]
+            Partials::of(a.clone(), d)
         }
         Kind::Powi(a, n) => {
             if !need(a) {
-                return vec![];
+                return Partials::default();
             }
             let nf = f64::from(*n);
             let d = match n.checked_sub(1) {
                 Some(m) => nf * a.powi(m),
                 None => nf * a.powf(nf - 1.0), // n = i32::MIN
             };
-            vec![(a.clone(), d)]
+            Partials::of(a.clone(), d)
         }
         Kind::Binary(op, a, b) => {
             let (na, nb) = (need(a), need(b));
-            let mut v = Vec::with_capacity(2);
+            let mut v = Partials::default();
             match op {
                 BinOp::Add | BinOp::Sub => {
                     if na {
@@ -168,7 +195,7 @@ fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Vec<(Expr, Expr)> {
             v
         }
         Kind::Select(c, a, b) => {
-            let mut v = Vec::with_capacity(2);
+            let mut v = Partials::default();
             if need(a) {
                 v.push((a.clone(), Expr::select(c, &one(), &zero())));
             }
