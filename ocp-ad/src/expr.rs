@@ -195,17 +195,25 @@ fn next_id() -> u64 {
     })
 }
 
+/// Moves the children out of `kind` (leaving `Dead`); those this node owned alone go on
+/// `stack` (they die next), the others are released here, so a node whose children outlive
+/// it allocates nothing.
 fn take_children(kind: &mut Kind, stack: &mut Vec<Expr>) {
+    let mut keep = |e: Expr| {
+        if Rc::strong_count(&e.0) == 1 {
+            stack.push(e);
+        }
+    };
     match std::mem::replace(kind, Kind::Dead) {
-        Kind::Unary(_, a) | Kind::Powi(a, _) => stack.push(a),
+        Kind::Unary(_, a) | Kind::Powi(a, _) => keep(a),
         Kind::Binary(_, a, b) => {
-            stack.push(a);
-            stack.push(b);
+            keep(a);
+            keep(b);
         }
         Kind::Select(c, a, b) => {
-            stack.push(c);
-            stack.push(a);
-            stack.push(b);
+            keep(c);
+            keep(a);
+            keep(b);
         }
         Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => {}
     }
@@ -355,13 +363,18 @@ impl Expr {
 
     /// All nodes reachable from `roots`, children before parents (iterative post-order).
     pub(crate) fn topo_order(roots: &[Expr]) -> Vec<Expr> {
-        Expr::topo_order_stamped(roots).0
+        Expr::topo_order_stamped(roots)
+            .0
+            .into_iter()
+            .cloned()
+            .collect()
     }
 
     /// [`Expr::topo_order`] and the stamp of this traversal: until the next traversal that
     /// visits a node, `node.pos(stamp)` is its index in the order, so that passes over the
     /// order can index vectors instead of hashing node ids.
-    pub(crate) fn topo_order_stamped(roots: &[Expr]) -> (Vec<Expr>, u64) {
+    /// The nodes are borrowed from `roots` (no reference counting per node).
+    pub(crate) fn topo_order_stamped(roots: &[Expr]) -> (Vec<&Expr>, u64) {
         // Ids are never reused, so a fresh id is a stamp no node carries yet.
         let stamp = next_id();
         let seen = |e: &Expr| e.0.mark.get() == stamp;
@@ -374,7 +387,7 @@ impl Expr {
         while let Some((e, expanded)) = stack.pop() {
             if expanded {
                 e.0.slot.set(order.len() as u32);
-                order.push(e.clone());
+                order.push(e);
                 continue;
             }
             if seen(e) {
