@@ -407,6 +407,26 @@ pub fn rk45(
     Some((x, steps))
 }
 
+/// The barycentric interpolant through the Chebyshev–Lobatto points `s` (ascending, on
+/// `[0, 1]`) of `values` at `x`, with the weights `(-1)^j`, halved at the ends (5.21).
+fn barycentric_cgl(s: &[f64], values: &[f64], x: f64) -> f64 {
+    let n = s.len().min(values.len());
+    let (mut num, mut den) = (0.0, 0.0);
+    for j in 0..n {
+        if x == s[j] {
+            return values[j];
+        }
+        let mut w = if j % 2 == 0 { 1.0 } else { -1.0 };
+        if j == 0 || j + 1 == n {
+            w *= 0.5;
+        }
+        let c = w / (x - s[j]);
+        num += c * values[j];
+        den += c;
+    }
+    num / den
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -429,24 +449,4 @@ mod tests {
         assert!((x[1] + 10f64.sin()).abs() < 1e-8);
         assert!(steps < 2000);
     }
-}
-
-/// The barycentric interpolant through the Chebyshev–Lobatto points `s` (ascending, on
-/// `[0, 1]`) of `values` at `x`, with the weights `(-1)^j`, halved at the ends (5.21).
-fn barycentric_cgl(s: &[f64], values: &[f64], x: f64) -> f64 {
-    let n = s.len().min(values.len());
-    let (mut num, mut den) = (0.0, 0.0);
-    for j in 0..n {
-        if x == s[j] {
-            return values[j];
-        }
-        let mut w = if j % 2 == 0 { 1.0 } else { -1.0 };
-        if j == 0 || j + 1 == n {
-            w *= 0.5;
-        }
-        let c = w / (x - s[j]);
-        num += c * values[j];
-        den += c;
-    }
-    num / den
 }
