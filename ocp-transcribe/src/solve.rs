@@ -73,6 +73,11 @@ pub struct SolverOptions {
     /// violation is at most `max(tolerance, bound_tolerance * scale)`. 0 (the default): the
     /// absolute `tolerance` alone. The reported violations are the raw ones either way.
     pub bound_tolerance: f64,
+    /// Accepted dense violation of particular path constraints, instead of `tolerance`: each
+    /// `(prefix, tol)` applies `tol` (absolute, in the constraint's units) to the path
+    /// constraints whose name starts with `prefix` (the first match wins), e.g. 1 % of a limit
+    /// for a constraint that is a scaled rate. Empty (the default): `tolerance` for all.
+    pub path_tolerances: Vec<(String, f64)>,
     /// Barrier parameter at the start of the warm-started re-solves of the refinement loop
     /// (the previous iterate is nearly optimal: a large `mu` would only push it away).
     pub refine_mu_init: f64,
@@ -112,6 +117,7 @@ impl Default for SolverOptions {
             refine: false,
             tolerance: 1e-6,
             bound_tolerance: 0.0,
+            path_tolerances: Vec::new(),
             refine_mu_init: 1e-5,
             max_rounds: 8,
             points_per_round: 64,
@@ -346,7 +352,7 @@ fn excess(model: &Model, ver: &Verification, sim: &Simulator, opts: &SolverOptio
     for (i, w) in ver.worst.iter().enumerate() {
         let allowed = match i.checked_sub(sim.path_index.len()) {
             Some(b) => bound_allowance(opts, bounded.get(b).map(|v| v.1)),
-            None => opts.tolerance,
+            None => path_allowance(model, opts, sim.path_index.get(i).copied()),
         };
         worst = worst.max(w.violation / allowed);
     }
@@ -361,6 +367,17 @@ fn excess(model: &Model, ver: &Verification, sim: &Simulator, opts: &SolverOptio
 fn bound_allowance(opts: &SolverOptions, var: Option<&ocp_core::Variable>) -> f64 {
     let rel = var.map_or(0.0, |v| opts.bound_tolerance * v.scale.abs());
     opts.tolerance.max(rel)
+}
+
+/// Accepted dense violation of path constraint `c` (see [`SolverOptions::path_tolerances`]).
+fn path_allowance(model: &Model, opts: &SolverOptions, c: Option<usize>) -> f64 {
+    c.and_then(|c| model.path.get(c))
+        .and_then(|p| {
+            opts.path_tolerances
+                .iter()
+                .find(|(prefix, _)| p.name.starts_with(prefix.as_str()))
+        })
+        .map_or(opts.tolerance, |&(_, tol)| tol)
 }
 
 /// Grid variables with a finite bound, with their index in the grid layout.
@@ -789,7 +806,7 @@ fn worst_samples(
     for (i, v) in viol.iter().enumerate() {
         let allowed = match i.checked_sub(nc) {
             Some(b) => bound_allowance(opts, Some(bounded[b].1)),
-            None => opts.tolerance,
+            None => path_allowance(model, opts, Some(sim.path_index[i])),
         };
         // Local maxima above the accepted level, strictly inside (the ends are knots): the
         // worst of each grid interval (the others of the same bump move once it is imposed),

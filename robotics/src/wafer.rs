@@ -9,7 +9,7 @@
 
 use ocp_ad::Expr;
 use ocp_core::{Guess, Ocp};
-use ocp_transcribe::OcpSolution;
+use ocp_transcribe::{OcpSolution, SolverOptions};
 use serde::Serialize;
 
 use crate::error::RoboticsError;
@@ -17,6 +17,25 @@ use crate::models::{
     wafer_acceleration, wafer_robot, wafer_spheres, WAFER_LIMITS, WAFER_PORT_LEFT,
     WAFER_PORT_LOWER, WAFER_PORT_RIGHT,
 };
+
+/// Options of the verified solve (the `thesis` command's default): check points until, on the
+/// dense samples, the joint rates and the wafer acceleration exceed their Table 5.1 limits by
+/// at most 1 % (the check allows 2 %: the margin covers the coarser sampling here), and
+/// the sphere constraints are violated by at most 1e-3 of squared distance (about 1 mm,
+/// inside the clearance ε = 5 mm). `refine = false`: the raw transcription.
+pub fn wafer_options(refine: bool) -> SolverOptions {
+    SolverOptions {
+        refine,
+        tolerance: 1e-3,
+        // The rates are scaled by their limits.
+        bound_tolerance: 0.01,
+        path_tolerances: vec![(
+            "wafer acceleration".to_string(),
+            0.01 * WAFER_LIMITS.wafer_acceleration,
+        )],
+        ..Default::default()
+    }
+}
 
 /// The thesis's test cases: 1 to the right port, 2 to the left, both from the lower port.
 pub fn wafer_case(case: u8) -> Result<([f64; 3], [f64; 3]), RoboticsError> {

@@ -12,30 +12,21 @@ use std::time::Instant;
 use ocp_core::Ocp;
 use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
 use robotics::sixaxis::{sixaxis_middle, sixaxis_ocp, Init, SixAxisSettings};
-use robotics::wafer::{wafer_case, wafer_ocp};
+use robotics::wafer::{wafer_case, wafer_ocp, wafer_options};
 
-/// Best of `reps` end-to-end solves (model construction included) and the last solution,
-/// with the settings of the `thesis` command (`bound_tolerance`: relative to the variables'
-/// scales, 1 % for the wafer robot, whose rates are scaled by their limits).
+/// Best of `reps` end-to-end solves (model construction included) and the last solution.
 fn time(
     reps: usize,
     make: &dyn Fn() -> Ocp,
     knots: usize,
-    refine: bool,
-    bound_tolerance: f64,
+    opts: &SolverOptions,
 ) -> (f64, OcpSolution) {
-    let opts = SolverOptions {
-        refine,
-        tolerance: 1e-3,
-        bound_tolerance,
-        ..Default::default()
-    };
     let mut best = f64::INFINITY;
     let mut last = None;
     for _ in 0..reps {
         let t = Instant::now();
         let ocp = make();
-        let sol = match ocp.solve(&Transcription::chebyshev_lobatto(knots), &opts) {
+        let sol = match ocp.solve(&Transcription::chebyshev_lobatto(knots), opts) {
             Ok(s) => s,
             Err(e) => panic!("solve failed: {e}"),
         };
@@ -88,18 +79,24 @@ fn main() {
         .expect("6-axis model")
         .ocp
     };
-    let (base, sol) = time(reps, &wafer(1), 20, false, 0.01);
+    let (base, sol) = time(reps, &wafer(1), 20, &wafer_options(false));
     report("wafer 1 raw (baseline)", base, &sol, base);
     for case in [1u8, 2] {
         if case == 2 {
-            let (b, s) = time(reps, &wafer(2), 20, false, 0.01);
+            let (b, s) = time(reps, &wafer(2), 20, &wafer_options(false));
             report("wafer 2 raw", b, &s, base);
         }
-        let (b, s) = time(reps, &wafer(case), 20, true, 0.01);
+        let (b, s) = time(reps, &wafer(case), 20, &wafer_options(true));
         report(&format!("wafer {case} verified"), b, &s, base);
     }
-    let (b, s) = time(reps.min(3), &six, 12, false, 0.0);
+    // The sixaxis runs with the absolute tolerance 1e-3 only (as the bench always did).
+    let six_opts = |refine| SolverOptions {
+        refine,
+        tolerance: 1e-3,
+        ..Default::default()
+    };
+    let (b, s) = time(reps.min(3), &six, 12, &six_opts(false));
     report("sixaxis 12/0.3 raw", b, &s, base);
-    let (b, s) = time(reps.min(3), &six, 12, true, 0.0);
+    let (b, s) = time(reps.min(3), &six, 12, &six_opts(true));
     report("sixaxis 12/0.3 verified", b, &s, base);
 }

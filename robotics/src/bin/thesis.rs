@@ -19,7 +19,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand};
-use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
+use ocp_transcribe::{OcpSolution, Solve, Transcription};
 use robotics::models::m16ib20_spheres;
 use robotics::models::{wafer_robot, wafer_spheres, WAFER_LIMITS, WAFER_LINKS};
 use robotics::pvd::wafer_baseline;
@@ -177,17 +177,7 @@ fn run_wafer(case: u8, knots: usize, margin: f64, refine: bool) -> Result<WaferR
     let t = Instant::now();
     let (q0, qf) = wafer_case(case).map_err(|e| e.to_string())?;
     let w = wafer_ocp(q0, qf, margin).map_err(|e| e.to_string())?;
-    // Verified safe by default: check points until, on the dense samples, the joint rates
-    // exceed their Table 5.1 limits by at most 1 % (the variables are scaled by their limits;
-    // the check allows 2 %) and the path constraints are violated by at most 1e-3 in
-    // their units (0.1 % of the wafer limit, about 1 mm of squared distance, inside the
-    // clearance ε = 5 mm).
-    let opts = SolverOptions {
-        refine,
-        tolerance: 1e-3,
-        bound_tolerance: 0.01,
-        ..Default::default()
-    };
+    let opts = robotics::wafer::wafer_options(refine);
     let sol = w
         .ocp
         .solve(&Transcription::chebyshev_lobatto(knots), &opts)
