@@ -9,6 +9,7 @@
 //! values with precomputed coefficients; nothing of size "whole NLP" is ever built symbolically.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 use std::time::Instant;
 
 use ocp_ad::{Expr, Function, SparseFunction, Workspace};
@@ -17,6 +18,31 @@ use ocp_nlp::{EvalError, EvalResult, NlpProblem};
 
 use crate::error::TranscribeError;
 use crate::grid::Grid;
+
+/// A fast hasher for the `(row, col)` keys of the pattern maps (the default SipHash dominated
+/// the build of NLPs with many check points, whose interpolation rows give dense blocks).
+#[derive(Default)]
+struct PairHasher(u64);
+
+impl Hasher for PairHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+}
+
+/// Map from a `(row, col)` pattern entry to its index.
+type PairMap = HashMap<(usize, usize), usize, BuildHasherDefault<PairHasher>>;
 
 /// An affine input `offset + sum_k c_k x[col_k]`.
 #[derive(Debug, Clone, Default)]
@@ -650,7 +676,7 @@ impl TranscribedNlp {
         }
 
         // Patterns and scatter maps.
-        let mut jac_index: HashMap<(usize, usize), usize> = HashMap::new();
+        let mut jac_index = PairMap::default();
         let mut jac_pattern = Vec::new();
         let mut jac_idx = |r: usize, c: usize, pat: &mut Vec<(usize, usize)>| -> usize {
             *jac_index.entry((r, c)).or_insert_with(|| {
@@ -662,7 +688,7 @@ impl TranscribedNlp {
             .iter()
             .map(|&(r, c, _)| jac_idx(r, c, &mut jac_pattern))
             .collect();
-        let mut hess_index: HashMap<(usize, usize), usize> = HashMap::new();
+        let mut hess_index = PairMap::default();
         let mut hess_pattern = Vec::new();
         let mut built = Vec::with_capacity(instances.len());
         let (mut val_at, mut jac_at) = (0, 0);
