@@ -82,6 +82,46 @@ fn bound_tolerance_relative_to_the_scale_accepts_small_overshoots_in_fewer_round
 }
 
 #[test]
+fn path_tolerances_apply_to_the_named_path_constraints_only() {
+    // The jerk is a path constraint here (`der(a)`, named "jerk_limit"), where `tolerance`
+    // or a matching `path_tolerances` entry applies.
+    let m = model("double_integrator_der.toml");
+    let tr = Transcription::chebyshev_lobatto(20);
+    let strict = SolverOptions {
+        refine: true,
+        tolerance: 1e-3,
+        ..SolverOptions::default()
+    };
+    let other = SolverOptions {
+        path_tolerances: vec![("no such constraint".into(), 0.02)],
+        ..strict.clone()
+    };
+    let loose = SolverOptions {
+        path_tolerances: vec![("jerk".into(), 0.02)],
+        ..strict.clone()
+    };
+    let a = solve(&m, &tr, &strict).unwrap();
+    let o = solve(&m, &tr, &other).unwrap();
+    let b = solve(&m, &tr, &loose).unwrap();
+    assert!(a.status.is_success() && o.status.is_success() && b.status.is_success());
+    assert!(a.verification.max_violation_dense <= 1e-3, "{:?}", a.rounds);
+    // A prefix that names nothing changes nothing.
+    assert_eq!(o.check_points.len(), a.check_points.len());
+    assert_eq!(o.iterations, a.iterations);
+    // 2 % of |jerk| <= 1 accepted: met, in at most as many rounds, but not the strict level
+    // (or the loose stop would be pointless).
+    let v = b.verification.max_violation_dense;
+    assert!(v <= 0.02, "{:?}", b.rounds);
+    assert!(
+        b.rounds.len() <= a.rounds.len(),
+        "{:?} vs {:?}",
+        b.rounds,
+        a.rounds
+    );
+    assert!(b.check_points.len() < a.check_points.len() || v > 1e-3);
+}
+
+#[test]
 fn uniform_check_points_are_imposed_from_the_start() {
     let m = model("bryson_denham.toml");
     let tr = Transcription::chebyshev_lobatto(16);
