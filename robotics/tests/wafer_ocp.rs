@@ -131,3 +131,40 @@ fn verified_wafer_solution_is_safe_between_knots() {
     assert!(r.peak.joint_jerk_ratio > 1.05, "{:?}", r.peak);
     assert!(sol.tf >= raw.tf - 1e-9);
 }
+
+/// The `thesis` command's options (`wafer_options`: 1 % of every limit, the wafer acceleration
+/// included, as the stopping rule) on both cases: the independent dense check still finds every
+/// limit met within 2 % and at most 1 mm into any sphere.
+#[test]
+fn thesis_options_give_verified_wafer_solutions() {
+    use ocp_transcribe::{Solve, Transcription};
+    use robotics::wafer::{check_solution, wafer_options};
+    for case in [1u8, 2] {
+        let (q0, qf) = wafer_case(case).unwrap();
+        let w = wafer_ocp(q0, qf, 0.0).unwrap();
+        let sol = w
+            .ocp
+            .solve(&Transcription::chebyshev_lobatto(20), &wafer_options(true))
+            .unwrap();
+        assert!(sol.status.is_success(), "case {case}: {:?}", sol.status);
+        let c = check_solution(&sol, 4000).unwrap();
+        let p = c.peak;
+        for v in [
+            p.joint_velocity_ratio,
+            p.joint_acceleration_ratio,
+            p.joint_jerk_ratio,
+            p.wafer_acceleration_ratio,
+        ] {
+            assert!(v <= 1.02, "case {case}: {p:?}");
+        }
+        assert!(
+            c.min_clearance_m >= -1e-3,
+            "case {case}: {}",
+            c.min_clearance_m
+        );
+        assert!(
+            sol.rounds.len() > 1,
+            "case {case}: the raw solution is not safe"
+        );
+    }
+}
