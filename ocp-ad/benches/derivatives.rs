@@ -224,35 +224,6 @@ fn forward_dynamics(q: &[Expr], qd: &[Expr], tau: &[Expr]) -> Vec<Expr> {
     x
 }
 
-/// A clock for one phase: the thread's on-CPU time from `/proc/thread-self/schedstat` where
-/// available (the machine is shared: time spent descheduled is not the code's), else wall time.
-#[derive(Clone, Copy)]
-struct Clock {
-    wall: Instant,
-    cpu: Option<u64>,
-}
-
-fn cpu_ns() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    s.split_whitespace().next()?.parse().ok()
-}
-
-impl Clock {
-    fn now() -> Clock {
-        Clock {
-            wall: Instant::now(),
-            cpu: cpu_ns(),
-        }
-    }
-    /// Seconds since `now()`.
-    fn elapsed(&self) -> f64 {
-        match (self.cpu, cpu_ns()) {
-            (Some(a), Some(b)) => (b - a) as f64 * 1e-9,
-            _ => self.wall.elapsed().as_secs_f64(),
-        }
-    }
-}
-
 /// Minimum over `runs` of each phase, in seconds.
 #[derive(Default, Clone, Copy)]
 struct Phases {
@@ -293,40 +264,40 @@ fn run(name: &str, runs: usize, make: impl Fn() -> (Vec<Expr>, Vec<Expr>)) -> (P
     };
     let mut sizes = None;
     for _ in 0..runs {
-        let t = Clock::now();
+        let t = Instant::now();
         let (x, y) = make();
-        min_into(&mut p.build, t.elapsed());
+        min_into(&mut p.build, t.elapsed().as_secs_f64());
 
-        let t = Clock::now();
+        let t = Instant::now();
         let f = Function::new(name, &x, &y).expect("compiles");
-        min_into(&mut p.compile, t.elapsed());
+        min_into(&mut p.compile, t.elapsed().as_secs_f64());
 
-        let t = Clock::now();
+        let t = Instant::now();
         let j = ocp_ad::jacobian(&y, &x);
-        min_into(&mut p.sym_jac, t.elapsed());
-        let t = Clock::now();
+        min_into(&mut p.sym_jac, t.elapsed().as_secs_f64());
+        let t = Instant::now();
         let jf = Function::new("jac", &x, &j.values()).expect("compiles");
-        min_into(&mut p.sym_jac_compile, t.elapsed());
+        min_into(&mut p.sym_jac_compile, t.elapsed().as_secs_f64());
         drop((j, jf));
 
         let w = Expr::symbols("w", y.len());
         let l: Expr = y.iter().zip(&w).map(|(yk, wk)| yk * wk).sum();
-        let t = Clock::now();
+        let t = Instant::now();
         let h = ocp_ad::hessian(&l, &x);
-        min_into(&mut p.sym_hess, t.elapsed());
+        min_into(&mut p.sym_hess, t.elapsed().as_secs_f64());
         let inputs: Vec<Expr> = x.iter().chain(&w).cloned().collect();
-        let t = Clock::now();
+        let t = Instant::now();
         let hf = Function::new("hess", &inputs, &h.values()).expect("compiles");
-        min_into(&mut p.sym_hess_compile, t.elapsed());
+        min_into(&mut p.sym_hess_compile, t.elapsed().as_secs_f64());
         drop((h, hf, l, w));
         drop((x, y));
 
-        let t = Clock::now();
+        let t = Instant::now();
         let jac = f.jacobian().expect("jacobian");
-        min_into(&mut p.fn_jac, t.elapsed());
-        let t = Clock::now();
+        min_into(&mut p.fn_jac, t.elapsed().as_secs_f64());
+        let t = Instant::now();
         let hess = f.hessian_of_weighted_sum().expect("hessian");
-        min_into(&mut p.fn_hess, t.elapsed());
+        min_into(&mut p.fn_hess, t.elapsed().as_secs_f64());
         sizes = Some(Sizes {
             f: f.n_instructions(),
             jac_nnz: jac.pattern.nnz(),
