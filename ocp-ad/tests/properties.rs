@@ -10,7 +10,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the matrix notation
 
-use ocp_ad::{gradient, jacobian, Dual, Expr, Function, HyperDual, Scalar};
+use ocp_ad::{gradient, hessian, jacobian, Dual, Expr, Function, HyperDual, Scalar};
 use proptest::prelude::*;
 
 #[derive(Clone, Debug)]
@@ -279,6 +279,28 @@ proptest! {
         }
         // Derivative graphs are hash-consed too.
         prop_assert_eq!(gradient(&a[a.len() - 1], &syms), gradient(&b[b.len() - 1], &syms));
+    }
+
+    #[test]
+    fn hessian_rows_pruned_to_the_lower_triangle_are_the_full_sweep_entries((r, x) in recipe()) {
+        // `hessian` sweeps row i only over nodes that reach x_0..x_i; the entries must be the
+        // very nodes a full reverse sweep of the gradient gives (hash-consing: same node).
+        let (squash, _) = prepare(&r, &x);
+        let syms = Expr::symbols("x", r.n_in);
+        let y = outputs_of(&r, &syms, &squash);
+        let w = Expr::symbols("w", y.len());
+        let l: Expr = y.iter().zip(&w).map(|(yk, wk)| yk * wk).sum();
+        // Keep the gradient alive, so that `hessian` builds on the same nodes (ids order the
+        // operands of commutative operations, so rebuilt nodes could differ in form).
+        let g = gradient(&l, &syms);
+        let h = hessian(&l, &syms);
+        let full = jacobian(&g, &syms);
+        let lower: Vec<_> = full.entries.iter().filter(|e| e.0 >= e.1).cloned().collect();
+        prop_assert_eq!(h.entries.len(), lower.len());
+        for (p, q) in h.entries.iter().zip(&lower) {
+            prop_assert_eq!((p.0, p.1), (q.0, q.1));
+            prop_assert_eq!(&p.2, &q.2);
+        }
     }
 }
 
