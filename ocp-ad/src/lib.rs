@@ -16,7 +16,8 @@
 //!   propagates tangents `ẋ_v = Σ_c ∂v/∂c ẋ_c` the other way). A Jacobian takes one reverse
 //!   sweep per output row over that row's sub-DAG, or one forward sweep per column over that
 //!   variable's forward cone when there are fewer columns than rows. The Hessian of `f` is the
-//!   Jacobian of the gradient graph `∇f` (reverse over reverse), lower triangle only. Only
+//!   Jacobian of the gradient graph `∇f` (reverse over reverse), lower triangle only: the
+//!   sweep of row `i` visits only the nodes that depend on some of `x_0..x_i`. Only
 //!   paths that exist create entries and zeros are folded away, so the sparsity pattern is
 //!   exactly the structural one.
 //!   [`Function::jacobian`] and [`Function::hessian_of_weighted_sum`] give compiled
