@@ -531,20 +531,37 @@ pub struct IteeRun {
     pub robust_sol: ocp_transcribe::OcpSolution,
 }
 
-/// Solver options of the ITEE problems.
+/// NLP tolerance of the nominal ITEE problem, on the objective scaled by
+/// [`ITEE_OBJ_SCALING`].
+pub const ITEE_NLP_TOL: f64 = 1e-4;
+
+/// Factor on the ITEE cost (`obj_scaling_factor`): J ~ 1e-2 against constraint rows of order
+/// 1 leaves the cost's gradient far below the solver's scaling target, so the unscaled solve
+/// crawls at mu 1e-7 with a nearly singular step (measured at N+1 = 15: tol 1e-6, 228
+/// iterations; x 1000 and tol 1e-4: 100 iterations, J 0.035% lower, i.e. closer to the
+/// optimum with check points; x 100 at tol 1e-4: 116, x 300: 167).
+pub const ITEE_OBJ_SCALING: f64 = 1000.0;
+
+/// Solver options of the nominal ITEE problem: check points only (the thesis's N+1 = 15 is
+/// the problem), NLP tolerance [`ITEE_NLP_TOL`] on the cost scaled by [`ITEE_OBJ_SCALING`].
 pub fn itee_options() -> ocp_transcribe::SolverOptions {
     ocp_transcribe::SolverOptions {
         refine: true,
         tolerance: 1e-3,
-        // The NLP to 1e-6 (the dense verification to 1e-3 is the check that matters): the
-        // default 1e-8 costs ~600 more iterations for the 4th digit of J.
         nlp: ocp_nlp::Options {
-            tol: 1e-6,
+            tol: ITEE_NLP_TOL,
+            acceptable_tol: ocp_nlp::Options::default().acceptable_tol.max(ITEE_NLP_TOL),
+            obj_scaling_factor: ITEE_OBJ_SCALING,
             ..Default::default()
         },
-        // The refinement re-solves from mu 1e-3 (measured at N+1 = 15: 228 iterations over
-        // 4 rounds; the transcription's default 1e-5 takes 412 over 6, 0.1 takes 247).
+        // The refinement re-solves from mu 1e-3 (measured at N+1 = 15 with the unscaled cost:
+        // 228 iterations over 4 rounds; the transcription's default 1e-5 took 412 over 6; with
+        // the scaled cost 1e-4 took 122 against 100, and 1e-5 went on to 53 knots).
         refine_mu_init: 1e-3,
+        // More knots only when check points stall: measured, a round whose dense violation
+        // rose a little moved the scaled solve to 23, 35, then 53 knots (J 8.8e-3 there, 66 s)
+        // -- a different problem. The check points alone meet the verification.
+        mesh_refinement: false,
         ..Default::default()
     }
 }
@@ -553,8 +570,28 @@ pub fn itee_options() -> ocp_transcribe::SolverOptions {
 pub fn itee_options_tol(tol: f64) -> ocp_transcribe::SolverOptions {
     let mut o = itee_options();
     o.nlp.tol = tol;
-    o.nlp.acceptable_tol = o.nlp.acceptable_tol.max(tol);
+    o.nlp.acceptable_tol = ocp_nlp::Options::default().acceptable_tol.max(tol);
     o
+}
+
+/// Solver options of the robust ITEE problem (the cost unscaled: J ~ 0.25 with the tail
+/// costs; mesh refinement allowed), NLP tolerance [`ROBUST_NLP_TOL`], dense verification
+/// [`ROBUST_DENSE_FACTOR`] samples per knot.
+pub fn robust_options() -> ocp_transcribe::SolverOptions {
+    ocp_transcribe::SolverOptions {
+        refine: true,
+        tolerance: 1e-3,
+        nlp: ocp_nlp::Options {
+            tol: ROBUST_NLP_TOL,
+            acceptable_tol: ocp_nlp::Options::default()
+                .acceptable_tol
+                .max(ROBUST_NLP_TOL),
+            ..Default::default()
+        },
+        refine_mu_init: 1e-3,
+        dense_factor: ROBUST_DENSE_FACTOR,
+        ..Default::default()
+    }
 }
 
 /// Dense verification samples per knot of the robust variant: ~0.75 ms at 20 knots. Its
@@ -617,10 +654,7 @@ pub fn run_itee_with(
         &robust_settings(tf),
         &reference,
         robust_knots,
-        &ocp_transcribe::SolverOptions {
-            dense_factor: ROBUST_DENSE_FACTOR,
-            ..itee_options_tol(ROBUST_NLP_TOL)
-        },
+        &robust_options(),
     )?;
 
     let mut runs = shaping_runs()?;

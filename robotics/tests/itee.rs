@@ -1,7 +1,7 @@
 //! The ITEE problem (6.18)-(6.22): solved at N+1 = 15 from the reference, verified between
 //! the knots, and simulated.
 
-use ocp_transcribe::{Solve, SolverOptions, Transcription};
+use ocp_transcribe::{Solve, Transcription};
 use robotics::flexible::{
     payload_inputs, simulate, JointTable, LineMotion, Payload, SCurve, SimSettings,
 };
@@ -29,17 +29,7 @@ fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibratio
     let sim0 = simulate(&chain, &payload, |t| reference.at(t), tf, &settings).unwrap();
     let s = IteeSettings::nominal(payload, tf);
     let w = itee_ocp(&s, &reference, std::slice::from_ref(&sim0)).unwrap();
-    let opts = SolverOptions {
-        refine: true,
-        tolerance: 1e-3,
-        // The NLP to 1e-6 (the dense verification to 1e-3 is the check that matters): the
-        // default 1e-8 costs ~600 more iterations for the 4th digit of J.
-        nlp: ocp_nlp::Options {
-            tol: 1e-6,
-            ..Default::default()
-        },
-        ..Default::default()
-    };
+    let opts = robotics::thesis_ch6::itee_options();
     let t0 = std::time::Instant::now();
     let sol = w
         .ocp
@@ -60,6 +50,15 @@ fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibratio
     // Check points only: the mesh stays at the thesis's N+1 = 15.
     assert_eq!(sol.mesh.len(), 15);
     assert!(sol.verification.max_violation_dense <= 1e-3);
+    // The optimum with check points: 1.3286e-2 from the unscaled solve at NLP tolerance 1e-6
+    // (228 iterations); the scaled solve of `itee_options` lands within 0.1% of it (measured
+    // 1.3281e-2, 100 iterations; the bound on the iterations guards the solve time).
+    assert!(
+        (sol.objective - 1.3286e-2).abs() <= 1e-3 * 1.3286e-2,
+        "J {}",
+        sol.objective
+    );
+    assert!(sol.iterations <= 150, "{} iterations", sol.iterations);
     let opt = joint_table(&sol, 0.005).unwrap();
     let sim1 = simulate(&chain, &payload, |t| opt.at(t), tf, &settings).unwrap();
     let peak = |tab: &JointTable| {
@@ -86,17 +85,14 @@ fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibratio
 #[test]
 fn robust_itee_is_five_times_more_robust_than_itee_at_the_same_motion_time() {
     use robotics::thesis_ch6::{
-        chapter6_reference, itee_options, itee_options_tol, robust_settings, solve_itee_with,
-        MethodRun, ROBUST_DENSE_FACTOR, ROBUST_KNOTS, ROBUST_NLP_TOL, STUDY_RATIOS,
+        chapter6_reference, itee_options, robust_options, robust_settings, solve_itee_with,
+        MethodRun, ROBUST_KNOTS, STUDY_RATIOS,
     };
     let (_, sc, reference) = chapter6_reference(0.01).unwrap();
     let tf = sc.duration();
     let nominal = IteeSettings::nominal(Payload::default(), tf);
     let sol = solve_itee_with(&nominal, &reference, 15, &itee_options()).unwrap();
-    let opts = SolverOptions {
-        dense_factor: ROBUST_DENSE_FACTOR,
-        ..itee_options_tol(ROBUST_NLP_TOL)
-    };
+    let opts = robust_options();
     let rsol = solve_itee_with(&robust_settings(tf), &reference, ROBUST_KNOTS, &opts).unwrap();
     assert!(rsol.status.is_success(), "{:?}", rsol.status);
     assert!(rsol.verification.max_violation_dense <= 1e-3);

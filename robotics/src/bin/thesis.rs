@@ -7,7 +7,7 @@
 //!   Table 5.3 runs in parallel with rayon; the μ = 0 verifications get a budget of refinement
 //!   rounds and iterations per round, see `robotics::table53::CellBudget`);
 //! - `thesis shapers [--json OUT]`: the shaper checks of Sections 3.4 and 4.4 and the
-//!   sensitivity curves; `thesis itee [--knots 15] [--nlp-tol 1e-6] [--robust-knots 20]
+//!   sensitivity curves; `thesis itee [--knots 15] [--nlp-tol 1e-4] [--robust-knots 20]
 //!   [--json OUT] [--plot DIR]`: the ITEE problem of Section 6.3, its robust variant, the
 //!   shapers, the robustness study and the Figs. 6.5-6.10 analogues;
 //! - `thesis all --out DIR`: every example, a progress line each, a summary table, and
@@ -123,8 +123,8 @@ enum Command {
         /// Pseudospectral points N + 1.
         #[arg(long, default_value_t = 15)]
         knots: usize,
-        /// NLP tolerance of the nominal problem (1e-4: ~10x fewer iterations, J ~1% higher).
-        #[arg(long, default_value_t = 1e-6)]
+        /// NLP tolerance of the nominal problem (on the cost scaled by 1000).
+        #[arg(long, default_value_t = robotics::thesis_ch6::ITEE_NLP_TOL)]
         nlp_tol: f64,
         /// Pseudospectral points of the robust variant (five payload models).
         #[arg(long, default_value_t = robotics::thesis_ch6::ROBUST_KNOTS)]
