@@ -537,9 +537,10 @@ pub const ITEE_NLP_TOL: f64 = 1e-4;
 
 /// Factor on the ITEE cost (`obj_scaling_factor`): J ~ 1e-2 against constraint rows of order
 /// 1 leaves the cost's gradient tiny (the NLP's gradient scaling only scales down), so the
-/// unscaled solve crawls at mu 1e-7 with steps of norm up to 1e12 cut to alpha ~1e-11 (measured at N+1 = 15: tol 1e-6, 228
-/// iterations; x 1000 and tol 1e-4: 100 iterations, J 0.035% lower, i.e. closer to the
-/// optimum with check points; x 100 at tol 1e-4: 116, x 300: 167).
+/// unscaled solve crawls at mu 1e-7 with steps of norm up to 1e12 cut to alpha ~1e-11
+/// (measured at N+1 = 15: tol 1e-6, 228 iterations; x 1000 and tol 1e-4: 100 iterations,
+/// J 0.035% lower, i.e. closer to the optimum with check points; x 100 at tol 1e-4: 116,
+/// x 300: 167).
 pub const ITEE_OBJ_SCALING: f64 = 1000.0;
 
 /// Solver options of the nominal ITEE problem: check points only (the thesis's N+1 = 15 is
