@@ -987,7 +987,7 @@ fn main() -> ExitCode {
                 .map_err(|e| format!("creating {}: {e}", out.display()))?;
             let mut md = String::from("# Thesis examples (Zhao 2018), solved with ocp\n\n");
             md.push_str("## Wafer-handling robot (Section 5.4)\n\n");
-            md.push_str("Our stand-in geometry (robot-models.md); limits of Table 5.1. Verified: check points until the dense violation is at most 1e-3 in each constraint's units. Raw: N + 1 = 20 knots only, as the thesis.\n\n");
+            md.push_str("Our stand-in geometry (robot-models.md); limits of Table 5.1. Verified: check points until the dense violation is at most 1 % of each rate limit (velocity, acceleration, jerk, wafer acceleration) and 1e-3 on the sphere rows; the report's peaks and clearances come from an independent 4001-sample check (within 2 % of every limit and 1 mm of every sphere). Raw: N + 1 = 20 knots only, as the thesis.\n\n");
             md.push_str("| case | setting | status | t_f (s) | PVD baseline t_f (s) | iterations | check points | total (s) | dense violation | min clearance (m) | peak v | peak a | peak jerk | peak wafer acc |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
             let mut plots = Vec::new();
             for case in [1u8, 2] {
