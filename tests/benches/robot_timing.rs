@@ -12,6 +12,7 @@ use std::time::Instant;
 use ocp_core::Ocp;
 use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
 use robotics::sixaxis::{sixaxis_middle, sixaxis_ocp, Init, SixAxisSettings};
+use robotics::table53::sixaxis_options;
 use robotics::wafer::{wafer_case, wafer_ocp, wafer_options};
 
 /// Best of `reps` end-to-end solves (model construction included) and the last solution.
@@ -89,14 +90,9 @@ fn main() {
         let (b, s) = time(reps, &wafer(case), 20, &wafer_options(true));
         report(&format!("wafer {case} verified"), b, &s, base);
     }
-    // The sixaxis runs with the absolute tolerance 1e-3 only (as the bench always did).
-    let six_opts = |refine| SolverOptions {
-        refine,
-        tolerance: 1e-3,
-        ..Default::default()
-    };
-    let (b, s) = time(reps.min(3), &six, 12, &six_opts(false));
+    // The 6-axis runs with the settings `thesis sixaxis` and `thesis table53` use.
+    let (b, s) = time(reps.min(3), &six, 12, &sixaxis_options(false));
     report("sixaxis 12/0.3 raw", b, &s, base);
-    let (b, s) = time(reps.min(3), &six, 12, &six_opts(true));
+    let (b, s) = time(reps.min(3), &six, 12, &sixaxis_options(true));
     report("sixaxis 12/0.3 verified", b, &s, base);
 }
