@@ -83,7 +83,16 @@ pub struct Grid {
     pub diff: Vec<Row>,
     /// Quadrature weights on `[0, 1]`.
     pub quad: Vec<f64>,
-    cgl: Option<ChebyshevLobatto>,
+    rule: Rule,
+}
+
+/// The interpolation rule of a grid: the pseudospectral one carries its CGL data, so no
+/// method can be asked for a rule it does not have.
+#[derive(Debug, Clone)]
+enum Rule {
+    Pseudospectral(ChebyshevLobatto),
+    Trapezoidal,
+    HermiteSimpson,
 }
 
 impl Grid {
@@ -143,7 +152,7 @@ impl Grid {
             defects,
             diff,
             quad,
-            cgl: Some(cgl),
+            rule: Rule::Pseudospectral(cgl),
         })
     }
 
@@ -169,7 +178,7 @@ impl Grid {
             defects,
             diff,
             quad,
-            cgl: None,
+            rule: Rule::Trapezoidal,
         }
     }
 
@@ -209,7 +218,7 @@ impl Grid {
             defects,
             diff,
             quad,
-            cgl: None,
+            rule: Rule::HermiteSimpson,
         }
     }
 
@@ -233,22 +242,20 @@ impl Grid {
     /// linear for trapezoidal, quadratic through segment ends and midpoint for Hermite–Simpson).
     pub fn interpolation_row(&self, s: f64) -> Row {
         let s = s.clamp(0.0, 1.0);
-        match self.method {
-            Method::ChebyshevLobatto => {
-                let cgl = self.cgl.as_ref().expect("pseudospectral grid has its rule");
-                cgl.lagrange_row(2.0 * s - 1.0)
-                    .into_iter()
-                    .enumerate()
-                    .filter(|(_, l)| *l != 0.0)
-                    .collect()
-            }
-            Method::Trapezoidal => {
+        match &self.rule {
+            Rule::Pseudospectral(cgl) => cgl
+                .lagrange_row(2.0 * s - 1.0)
+                .into_iter()
+                .enumerate()
+                .filter(|(_, l)| *l != 0.0)
+                .collect(),
+            Rule::Trapezoidal => {
                 let k = self.segment(s);
                 let (a, b) = (self.mesh[k], self.mesh[k + 1]);
                 let th = (s - a) / (b - a);
                 vec![(k, 1.0 - th), (k + 1, th)]
             }
-            Method::HermiteSimpson => {
+            Rule::HermiteSimpson => {
                 let k = self.segment(s);
                 let idx = [2 * k, 2 * k + 1, 2 * k + 2];
                 let x = [self.s[idx[0]], self.s[idx[1]], self.s[idx[2]]];
@@ -264,18 +271,15 @@ impl Grid {
     /// end slopes for trapezoidal, the cubic Hermite–Simpson interpolant (Kelly 2017).
     pub fn interpolate_state(&self, x: &[f64], g: &[f64], s: f64) -> f64 {
         let s = s.clamp(0.0, 1.0);
-        match self.method {
-            Method::ChebyshevLobatto => {
-                let cgl = self.cgl.as_ref().expect("pseudospectral grid has its rule");
-                cgl.interpolate(x, 2.0 * s - 1.0)
-            }
-            Method::Trapezoidal => {
+        match &self.rule {
+            Rule::Pseudospectral(cgl) => cgl.interpolate(x, 2.0 * s - 1.0),
+            Rule::Trapezoidal => {
                 let k = self.segment(s);
                 let h = self.mesh[k + 1] - self.mesh[k];
                 let tau = s - self.mesh[k];
                 x[k] + g[k] * tau + tau * tau / (2.0 * h) * (g[k + 1] - g[k])
             }
-            Method::HermiteSimpson => {
+            Rule::HermiteSimpson => {
                 let k = self.segment(s);
                 let h = self.mesh[k + 1] - self.mesh[k];
                 let tau = s - self.mesh[k];
@@ -290,7 +294,7 @@ impl Grid {
 
     /// Interpolates grid values with [`Grid::interpolation_row`].
     pub fn interpolate(&self, values: &[f64], s: f64) -> f64 {
-        if let (Method::ChebyshevLobatto, Some(cgl)) = (self.method, &self.cgl) {
+        if let Rule::Pseudospectral(cgl) = &self.rule {
             // Barycentric, without building the row.
             return cgl.interpolate(values, 2.0 * s.clamp(0.0, 1.0) - 1.0);
         }
