@@ -237,11 +237,7 @@ pub fn sixaxis_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError> {
             .collect::<Vec<_>>(),
     );
     if s.mu > 0.0 {
-        let mut l = Expr::constant(0.0);
-        for (j, r) in jerk.iter().zip(&gear) {
-            l += j.square() * (s.mu / (r * r));
-        }
-        ocp.minimize_integral(l);
+        ocp.minimize_integral(jerk_cost(&jerk, &gear, s.mu));
     }
     for i in 0..6 {
         ocp.bounds(&q[i], (qmin[i], qmax[i]));
@@ -456,11 +452,7 @@ pub fn sixaxis_tau_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError>
             .collect::<Vec<_>>(),
     );
     if s.mu > 0.0 {
-        let mut l = Expr::constant(0.0);
-        for (j, r) in jerk.iter().zip(&gear) {
-            l += j.square() * (s.mu / (r * r));
-        }
-        ocp.minimize_integral(l);
+        ocp.minimize_integral(jerk_cost(&jerk, &gear, s.mu));
     }
     for i in 0..6 {
         ocp.bounds(&q[i], (qmin[i], qmax[i]));
@@ -494,4 +486,13 @@ pub fn sixaxis_tau_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError>
         torque: tau,
         torque_rate: taud,
     })
+}
+
+/// The smoothing term of (5.39)-(5.40): `mu * sum_i (jerk_i / R_i)^2`.
+fn jerk_cost(jerk: &[Expr], gear: &[f64], mu: f64) -> Expr {
+    let mut l = Expr::constant(0.0);
+    for (j, r) in jerk.iter().zip(gear) {
+        l += j.square() * (mu / (r * r));
+    }
+    l
 }

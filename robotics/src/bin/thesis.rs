@@ -375,17 +375,7 @@ fn line_plot(
     let (lo, hi) = (lo - pad, hi + pad);
     let px = |t: f64| m + (w - 1.4 * m) * t / t_max;
     let py = |v: f64| h - m - (h - 1.7 * m) * (v - lo) / (hi - lo);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="20" text-anchor="middle" font-size="14">{title}</text>"#,
-        w / 2.0
-    );
+    let mut s = svg_open(w, h, title, 20.0);
     let _ = writeln!(
         s,
         r#"<line x1="{m}" y1="{}" x2="{}" y2="{}" stroke="black"/>"#,
@@ -475,13 +465,9 @@ fn line_plot(
     s
 }
 
-/// The workspace (box, corner spheres) with wafer-centre paths and the robot's spheres at a few
-/// instants of the optimal motion.
-fn workspace_plot(title: &str, paths: &[(&str, &[[f64; 2]])], snapshots: &[[f64; 3]]) -> String {
-    let (w, h) = (700.0, 460.0);
-    let scale = 420.0; // px per m
-    let px = |x: f64| w / 2.0 + scale * x;
-    let py = |y: f64| h / 2.0 + 10.0 - scale * y;
+/// The opening of an SVG document: the root element, a white background and a centred title
+/// at height `title_y`.
+fn svg_open(w: f64, h: f64, title: &str, title_y: f64) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -490,9 +476,20 @@ fn workspace_plot(title: &str, paths: &[(&str, &[[f64; 2]])], snapshots: &[[f64;
     let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
     let _ = writeln!(
         s,
-        r#"<text x="{}" y="18" text-anchor="middle" font-size="14">{title}</text>"#,
+        r#"<text x="{}" y="{title_y}" text-anchor="middle" font-size="14">{title}</text>"#,
         w / 2.0
     );
+    s
+}
+
+/// The workspace (box, corner spheres) with wafer-centre paths and the robot's spheres at a few
+/// instants of the optimal motion.
+fn workspace_plot(title: &str, paths: &[(&str, &[[f64; 2]])], snapshots: &[[f64; 3]]) -> String {
+    let (w, h) = (700.0, 460.0);
+    let scale = 420.0; // px per m
+    let px = |x: f64| w / 2.0 + scale * x;
+    let py = |y: f64| h / 2.0 + 10.0 - scale * y;
+    let mut s = svg_open(w, h, title, 18.0);
     let model = wafer_spheres();
     if let Some(b) = &model.workspace {
         let _ = writeln!(
@@ -1296,17 +1293,11 @@ fn sixaxis_plots(
     let mut files = Vec::new();
     // Projections: (x, y) top view and (x, z) side view, one SVG with two panels.
     let (w, h, px_m) = (980.0, 460.0, 130.0);
-    let mut svg = String::new();
-    let _ = writeln!(
-        svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12"><rect width="{w}" height="{h}" fill="white"/>"#
-    );
-    let _ = writeln!(
-        svg,
-        r#"<text x="{}" y="18" text-anchor="middle" font-size="14">{tag}: flange path (blue) and spheres at 5 instants; left x-y (top), right x-z (side); t_f = {:.3} s</text>"#,
-        w / 2.0,
+    let title = format!(
+        "{tag}: flange path (blue) and spheres at 5 instants; left x-y (top), right x-z (side); t_f = {:.3} s",
         sol.tf
     );
+    let mut svg = svg_open(w, h, &title, 18.0);
     let snaps: Vec<Vec<f64>> = (0..=4)
         .map(|k| {
             (0..6)
