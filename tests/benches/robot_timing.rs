@@ -11,8 +11,11 @@ use std::time::Instant;
 
 use ocp_core::Ocp;
 use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
+use robotics::flexible::Payload;
+use robotics::itee::IteeSettings;
 use robotics::sixaxis::{sixaxis_middle, sixaxis_ocp, Init, SixAxisSettings};
 use robotics::table53::sixaxis_options;
+use robotics::thesis_ch6::{chapter6_reference, solve_itee};
 use robotics::wafer::{wafer_case, wafer_ocp, wafer_options};
 
 /// Best of `reps` end-to-end solves (model construction included) and the last solution.
@@ -65,6 +68,12 @@ fn main() {
         .skip(1)
         .find_map(|a| a.parse::<usize>().ok())
         .unwrap_or(5);
+    // An optional word selects the runs whose name contains it (e.g. `sixaxis`), for profiling.
+    let only = std::env::args()
+        .skip(1)
+        .find(|a| a.parse::<usize>().is_err() && !a.starts_with('-'))
+        .unwrap_or_default();
+    let run = |name: &str| name.contains(only.as_str());
     let wafer = |case: u8| {
         move || {
             let (q0, qf) = wafer_case(case).expect("wafer case");
@@ -80,19 +89,42 @@ fn main() {
         .expect("6-axis model")
         .ocp
     };
+    // The baseline always runs, so that every ratio has its reference from this process.
     let (base, sol) = time(reps, &wafer(1), 20, &wafer_options(false));
     report("wafer 1 raw (baseline)", base, &sol, base);
     for case in [1u8, 2] {
-        if case == 2 {
+        if case == 2 && run("wafer 2 raw") {
             let (b, s) = time(reps, &wafer(2), 20, &wafer_options(false));
             report("wafer 2 raw", b, &s, base);
         }
-        let (b, s) = time(reps, &wafer(case), 20, &wafer_options(true));
-        report(&format!("wafer {case} verified"), b, &s, base);
+        let name = format!("wafer {case} verified");
+        if run(&name) {
+            let (b, s) = time(reps, &wafer(case), 20, &wafer_options(true));
+            report(&name, b, &s, base);
+        }
     }
     // The 6-axis runs with the settings `thesis sixaxis` and `thesis table53` use.
-    let (b, s) = time(reps.min(3), &six, 12, &sixaxis_options(false));
-    report("sixaxis 12/0.3 raw", b, &s, base);
-    let (b, s) = time(reps.min(3), &six, 12, &sixaxis_options(true));
-    report("sixaxis 12/0.3 verified", b, &s, base);
+    if run("sixaxis 12/0.3 raw") {
+        let (b, s) = time(reps, &six, 12, &sixaxis_options(false));
+        report("sixaxis 12/0.3 raw", b, &s, base);
+    }
+    if run("sixaxis 12/0.3 verified") {
+        let (b, s) = time(reps, &six, 12, &sixaxis_options(true));
+        report("sixaxis 12/0.3 verified", b, &s, base);
+    }
+    // The nominal ITEE problem of Chapter 6 at the thesis's N + 1 = 15 (issue 7, target solve
+    // < 50 ms), from the S-curve reference, with the settings of `thesis itee`.
+    if run("itee 15") {
+        let (_, sc, reference) = chapter6_reference(0.01).expect("chapter 6 reference");
+        let settings = IteeSettings::nominal(Payload::default(), sc.duration());
+        let mut best = f64::INFINITY;
+        let mut last = None;
+        for _ in 0..reps.min(3) {
+            let t = Instant::now();
+            let sol = solve_itee(&settings, &reference, 15).expect("ITEE solve");
+            best = best.min(t.elapsed().as_secs_f64());
+            last = Some(sol);
+        }
+        report("itee 15", best, &last.expect("one run"), base);
+    }
 }
