@@ -7,13 +7,14 @@
 //! `--a = a`, ...), which is what makes derivative sparsity exact. As in every symbolic AD tool,
 //! `0 * a` folds to `0` even where `a` would evaluate to infinity or NaN.
 
-use crate::fx::FxMap as HashMap;
+use crate::fx::{FxBuild, FxMap as HashMap};
+use std::borrow::Borrow;
 use std::cell::{Cell, RefCell};
-use std::collections::hash_map::Entry;
+use std::collections::HashSet;
 use std::fmt;
 use std::hash::{Hash, Hasher};
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
-use std::rc::{Rc, Weak};
+use std::rc::Rc;
 
 use crate::scalar::Scalar;
 
@@ -144,24 +145,64 @@ pub(crate) struct Node {
 #[derive(Clone)]
 pub struct Expr(pub(crate) Rc<Node>);
 
-#[derive(Clone, PartialEq, Eq, Hash)]
-enum Key {
-    Const(u64),
-    Un(UnOp, u64),
-    Bin(BinOp, u64, u64),
-    Powi(u64, i32),
-    Sel(u64, u64, u64),
+/// Address of a node: the identity of an operand in the interner's keys (no dereference).
+#[inline]
+fn addr(e: &Expr) -> usize {
+    Rc::as_ptr(&e.0) as usize
 }
 
-fn key_of(kind: &Kind) -> Option<Key> {
-    Some(match kind {
-        Kind::Const(v) => Key::Const(canonical_bits(*v)),
-        Kind::Symbol(_) | Kind::Dead => return None,
-        Kind::Unary(op, a) => Key::Un(*op, a.id()),
-        Kind::Binary(op, a, b) => Key::Bin(*op, a.id(), b.id()),
-        Kind::Powi(a, n) => Key::Powi(a.id(), *n),
-        Kind::Select(c, a, b) => Key::Sel(c.id(), a.id(), b.id()),
-    })
+/// Shallow structural equality, the interner's key: operands compare by node identity,
+/// constants by bits (all NaNs are one constant). Symbols are never interned (each is unique).
+impl PartialEq for Kind {
+    fn eq(&self, other: &Kind) -> bool {
+        match (self, other) {
+            (Kind::Const(a), Kind::Const(b)) => canonical_bits(*a) == canonical_bits(*b),
+            (Kind::Unary(p, a), Kind::Unary(q, b)) => p == q && a == b,
+            (Kind::Binary(p, a, b), Kind::Binary(q, c, d)) => p == q && a == c && b == d,
+            (Kind::Powi(a, n), Kind::Powi(b, m)) => n == m && a == b,
+            (Kind::Select(a, b, c), Kind::Select(d, e, f)) => a == d && b == e && c == f,
+            (Kind::Symbol(a), Kind::Symbol(b)) => Rc::ptr_eq(a, b),
+            (Kind::Dead, Kind::Dead) => true,
+            _ => false,
+        }
+    }
+}
+impl Eq for Kind {}
+
+impl Hash for Kind {
+    fn hash<H: Hasher>(&self, h: &mut H) {
+        match self {
+            Kind::Const(v) => {
+                h.write_u32(0);
+                h.write_u64(canonical_bits(*v));
+            }
+            Kind::Unary(op, a) => {
+                h.write_u32(1 | (*op as u32) << 8);
+                h.write_usize(addr(a));
+            }
+            Kind::Binary(op, a, b) => {
+                h.write_u32(2 | (*op as u32) << 8);
+                h.write_usize(addr(a));
+                h.write_usize(addr(b));
+            }
+            Kind::Powi(a, n) => {
+                h.write_u32(3);
+                h.write_usize(addr(a));
+                h.write_i32(*n);
+            }
+            Kind::Select(c, a, b) => {
+                h.write_u32(4);
+                h.write_usize(addr(c));
+                h.write_usize(addr(a));
+                h.write_usize(addr(b));
+            }
+            Kind::Symbol(s) => {
+                h.write_u32(5);
+                h.write_usize(Rc::as_ptr(s) as *const u8 as usize);
+            }
+            Kind::Dead => h.write_u32(6),
+        }
+    }
 }
 
 /// Bits of a constant; all NaNs are one constant.
@@ -173,15 +214,44 @@ fn canonical_bits(v: f64) -> u64 {
     }
 }
 
-struct Interner {
-    map: HashMap<Key, Weak<Node>>,
-    purge_at: usize,
+/// An entry of the interner: a pointer to a live node, keyed by the node's own [`Kind`] (so
+/// the table holds one word per node and no reference count). A node removes its entry when
+/// it dies (see `Node::drop`), so every entry points to a live node.
+struct Interned(*const Node);
+
+impl Interned {
+    #[inline]
+    fn node(&self) -> &Node {
+        // SAFETY: entries point to live nodes (removed by `Node::drop` before the node is
+        // freed), and nodes are only ever accessed on their thread.
+        unsafe { &*self.0 }
+    }
+}
+
+impl Borrow<Kind> for Interned {
+    #[inline]
+    fn borrow(&self) -> &Kind {
+        &self.node().kind
+    }
+}
+impl PartialEq for Interned {
+    fn eq(&self, other: &Interned) -> bool {
+        self.node().kind == other.node().kind
+    }
+}
+impl Eq for Interned {}
+impl Hash for Interned {
+    #[inline]
+    fn hash<H: Hasher>(&self, h: &mut H) {
+        self.node().kind.hash(h)
+    }
 }
 
 thread_local! {
-    static INTERNER: RefCell<Interner> = const {
-        RefCell::new(Interner { map: HashMap::with_hasher(crate::fx::FxBuild::new()), purge_at: 1 << 12 })
-    };
+    /// The live operation nodes and constants of this thread. Invariant: no `Expr` is dropped
+    /// while this is borrowed (a dying node removes its entry here).
+    static INTERNER: RefCell<HashSet<Interned, FxBuild>> =
+        const { RefCell::new(HashSet::with_hasher(FxBuild::new())) };
     static NEXT_ID: Cell<u64> = const { Cell::new(1) };
     /// The interned constants 0, 1 and -1.
     static COMMON: [Expr; 3] = [0.0, 1.0, -1.0].map(|v| intern(Kind::Const(v)));
@@ -193,6 +263,12 @@ fn next_id() -> u64 {
         c.set(id + 1);
         id
     })
+}
+
+/// Removes the interner entry of a node that is dying (its `kind` still intact).
+fn forget(kind: &Kind) {
+    // After the thread's interner is destroyed (thread exit) there is nothing to remove.
+    let _ = INTERNER.try_with(|set| set.borrow_mut().remove(kind));
 }
 
 /// Moves the children out of `kind` (leaving `Dead`); those this node owned alone go on
@@ -220,62 +296,58 @@ fn take_children(kind: &mut Kind, stack: &mut Vec<Expr>) {
 }
 
 impl Drop for Node {
-    // Iterative, so that dropping a long chain does not overflow the stack. The interner entry
-    // (a dead `Weak`) is left behind and purged in bulk by `intern`, which is much cheaper
-    // than a hash-table removal per dropped node.
+    // Iterative, so that dropping a long chain does not overflow the stack. Each dying node
+    // leaves the interner first, while its key (`kind`) is intact.
     fn drop(&mut self) {
-        if matches!(self.kind, Kind::Const(_) | Kind::Symbol(_) | Kind::Dead) {
-            return;
+        match self.kind {
+            Kind::Symbol(_) | Kind::Dead => return,
+            Kind::Const(_) => return forget(&self.kind),
+            _ => forget(&self.kind),
         }
         let mut stack = Vec::new();
         take_children(&mut self.kind, &mut stack);
-        while let Some(e) = stack.pop() {
-            if let Ok(mut node) = Rc::try_unwrap(e.0) {
+        while let Some(mut e) = stack.pop() {
+            // Unique (`take_children` pushes only sole owners): dismantle it in place; its own
+            // `drop` then sees `Dead`.
+            if let Some(node) = Rc::get_mut(&mut e.0) {
+                if !matches!(node.kind, Kind::Symbol(_) | Kind::Dead) {
+                    forget(&node.kind);
+                }
                 take_children(&mut node.kind, &mut stack);
             }
         }
     }
 }
 
+fn new_node(kind: Kind) -> Rc<Node> {
+    Rc::new(Node {
+        id: next_id(),
+        kind,
+        mark: Cell::new(0),
+        slot: Cell::new(0),
+    })
+}
+
+/// The node for `kind`: the live one if it exists, else a new one (symbols are always new).
 fn intern(kind: Kind) -> Expr {
-    let Some(key) = key_of(&kind) else {
-        return Expr(Rc::new(Node {
-            id: next_id(),
-            kind,
-            mark: Cell::new(0),
-            slot: Cell::new(0),
-        }));
-    };
-    INTERNER.with(|i| {
-        let mut i = i.borrow_mut();
-        let new_node = |kind| {
-            Rc::new(Node {
-                id: next_id(),
-                kind,
-                mark: Cell::new(0),
-                slot: Cell::new(0),
-            })
-        };
-        // One hash and probe whether the node exists or not; a dead entry is reused.
-        let node = match i.map.entry(key) {
-            Entry::Occupied(mut o) => {
-                if let Some(node) = o.get().upgrade() {
-                    return Expr(node);
-                }
-                let node = new_node(kind);
-                o.insert(Rc::downgrade(&node));
-                node
+    if matches!(kind, Kind::Symbol(_) | Kind::Dead) {
+        return Expr(new_node(kind));
+    }
+    INTERNER.with(|set| {
+        let mut set = set.borrow_mut();
+        if let Some(found) = set.get(&kind) {
+            let p = found.0;
+            // Nothing may die under the borrow: release it before dropping `kind`.
+            drop(set);
+            drop(kind);
+            // SAFETY: `p` is a live node (an interner entry), obtained from `Rc::as_ptr`.
+            unsafe {
+                Rc::increment_strong_count(p);
+                return Expr(Rc::from_raw(p));
             }
-            Entry::Vacant(v) => {
-                let node = new_node(kind);
-                v.insert(Rc::downgrade(&node));
-                node
-            }
-        };
-        if i.map.len() > i.purge_at {
-            i.map.retain(|_, w| w.strong_count() > 0);
-            i.purge_at = (2 * i.map.len()).max(1 << 12);
         }
+        let node = new_node(kind);
+        set.insert(Interned(Rc::as_ptr(&node)));
         Expr(node)
     })
 }
