@@ -233,6 +233,7 @@ struct Phases {
     sym_jac_compile: f64,
     sym_hess: f64,
     sym_hess_compile: f64,
+    drop_hess: f64,
     fn_jac: f64,
     fn_hess: f64,
 }
@@ -259,6 +260,7 @@ fn run(name: &str, runs: usize, make: impl Fn() -> (Vec<Expr>, Vec<Expr>)) -> (P
         sym_jac_compile: inf,
         sym_hess: inf,
         sym_hess_compile: inf,
+        drop_hess: inf,
         fn_jac: inf,
         fn_hess: inf,
     };
@@ -289,7 +291,10 @@ fn run(name: &str, runs: usize, make: impl Fn() -> (Vec<Expr>, Vec<Expr>)) -> (P
         let t = Instant::now();
         let hf = Function::new("hess", &inputs, &h.values()).expect("compiles");
         min_into(&mut p.sym_hess_compile, t.elapsed().as_secs_f64());
-        drop((h, hf, l, w));
+        drop(hf);
+        let t = Instant::now();
+        drop((h, l, w));
+        min_into(&mut p.drop_hess, t.elapsed().as_secs_f64());
         drop((x, y));
 
         let t = Instant::now();
@@ -316,13 +321,14 @@ fn report(name: &str, p: &Phases, s: &Sizes) {
         s.f, s.jac_nnz, s.jac, s.hess_nnz, s.hess
     );
     println!(
-        "  build {:7.2} ms | Function::new {:7.2} ms | jacobian {:7.2} + compile {:7.2} ms | hessian {:7.2} + compile {:7.2} ms",
+        "  build {:7.2} ms | Function::new {:7.2} ms | jacobian {:7.2} + compile {:7.2} ms | hessian {:7.2} + compile {:7.2} + drop {:5.2} ms",
         ms(p.build),
         ms(p.compile),
         ms(p.sym_jac),
         ms(p.sym_jac_compile),
         ms(p.sym_hess),
-        ms(p.sym_hess_compile)
+        ms(p.sym_hess_compile),
+        ms(p.drop_hess)
     );
     println!(
         "  Function::jacobian {:7.2} ms | Function::hessian_of_weighted_sum {:7.2} ms | knot set-up (new + jacobian + hessian) {:7.2} ms",

@@ -7,10 +7,8 @@
 //! `--a = a`, ...), which is what makes derivative sparsity exact. As in every symbolic AD tool,
 //! `0 * a` folds to `0` even where `a` would evaluate to infinity or NaN.
 
-use crate::fx::{FxBuild, FxMap as HashMap};
-use std::borrow::Borrow;
+use crate::fx::{FxHasher, FxMap as HashMap};
 use std::cell::{Cell, RefCell};
-use std::collections::HashSet;
 use std::fmt;
 use std::hash::{Hash, Hasher};
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -214,44 +212,139 @@ fn canonical_bits(v: f64) -> u64 {
     }
 }
 
-/// An entry of the interner: a pointer to a live node, keyed by the node's own [`Kind`] (so
-/// the table holds one word per node and no reference count). A node removes its entry when
-/// it dies (see `Node::drop`), so every entry points to a live node.
-struct Interned(*const Node);
-
-impl Interned {
-    #[inline]
-    fn node(&self) -> &Node {
-        // SAFETY: entries point to live nodes (removed by `Node::drop` before the node is
-        // freed), and nodes are only ever accessed on their thread.
-        unsafe { &*self.0 }
-    }
+/// The interner's table: open addressing with linear probing over `(hash, node)` slots. A
+/// slot is empty, a tombstone, or a pointer to a live node: a node removes its entry when it
+/// dies (see `Node::drop`), so the table holds no reference count and never a dead node. The
+/// hashes are stored, so that probing compares a node only on a hash match and growing the
+/// table never touches the nodes.
+struct Table {
+    slots: Vec<Slot>,
+    /// Slots holding a node.
+    live: usize,
+    /// Slots holding a node or a tombstone (probes stop only at empty slots).
+    used: usize,
 }
 
-impl Borrow<Kind> for Interned {
-    #[inline]
-    fn borrow(&self) -> &Kind {
-        &self.node().kind
-    }
+#[derive(Clone, Copy)]
+struct Slot {
+    hash: u64,
+    node: *const Node,
 }
-impl PartialEq for Interned {
-    fn eq(&self, other: &Interned) -> bool {
-        self.node().kind == other.node().kind
-    }
+
+const EMPTY: Slot = Slot {
+    hash: 0,
+    node: std::ptr::null(),
+};
+
+/// The tombstone's pointer (no node lives at the dangling address).
+fn tombstone() -> *const Node {
+    std::ptr::NonNull::<Node>::dangling().as_ptr()
 }
-impl Eq for Interned {}
-impl Hash for Interned {
-    #[inline]
-    fn hash<H: Hasher>(&self, h: &mut H) {
-        self.node().kind.hash(h)
+
+fn hash_of(kind: &Kind) -> u64 {
+    let mut h = FxHasher::default();
+    kind.hash(&mut h);
+    h.finish()
+}
+
+impl Table {
+    const fn new() -> Table {
+        Table {
+            slots: Vec::new(),
+            live: 0,
+            used: 0,
+        }
+    }
+
+    /// The live node of `kind` (of hash `hash`), or else the slot where it belongs.
+    fn find(&self, kind: &Kind, hash: u64) -> Result<*const Node, usize> {
+        // There is always an empty slot (`reserve_one`), so the probe ends.
+        let mask = self.slots.len() - 1;
+        let mut i = hash as usize & mask;
+        let mut free = None;
+        loop {
+            let s = self.slots[i];
+            if s.node.is_null() {
+                return Err(free.unwrap_or(i));
+            }
+            if s.node == tombstone() {
+                free.get_or_insert(i);
+            } else if s.hash == hash {
+                // SAFETY: entries point to live nodes of this thread.
+                if unsafe { &(*s.node).kind } == kind {
+                    return Ok(s.node);
+                }
+            }
+            i = (i + 1) & mask;
+        }
+    }
+
+    /// Room for one more entry: at most 5/8 of the slots used (nodes and tombstones), after
+    /// which the live entries move to a table where they fill a quarter to a half.
+    fn reserve_one(&mut self) {
+        if (self.used + 1) * 8 <= self.slots.len() * 5 {
+            return;
+        }
+        let n = ((self.live + 1) * 2).next_power_of_two().max(1 << 10);
+        let old = std::mem::replace(&mut self.slots, vec![EMPTY; n]);
+        let mask = n - 1;
+        for s in old {
+            if !s.node.is_null() && s.node != tombstone() {
+                let mut i = s.hash as usize & mask;
+                while !self.slots[i].node.is_null() {
+                    i = (i + 1) & mask;
+                }
+                self.slots[i] = s;
+            }
+        }
+        self.used = self.live;
+    }
+
+    /// Puts `node` in slot `i` (a result of `find`).
+    fn insert_at(&mut self, i: usize, hash: u64, node: *const Node) {
+        if self.slots[i].node.is_null() {
+            self.used += 1;
+        }
+        self.live += 1;
+        self.slots[i] = Slot { hash, node };
+    }
+
+    /// Removes the entry of `node`, whose kind is `kind`.
+    fn remove(&mut self, kind: &Kind, node: *const Node) {
+        if self.slots.is_empty() {
+            return;
+        }
+        let mask = self.slots.len() - 1;
+        let mut i = hash_of(kind) as usize & mask;
+        loop {
+            let s = self.slots[i].node;
+            if s.is_null() {
+                return; // not interned (cannot happen for a live interned kind)
+            }
+            if s == node {
+                break;
+            }
+            i = (i + 1) & mask;
+        }
+        self.live -= 1;
+        // A probe that reaches slot `i + 1` empty stops there: if it is empty, slot `i` and
+        // the tombstones just before it are on no probe path any more.
+        if self.slots[(i + 1) & mask].node.is_null() {
+            while self.slots[i].node == tombstone() || self.slots[i].node == node {
+                self.slots[i] = EMPTY;
+                self.used -= 1;
+                i = i.wrapping_sub(1) & mask;
+            }
+        } else {
+            self.slots[i].node = tombstone();
+        }
     }
 }
 
 thread_local! {
     /// The live operation nodes and constants of this thread. Invariant: no `Expr` is dropped
     /// while this is borrowed (a dying node removes its entry here).
-    static INTERNER: RefCell<HashSet<Interned, FxBuild>> =
-        const { RefCell::new(HashSet::with_hasher(FxBuild::new())) };
+    static INTERNER: RefCell<Table> = const { RefCell::new(Table::new()) };
     static NEXT_ID: Cell<u64> = const { Cell::new(1) };
     /// The interned constants 0, 1 and -1.
     static COMMON: [Expr; 3] = [0.0, 1.0, -1.0].map(|v| intern(Kind::Const(v)));
@@ -266,9 +359,9 @@ fn next_id() -> u64 {
 }
 
 /// Removes the interner entry of a node that is dying (its `kind` still intact).
-fn forget(kind: &Kind) {
+fn forget(node: &Node) {
     // After the thread's interner is destroyed (thread exit) there is nothing to remove.
-    let _ = INTERNER.try_with(|set| set.borrow_mut().remove(kind));
+    let _ = INTERNER.try_with(|t| t.borrow_mut().remove(&node.kind, node));
 }
 
 /// Moves the children out of `kind` (leaving `Dead`); those this node owned alone go on
@@ -301,8 +394,8 @@ impl Drop for Node {
     fn drop(&mut self) {
         match self.kind {
             Kind::Symbol(_) | Kind::Dead => return,
-            Kind::Const(_) => return forget(&self.kind),
-            _ => forget(&self.kind),
+            Kind::Const(_) => return forget(self),
+            _ => forget(self),
         }
         let mut stack = Vec::new();
         take_children(&mut self.kind, &mut stack);
@@ -311,7 +404,7 @@ impl Drop for Node {
             // `drop` then sees `Dead`.
             if let Some(node) = Rc::get_mut(&mut e.0) {
                 if !matches!(node.kind, Kind::Symbol(_) | Kind::Dead) {
-                    forget(&node.kind);
+                    forget(node);
                 }
                 take_children(&mut node.kind, &mut stack);
             }
@@ -333,22 +426,27 @@ fn intern(kind: Kind) -> Expr {
     if matches!(kind, Kind::Symbol(_) | Kind::Dead) {
         return Expr(new_node(kind));
     }
-    INTERNER.with(|set| {
-        let mut set = set.borrow_mut();
-        if let Some(found) = set.get(&kind) {
-            let p = found.0;
-            // Nothing may die under the borrow: release it before dropping `kind`.
-            drop(set);
-            drop(kind);
-            // SAFETY: `p` is a live node (an interner entry), obtained from `Rc::as_ptr`.
-            unsafe {
-                Rc::increment_strong_count(p);
-                return Expr(Rc::from_raw(p));
+    let hash = hash_of(&kind);
+    INTERNER.with(|t| {
+        let mut t = t.borrow_mut();
+        t.reserve_one();
+        match t.find(&kind, hash) {
+            Ok(p) => {
+                // Nothing may die under the borrow: release it before dropping `kind`.
+                drop(t);
+                drop(kind);
+                // SAFETY: `p` is a live node (an interner entry), obtained from `Rc::as_ptr`.
+                unsafe {
+                    Rc::increment_strong_count(p);
+                    Expr(Rc::from_raw(p))
+                }
+            }
+            Err(i) => {
+                let node = new_node(kind);
+                t.insert_at(i, hash, Rc::as_ptr(&node));
+                Expr(node)
             }
         }
-        let node = new_node(kind);
-        set.insert(Interned(Rc::as_ptr(&node)));
-        Expr(node)
     })
 }
 
@@ -447,10 +545,18 @@ impl Expr {
     /// order can index vectors instead of hashing node ids.
     /// The nodes are borrowed from `roots` (no reference counting per node).
     pub(crate) fn topo_order_stamped(roots: &[Expr]) -> (Vec<&Expr>, u64) {
+        let t = Expr::flatten(roots);
+        (t.order, t.stamp)
+    }
+
+    /// [`Expr::topo_order_stamped`] with each node's operation and operand positions in a
+    /// dense array, so that later passes need not chase the nodes' pointers again.
+    pub(crate) fn flatten(roots: &[Expr]) -> Topo<'_> {
         // Ids are never reused, so a fresh id is a stamp no node carries yet.
         let stamp = next_id();
         let seen = |e: &Expr| e.0.mark.get() == stamp;
         let mut order = Vec::new();
+        let mut flat = Vec::new();
         // References suffice: every node is kept alive by `roots` (no reference-count churn).
         let mut stack: Vec<(&Expr, bool)> = Vec::with_capacity(64);
         for r in roots.iter().rev() {
@@ -458,8 +564,19 @@ impl Expr {
         }
         while let Some((e, expanded)) = stack.pop() {
             if expanded {
+                // The operands were emitted before (post-order): their slots are set.
+                let at = |c: &Expr| c.0.slot.get();
+                let (op, args) = match e.kind() {
+                    Kind::Const(_) => (Op::Const, [NO_ARG; 3]),
+                    Kind::Symbol(_) | Kind::Dead => (Op::Symbol, [NO_ARG; 3]),
+                    Kind::Unary(op, a) => (Op::Unary(*op), [at(a), NO_ARG, NO_ARG]),
+                    Kind::Binary(op, a, b) => (Op::Binary(*op), [at(a), at(b), NO_ARG]),
+                    Kind::Powi(a, n) => (Op::Powi(*n), [at(a), NO_ARG, NO_ARG]),
+                    Kind::Select(c, a, b) => (Op::Select, [at(c), at(a), at(b)]),
+                };
                 e.0.slot.set(order.len() as u32);
                 order.push(e);
+                flat.push(Flat { op, args });
                 continue;
             }
             if seen(e) {
@@ -477,7 +594,7 @@ impl Expr {
                 }
             }
         }
-        (order, stamp)
+        Topo { order, flat, stamp }
     }
 
     /// Index of this node in the order of the traversal `stamp` (see
@@ -789,6 +906,49 @@ impl Expr {
     pub fn max(&self, other: &Expr) -> Expr {
         Expr::binary(BinOp::Max, self, other)
     }
+}
+
+/// "No operand" in [`Flat::args`].
+pub(crate) const NO_ARG: u32 = u32::MAX;
+
+/// The operation of a node, without its operands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Op {
+    Const,
+    /// A symbol (or a dead node, which no live graph reaches).
+    Symbol,
+    Unary(UnOp),
+    Binary(BinOp),
+    Powi(i32),
+    Select,
+}
+
+/// A node of a traversal order: its operation and its operands as positions in the order
+/// ([`NO_ARG`] past the last one).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Flat {
+    pub(crate) op: Op,
+    pub(crate) args: [u32; 3],
+}
+
+impl Flat {
+    /// Positions of the operands.
+    #[inline]
+    pub(crate) fn children(&self) -> impl Iterator<Item = usize> + '_ {
+        self.args
+            .iter()
+            .take_while(|&&a| a != NO_ARG)
+            .map(|&a| a as usize)
+    }
+}
+
+/// A topological order of a DAG (children before parents) in dense form: `order[k]` is the
+/// node at position `k`, `flat[k]` its operation and operand positions, and `stamp` the
+/// traversal's stamp (see [`Expr::pos`]).
+pub(crate) struct Topo<'a> {
+    pub(crate) order: Vec<&'a Expr>,
+    pub(crate) flat: Vec<Flat>,
+    pub(crate) stamp: u64,
 }
 
 pub(crate) struct ChildIter<'a> {

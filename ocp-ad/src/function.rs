@@ -15,7 +15,7 @@ use std::borrow::Borrow;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
-use crate::expr::{BinOp, Kind, UnOp};
+use crate::expr::{BinOp, Flat, Op, Topo, UnOp};
 use crate::{AdError, Expr, Scalar};
 
 /// Operation codes of the tape.
@@ -261,11 +261,12 @@ impl Function {
             }
             input_index.insert(x.id(), u32::try_from(i).map_err(|_| too_large(name, i))?);
         }
-        let (order, stamp) = Expr::topo_order_stamped(&outputs);
+        let Topo { order, flat, stamp } = Expr::flatten(&outputs);
         if order.len() >= u32::MAX as usize / 2 {
             return Err(too_large(name, order.len()));
         }
-        // Every pass below indexes vectors by position in `order` (no hashing of node ids).
+        // Every pass below indexes vectors by position in `order` (no hashing of node ids) and
+        // reads `flat`, not the nodes.
         const NONE: u32 = u32::MAX;
         let mut reg: Vec<u32> = vec![NONE; order.len()];
         for (i, x) in inputs.iter().enumerate() {
@@ -275,9 +276,10 @@ impl Function {
         }
         // Free symbols, constants.
         let mut consts = Vec::new();
-        for (k, e) in order.iter().enumerate() {
-            match e.kind() {
-                Kind::Symbol(_) if reg[k] == NONE => {
+        for (k, f) in flat.iter().enumerate() {
+            match f.op {
+                Op::Symbol if reg[k] == NONE => {
+                    let e = order[k];
                     let output = outputs
                         .iter()
                         .position(|o| Expr::topo_order(std::slice::from_ref(o)).contains(e))
@@ -288,23 +290,23 @@ impl Function {
                         output,
                     });
                 }
-                Kind::Const(v) => {
+                Op::Const => {
                     reg[k] = (inputs.len() + consts.len()) as u32;
-                    consts.push(*v);
+                    consts.push(order[k].as_constant().unwrap_or(f64::NAN));
                 }
                 _ => {}
             }
         }
         let n_fixed = inputs.len() + consts.len();
         let mut ops: Vec<u32> = (0..order.len() as u32)
-            .filter(|&k| !matches!(order[k as usize].kind(), Kind::Const(_) | Kind::Symbol(_)))
+            .filter(|&k| !matches!(flat[k as usize].op, Op::Const | Op::Symbol))
             .collect();
-        schedule(&mut ops, &order, stamp);
+        schedule(&mut ops, &flat);
         let mut pinned = vec![false; order.len()];
         for o in &outputs {
             pinned[o.ix(stamp)] = true;
         }
-        let plan = plan_instructions(&ops, &order, stamp, &pinned);
+        let plan = plan_instructions(&ops, &flat, &pinned);
         // Liveness: index of the last instruction reading each node.
         let mut last_use: Vec<u32> = vec![NONE; order.len()];
         for (t, p) in plan.iter().enumerate() {
@@ -531,32 +533,33 @@ struct Planned {
 /// Choose instructions for the scheduled operation nodes (positions in `order`), fusing
 /// `p * q ± c` and `c - p * q` into one instruction when the product has no other use (fewer
 /// dispatches, same rounding: the fused instructions still round the product).
-fn plan_instructions(ops: &[u32], order: &[&Expr], stamp: u64, pinned: &[bool]) -> Vec<Planned> {
+fn plan_instructions(ops: &[u32], flat: &[Flat], pinned: &[bool]) -> Vec<Planned> {
     const NONE: u32 = u32::MAX;
-    let ix = |e: &Expr| e.ix(stamp) as u32;
-    let mut uses: Vec<u32> = vec![0; order.len()];
+    let mut uses: Vec<u32> = vec![0; flat.len()];
     for &k in ops {
-        for c in order[k as usize].children() {
-            uses[ix(c) as usize] += 1;
+        for c in flat[k as usize].children() {
+            uses[c] += 1;
         }
     }
     let single_mul = |k: u32| -> Option<(u32, u32)> {
-        match order[k as usize].kind() {
-            Kind::Binary(BinOp::Mul, p, q) if uses[k as usize] == 1 && !pinned[k as usize] => {
-                Some((ix(p), ix(q)))
+        let f = &flat[k as usize];
+        match f.op {
+            Op::Binary(BinOp::Mul) if uses[k as usize] == 1 && !pinned[k as usize] => {
+                Some((f.args[0], f.args[1]))
             }
             _ => None,
         }
     };
-    let mut absorbed = vec![false; order.len()];
+    let mut absorbed = vec![false; flat.len()];
     let mut plan = Vec::with_capacity(ops.len());
     // sin(a) and cos(a) are computed by one instruction (indexed by the position of a).
-    let mut sin_of: Vec<u32> = vec![NONE; order.len()];
-    let mut cos_of: Vec<u32> = vec![NONE; order.len()];
+    let mut sin_of: Vec<u32> = vec![NONE; flat.len()];
+    let mut cos_of: Vec<u32> = vec![NONE; flat.len()];
     for &k in ops {
-        match order[k as usize].kind() {
-            Kind::Unary(UnOp::Sin, a) => sin_of[ix(a) as usize] = k,
-            Kind::Unary(UnOp::Cos, a) => cos_of[ix(a) as usize] = k,
+        let f = &flat[k as usize];
+        match f.op {
+            Op::Unary(UnOp::Sin) => sin_of[f.args[0] as usize] = k,
+            Op::Unary(UnOp::Cos) => cos_of[f.args[0] as usize] = k,
             _ => {}
         }
     }
@@ -564,29 +567,29 @@ fn plan_instructions(ops: &[u32], order: &[&Expr], stamp: u64, pinned: &[bool]) 
         if absorbed[k as usize] {
             continue;
         }
-        let e = &order[k as usize];
-        if let Kind::Unary(op @ (UnOp::Sin | UnOp::Cos), a) = e.kind() {
-            let ia = ix(a);
-            let (s, c) = (sin_of[ia as usize], cos_of[ia as usize]);
+        let f = &flat[k as usize];
+        let [a0, a1, a2] = f.args;
+        if let Op::Unary(op @ (UnOp::Sin | UnOp::Cos)) = f.op {
+            let (s, c) = (sin_of[a0 as usize], cos_of[a0 as usize]);
             if s != NONE && c != NONE {
-                absorbed[if *op == UnOp::Sin { c } else { s } as usize] = true;
+                absorbed[if op == UnOp::Sin { c } else { s } as usize] = true;
                 plan.push(Planned {
                     node: s,
                     node2: c,
                     code: Code::SinCos,
-                    operands: [ia, NONE, NONE, NONE],
+                    operands: [a0, NONE, NONE, NONE],
                     imm: None,
                 });
                 continue;
             }
         }
-        let fused = match e.kind() {
-            Kind::Binary(op @ (BinOp::Add | BinOp::Sub), a, b) => {
-                let (ia, ib) = (ix(a), ix(b));
+        let fused = match f.op {
+            Op::Binary(op @ (BinOp::Add | BinOp::Sub)) => {
+                let (ia, ib) = (a0, a1);
                 if let (Some((p, q)), Some((r, t))) = (single_mul(ia), single_mul(ib)) {
                     absorbed[ia as usize] = true;
                     absorbed[ib as usize] = true;
-                    let code = if *op == BinOp::Add {
+                    let code = if op == BinOp::Add {
                         Code::Dot2
                     } else {
                         Code::Dot2Sub
@@ -602,7 +605,7 @@ fn plan_instructions(ops: &[u32], order: &[&Expr], stamp: u64, pinned: &[bool]) 
                 }
                 if let Some((p, q)) = single_mul(ia) {
                     absorbed[ia as usize] = true;
-                    let code = if *op == BinOp::Add {
+                    let code = if op == BinOp::Add {
                         Code::MulAdd
                     } else {
                         Code::MulSub
@@ -610,7 +613,7 @@ fn plan_instructions(ops: &[u32], order: &[&Expr], stamp: u64, pinned: &[bool]) 
                     Some((code, p, q, ib))
                 } else if let Some((p, q)) = single_mul(ib) {
                     absorbed[ib as usize] = true;
-                    let code = if *op == BinOp::Add {
+                    let code = if op == BinOp::Add {
                         Code::MulAdd
                     } else {
                         Code::SubMul
@@ -625,12 +628,12 @@ fn plan_instructions(ops: &[u32], order: &[&Expr], stamp: u64, pinned: &[bool]) 
         let (code, operands, imm) = if let Some((code, p, q, c)) = fused {
             (code, [p, q, c, NONE], None)
         } else {
-            match e.kind() {
-                Kind::Unary(op, a) => (code_un(*op), [ix(a), NONE, NONE, NONE], None),
-                Kind::Binary(op, a, b) => (code_bin(*op), [ix(a), ix(b), NONE, NONE], None),
-                Kind::Powi(a, n) => (Code::Powi, [ix(a), NONE, NONE, NONE], Some(*n as u32)),
-                Kind::Select(c, a, b) => (Code::Select, [ix(c), ix(a), ix(b), NONE], None),
-                Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => continue,
+            match f.op {
+                Op::Unary(op) => (code_un(op), [a0, NONE, NONE, NONE], None),
+                Op::Binary(op) => (code_bin(op), [a0, a1, NONE, NONE], None),
+                Op::Powi(n) => (Code::Powi, [a0, NONE, NONE, NONE], Some(n as u32)),
+                Op::Select => (Code::Select, [a0, a1, a2, NONE], None),
+                Op::Const | Op::Symbol => continue,
             }
         };
         plan.push(Planned {
@@ -650,34 +653,27 @@ fn plan_instructions(ops: &[u32], order: &[&Expr], stamp: u64, pinned: &[bool]) 
 /// Reorder a topological order so that runs of the same operation are consecutive, which
 /// makes the interpreter's dispatch branch predictable: sort by (level, operation) where the
 /// level of a node is one more than the highest level of its operands (a valid topological
-/// order, since operands have strictly lower levels). `ops` are positions in `order`, sorted.
-fn schedule(ops: &mut [u32], order: &[&Expr], stamp: u64) {
+/// order, since operands have strictly lower levels). `ops` are positions in `flat`, sorted.
+fn schedule(ops: &mut [u32], flat: &[Flat]) {
     // Level 0 for constants and symbols (never written: they are not in `ops`).
-    let mut level: Vec<u32> = vec![0; order.len()];
-    let mut code: Vec<u8> = vec![0; order.len()];
-    let mut is_op = vec![false; order.len()];
+    let mut level: Vec<u32> = vec![0; flat.len()];
+    let mut code: Vec<u8> = vec![0; flat.len()];
+    let mut is_op = vec![false; flat.len()];
     let mut max_level = 0;
     for &k in ops.iter() {
-        let e = &order[k as usize];
-        let l = e
+        let f = &flat[k as usize];
+        let l = f
             .children()
-            .map(|c| {
-                let i = c.ix(stamp);
-                if is_op[i] {
-                    level[i] + 1
-                } else {
-                    0
-                }
-            })
+            .map(|i| if is_op[i] { level[i] + 1 } else { 0 })
             .max()
             .unwrap_or(0);
         level[k as usize] = l;
         max_level = max_level.max(l);
         is_op[k as usize] = true;
-        code[k as usize] = match e.kind() {
-            Kind::Unary(op, _) => code_un(*op) as u8,
-            Kind::Binary(op, _, _) => code_bin(*op) as u8,
-            Kind::Powi(..) => Code::Powi as u8,
+        code[k as usize] = match f.op {
+            Op::Unary(op) => code_un(op) as u8,
+            Op::Binary(op) => code_bin(op) as u8,
+            Op::Powi(_) => Code::Powi as u8,
             _ => Code::Select as u8,
         };
     }
