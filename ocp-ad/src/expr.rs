@@ -133,6 +133,8 @@ pub(crate) struct Node {
     mark: Cell<u64>,
     /// Index of this node in the order of that traversal.
     slot: Cell<u32>,
+    /// Index of this node's slot in the interner's table (unused for symbols).
+    entry: Cell<u32>,
 }
 
 /// A handle to a node of a hash-consed expression DAG. Cloning is cheap (reference count).
@@ -216,7 +218,8 @@ fn canonical_bits(v: f64) -> u64 {
 /// slot is empty, a tombstone, or a pointer to a live node: a node removes its entry when it
 /// dies (see `Node::drop`), so the table holds no reference count and never a dead node. The
 /// hashes are stored, so that probing compares a node only on a hash match and growing the
-/// table never touches the nodes.
+/// table rehashes nothing; each node knows its slot (`Node::entry`), so that removal is one
+/// store (a tombstone, cleared when the table is rebuilt).
 struct Table {
     slots: Vec<Slot>,
     /// Slots holding a node.
@@ -286,6 +289,8 @@ impl Table {
             return;
         }
         let n = ((self.live + 1) * 2).next_power_of_two().max(1 << 10);
+        // Slot indices are `u32` (`Node::entry`): 2^31 live nodes would be over 150 GB anyway.
+        assert!(n <= 1 << 32, "too many live expression nodes");
         let old = std::mem::replace(&mut self.slots, vec![EMPTY; n]);
         let mask = n - 1;
         for s in old {
@@ -295,6 +300,8 @@ impl Table {
                     i = (i + 1) & mask;
                 }
                 self.slots[i] = s;
+                // SAFETY: entries point to live nodes of this thread.
+                unsafe { (*s.node).entry.set(i as u32) };
             }
         }
         self.used = self.live;
@@ -307,37 +314,16 @@ impl Table {
         }
         self.live += 1;
         self.slots[i] = Slot { hash, node };
+        // SAFETY: `node` is the live node being interned.
+        unsafe { (*node).entry.set(i as u32) };
     }
 
-    /// Removes the entry of `node`, whose kind is `kind`.
-    fn remove(&mut self, kind: &Kind, node: *const Node) {
-        if self.slots.is_empty() {
-            return;
-        }
-        let mask = self.slots.len() - 1;
-        let mut i = hash_of(kind) as usize & mask;
-        loop {
-            let s = self.slots[i].node;
-            if s.is_null() {
-                return; // not interned (cannot happen for a live interned kind)
-            }
-            if s == node {
-                break;
-            }
-            i = (i + 1) & mask;
-        }
+    /// Removes the entry of `node` (a store: the node knows its slot).
+    fn remove(&mut self, node: &Node) {
+        let i = node.entry.get() as usize;
+        debug_assert!(std::ptr::eq(self.slots[i].node, node));
         self.live -= 1;
-        // A probe that reaches slot `i + 1` empty stops there: if it is empty, slot `i` and
-        // the tombstones just before it are on no probe path any more.
-        if self.slots[(i + 1) & mask].node.is_null() {
-            while self.slots[i].node == tombstone() || self.slots[i].node == node {
-                self.slots[i] = EMPTY;
-                self.used -= 1;
-                i = i.wrapping_sub(1) & mask;
-            }
-        } else {
-            self.slots[i].node = tombstone();
-        }
+        self.slots[i].node = tombstone();
     }
 }
 
@@ -361,7 +347,7 @@ fn next_id() -> u64 {
 /// Removes the interner entry of a node that is dying (its `kind` still intact).
 fn forget(node: &Node) {
     // After the thread's interner is destroyed (thread exit) there is nothing to remove.
-    let _ = INTERNER.try_with(|t| t.borrow_mut().remove(&node.kind, node));
+    let _ = INTERNER.try_with(|t| t.borrow_mut().remove(node));
 }
 
 /// Moves the children out of `kind` (leaving `Dead`); those this node owned alone go on
@@ -418,6 +404,7 @@ fn new_node(kind: Kind) -> Rc<Node> {
         kind,
         mark: Cell::new(0),
         slot: Cell::new(0),
+        entry: Cell::new(0),
     })
 }
 
@@ -1319,5 +1306,49 @@ impl Scalar for Expr {
     }
     fn to_f64(&self) -> Option<f64> {
         self.as_constant()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn live() -> usize {
+        INTERNER.with(|t| t.borrow().live)
+    }
+
+    /// Nodes interned, half of them dropped, over several rounds (tombstones, rehashes): the
+    /// survivors are still found, the dropped ones leave the table, equal structure is still
+    /// one node.
+    #[test]
+    fn interner_survives_churn() {
+        let x = Expr::symbol("x");
+        let _ = Expr::constant(0.0); // the common constants, interned once per thread
+        let base = live();
+        let mut kept = Vec::new();
+        for round in 0..6 {
+            let terms: Vec<Expr> = (0..5000)
+                .map(|k| (&x * f64::from(k + 2 + 7919 * round)).sin())
+                .collect();
+            for (k, t) in terms.into_iter().enumerate() {
+                if k % 2 == 0 {
+                    kept.push(t);
+                }
+            }
+        }
+        // Each kept term owns a product and a sine, and a constant.
+        assert_eq!(live(), base + 3 * kept.len());
+        for (n, t) in kept.iter().enumerate() {
+            let (round, k) = ((n / 2500) as i32, 2 * (n % 2500) as i32);
+            let again = (&x * f64::from(k + 2 + 7919 * round)).sin();
+            assert_eq!(&again, t);
+        }
+        drop(kept);
+        assert_eq!(live(), base);
+        // Rebuilt after they all died: new nodes, interned again.
+        let a = (&x * 3.5).sin();
+        let b = (&x * 3.5).sin();
+        assert_eq!(a, b);
+        assert_eq!(live(), base + 3);
     }
 }
