@@ -9,7 +9,7 @@
 
 use crate::fx::FxMap as HashMap;
 
-use crate::expr::{BinOp, Kind, UnOp};
+use crate::expr::{BinOp, Kind, Topo, UnOp};
 use crate::function::Sparsity;
 use crate::Expr;
 
@@ -61,28 +61,29 @@ impl SparseExpr {
     }
 }
 
-/// The local partials of one node: at most two (no operation has more differentiable
-/// operands), kept inline, since a sweep computes them for every node it visits.
+/// The local partials of one node, `(position of the operand, ∂e/∂operand)`: at most two (no
+/// operation has more differentiable operands), kept inline, since a sweep computes them for
+/// every node it visits.
 #[derive(Default)]
 struct Partials {
-    items: [Option<(Expr, Expr)>; 2],
+    items: [Option<(usize, Expr)>; 2],
 }
 
 impl Partials {
-    fn of(child: Expr, d: Expr) -> Partials {
+    fn of(child: usize, d: Expr) -> Partials {
         Partials {
             items: [Some((child, d)), None],
         }
     }
-    fn push(&mut self, x: (Expr, Expr)) {
+    fn push(&mut self, x: (usize, Expr)) {
         let slot = if self.items[0].is_none() { 0 } else { 1 };
         self.items[slot] = Some(x);
     }
 }
 
 impl IntoIterator for Partials {
-    type Item = (Expr, Expr);
-    type IntoIter = std::iter::Flatten<std::array::IntoIter<Option<(Expr, Expr)>, 2>>;
+    type Item = (usize, Expr);
+    type IntoIter = std::iter::Flatten<std::array::IntoIter<Option<(usize, Expr)>, 2>>;
     fn into_iter(self) -> Self::IntoIter {
         self.items.into_iter().flatten()
     }
@@ -90,14 +91,16 @@ impl IntoIterator for Partials {
 
 /// Local partial derivatives `∂e/∂child` of one node, for the children where `need` holds
 /// (children may repeat, e.g. `a * a`). Skipping the others avoids building expressions that
-/// would be thrown away.
-fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Partials {
+/// would be thrown away. `args` are the positions of the operands in the traversal (the
+/// node's [`Flat::args`]); `need` and the result speak of positions.
+fn partials(e: &Expr, args: [u32; 3], need: impl Fn(usize) -> bool) -> Partials {
+    let [pa, pb, pc] = args.map(|a| a as usize);
     let one = || Expr::constant(1.0);
     let zero = || Expr::constant(0.0);
     match e.kind() {
         Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => Partials::default(),
         Kind::Unary(op, a) => {
-            if !need(a) {
+            if !need(pa) {
                 return Partials::default();
             }
             let d = match op {
@@ -117,10 +120,10 @@ fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Partials {
                 UnOp::Abs => a.sign(),
                 UnOp::Sign => return Partials::default(),
             };
-            Partials::of(a.clone(), d)
+            Partials::of(pa, d)
         }
         Kind::Powi(a, n) => {
-            if !need(a) {
+            if !need(pa) {
                 return Partials::default();
             }
             let nf = f64::from(*n);
@@ -128,43 +131,43 @@ fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Partials {
                 Some(m) => nf * a.powi(m),
                 None => nf * a.powf(nf - 1.0), // n = i32::MIN
             };
-            Partials::of(a.clone(), d)
+            Partials::of(pa, d)
         }
         Kind::Binary(op, a, b) => {
-            let (na, nb) = (need(a), need(b));
+            let (na, nb) = (need(pa), need(pb));
             let mut v = Partials::default();
             match op {
                 BinOp::Add | BinOp::Sub => {
                     if na {
-                        v.push((a.clone(), one()));
+                        v.push((pa, one()));
                     }
                     if nb {
                         let s = if *op == BinOp::Add { 1.0 } else { -1.0 };
-                        v.push((b.clone(), Expr::constant(s)));
+                        v.push((pb, Expr::constant(s)));
                     }
                 }
                 BinOp::Mul => {
                     if na {
-                        v.push((a.clone(), b.clone()));
+                        v.push((pa, b.clone()));
                     }
                     if nb {
-                        v.push((b.clone(), a.clone()));
+                        v.push((pb, a.clone()));
                     }
                 }
                 BinOp::Div => {
                     if na {
-                        v.push((a.clone(), 1.0 / b));
+                        v.push((pa, 1.0 / b));
                     }
                     if nb {
-                        v.push((b.clone(), -(e / b)));
+                        v.push((pb, -(e / b)));
                     }
                 }
                 BinOp::Pow => {
                     if na {
-                        v.push((a.clone(), b * a.pow(&(b - 1.0))));
+                        v.push((pa, b * a.pow(&(b - 1.0))));
                     }
                     if nb && b.as_constant().is_none() {
-                        v.push((b.clone(), e * a.ln()));
+                        v.push((pb, e * a.ln()));
                     }
                 }
                 BinOp::Atan2 => {
@@ -172,10 +175,10 @@ fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Partials {
                     if na || nb {
                         let r2 = a.square() + b.square();
                         if na {
-                            v.push((a.clone(), b / &r2));
+                            v.push((pa, b / &r2));
                         }
                         if nb {
-                            v.push((b.clone(), -(a / &r2)));
+                            v.push((pb, -(a / &r2)));
                         }
                     }
                 }
@@ -184,72 +187,64 @@ fn partials(e: &Expr, need: impl Fn(&Expr) -> bool) -> Partials {
                     if na || nb {
                         let c = if *op == BinOp::Min { b - a } else { a - b };
                         if na {
-                            v.push((a.clone(), Expr::select(&c, &one(), &zero())));
+                            v.push((pa, Expr::select(&c, &one(), &zero())));
                         }
                         if nb {
-                            v.push((b.clone(), Expr::select(&c, &zero(), &one())));
+                            v.push((pb, Expr::select(&c, &zero(), &one())));
                         }
                     }
                 }
             }
             v
         }
-        Kind::Select(c, a, b) => {
+        Kind::Select(c, _, _) => {
+            // Operands (c, a, b) at (pa, pb, pc); the condition is not differentiated.
             let mut v = Partials::default();
-            if need(a) {
-                v.push((a.clone(), Expr::select(c, &one(), &zero())));
+            if need(pb) {
+                v.push((pb, Expr::select(c, &one(), &zero())));
             }
-            if need(b) {
-                v.push((b.clone(), Expr::select(c, &zero(), &one())));
+            if need(pc) {
+                v.push((pc, Expr::select(c, &zero(), &one())));
             }
             v
         }
     }
 }
 
-/// Which nodes of `order` (topological, traversal `stamp`) depend on some node of `wrt`,
-/// indexed by position.
-fn active_set(order: &[&Expr], stamp: u64, wrt: &[Expr]) -> Vec<bool> {
-    let mut active = vec![false; order.len()];
+/// Which nodes of the traversal `t` depend on some node of `wrt`, indexed by position.
+fn active_set(t: &Topo<'_>, wrt: &[Expr]) -> Vec<bool> {
+    let mut active = vec![false; t.order.len()];
     for x in wrt {
-        if let Some(k) = x.pos(stamp) {
+        if let Some(k) = x.pos(t.stamp) {
             active[k] = true;
         }
     }
-    for (k, e) in order.iter().enumerate() {
-        if !active[k] && e.children().any(|c| active[c.ix(stamp)]) {
+    for (k, f) in t.flat.iter().enumerate() {
+        if !active[k] && f.children().any(|c| active[c]) {
             active[k] = true;
         }
     }
     active
 }
 
-/// One reverse sweep over `order`, seeded with `(node, adjoint)` pairs; returns the adjoints
-/// by position.
-fn reverse_sweep(
-    order: &[&Expr],
-    stamp: u64,
-    seeds: &[(Expr, Expr)],
-    active: &[bool],
-) -> Vec<Option<Expr>> {
-    let mut adj: Vec<Option<Expr>> = vec![None; order.len()];
+/// One reverse sweep over the traversal `t`, seeded with `(node, adjoint)` pairs; returns
+/// the adjoints by position.
+fn reverse_sweep(t: &Topo<'_>, seeds: &[(Expr, Expr)], active: &[bool]) -> Vec<Option<Expr>> {
+    let mut adj: Vec<Option<Expr>> = vec![None; t.order.len()];
     for (node, s) in seeds {
-        if let Some(k) = node.pos(stamp) {
+        if let Some(k) = node.pos(t.stamp) {
             if active[k] {
                 accumulate(&mut adj[k], s.clone());
             }
         }
     }
-    for (k, e) in order.iter().enumerate().rev() {
+    for (k, e) in t.order.iter().enumerate().rev() {
         let Some(a) = adj[k].take() else {
             continue;
         };
         if !a.is_zero() {
-            for (child, p) in partials(e, |c| active[c.ix(stamp)]) {
-                let i = child.ix(stamp);
-                if active[i] {
-                    accumulate(&mut adj[i], &a * &p);
-                }
+            for (i, p) in partials(e, t.flat[k].args, |c| active[c]) {
+                accumulate(&mut adj[i], &a * &p);
             }
         }
         adj[k] = Some(a);
@@ -269,13 +264,13 @@ fn accumulate(slot: &mut Option<Expr>, v: Expr) {
 
 /// `wᵀ ∂y/∂x`: the vector-Jacobian product (one reverse sweep). Missing weights count as zero.
 pub fn vjp(outputs: &[Expr], wrt: &[Expr], w: &[Expr]) -> Vec<Expr> {
-    let (order, stamp) = Expr::topo_order_stamped(outputs);
-    let active = active_set(&order, stamp, wrt);
+    let t = Expr::flatten(outputs);
+    let active = active_set(&t, wrt);
     let seeds: Vec<(Expr, Expr)> = outputs.iter().cloned().zip(w.iter().cloned()).collect();
-    let adj = reverse_sweep(&order, stamp, &seeds, &active);
+    let adj = reverse_sweep(&t, &seeds, &active);
     wrt.iter()
         .map(|x| {
-            x.pos(stamp)
+            x.pos(t.stamp)
                 .and_then(|k| adj[k].clone())
                 .unwrap_or_else(|| Expr::constant(0.0))
         })
@@ -284,33 +279,33 @@ pub fn vjp(outputs: &[Expr], wrt: &[Expr], w: &[Expr]) -> Vec<Expr> {
 
 /// `∂y/∂x v`: the Jacobian-vector product (one forward sweep). Missing tangents count as zero.
 pub fn jvp(outputs: &[Expr], wrt: &[Expr], v: &[Expr]) -> Vec<Expr> {
-    let (order, stamp) = Expr::topo_order_stamped(outputs);
-    let active = active_set(&order, stamp, wrt);
-    let mut tan: Vec<Option<Expr>> = vec![None; order.len()];
+    let t = Expr::flatten(outputs);
+    let active = active_set(&t, wrt);
+    let mut tan: Vec<Option<Expr>> = vec![None; t.order.len()];
     for (x, vx) in wrt.iter().zip(v) {
-        if let Some(k) = x.pos(stamp) {
+        if let Some(k) = x.pos(t.stamp) {
             tan[k] = Some(match tan[k].take() {
                 Some(t) => t + vx,
                 None => vx.clone(),
             });
         }
     }
-    for (k, e) in order.iter().enumerate() {
+    for (k, e) in t.order.iter().enumerate() {
         if !active[k] || tan[k].is_some() {
             continue;
         }
-        let mut t = Expr::constant(0.0);
-        for (child, p) in partials(e, |c| tan[c.ix(stamp)].is_some()) {
-            if let Some(tc) = &tan[child.ix(stamp)] {
-                t += &p * tc;
+        let mut d = Expr::constant(0.0);
+        for (i, p) in partials(e, t.flat[k].args, |c| tan[c].is_some()) {
+            if let Some(tc) = &tan[i] {
+                d += &p * tc;
             }
         }
-        tan[k] = Some(t);
+        tan[k] = Some(d);
     }
     outputs
         .iter()
         .map(|y| {
-            tan[y.ix(stamp)]
+            tan[y.ix(t.stamp)]
                 .clone()
                 .unwrap_or_else(|| Expr::constant(0.0))
         })
@@ -332,19 +327,22 @@ pub fn gradient(f: &Expr, wrt: &[Expr]) -> Vec<Expr> {
 /// expressions as in a full sweep; only work that cannot reach a wanted column is skipped.
 fn jacobian_rows(outputs: &[Expr], wrt: &[Expr], lower: bool) -> SparseExpr {
     let mut entries = Vec::new();
-    let (order, stamp) = Expr::topo_order_stamped(outputs);
-    let n = order.len();
+    let t = Expr::flatten(outputs);
+    let n = t.order.len();
     let mut first = vec![usize::MAX; n];
+    // The columns of each variable's position (a variable may be given twice).
     let mut cols_of: HashMap<usize, Vec<usize>> = HashMap::default();
+    let mut is_col = vec![false; n];
     for (j, x) in wrt.iter().enumerate() {
-        if let Some(k) = x.pos(stamp) {
+        if let Some(k) = x.pos(t.stamp) {
             first[k] = first[k].min(j);
             cols_of.entry(k).or_default().push(j);
+            is_col[k] = true;
         }
     }
-    for (k, e) in order.iter().enumerate() {
-        for c in e.children() {
-            first[k] = first[k].min(first[c.ix(stamp)]);
+    for (k, f) in t.flat.iter().enumerate() {
+        for c in f.children() {
+            first[k] = first[k].min(first[c]);
         }
     }
     // Buffers reused across rows (positions in `order`).
@@ -355,7 +353,7 @@ fn jacobian_rows(outputs: &[Expr], wrt: &[Expr], lower: bool) -> SparseExpr {
     for (i, y) in outputs.iter().enumerate() {
         let limit = if lower { i } else { usize::MAX - 1 };
         let active = |k: usize| first[k] <= limit;
-        let ky = y.ix(stamp);
+        let ky = y.ix(t.stamp);
         if !active(ky) {
             continue;
         }
@@ -372,12 +370,8 @@ fn jacobian_rows(outputs: &[Expr], wrt: &[Expr], lower: bool) -> SparseExpr {
             }
             seen[k] = i;
             stack.push((k, true));
-            let mut ch = [usize::MAX; 3];
-            for (m, c) in order[k].children().enumerate() {
-                ch[m] = c.ix(stamp);
-            }
-            for &c in ch.iter().rev() {
-                if c != usize::MAX && active(c) && seen[c] != i {
+            for c in t.flat[k].children().rev() {
+                if active(c) && seen[c] != i {
                     stack.push((c, false));
                 }
             }
@@ -388,11 +382,8 @@ fn jacobian_rows(outputs: &[Expr], wrt: &[Expr], lower: bool) -> SparseExpr {
                 continue;
             };
             if !a.is_zero() {
-                for (child, p) in partials(order[k], |c| active(c.ix(stamp))) {
-                    let m = child.ix(stamp);
-                    if active(m) {
-                        accumulate(&mut adj[m], &a * &p);
-                    }
+                for (m, p) in partials(t.order[k], t.flat[k].args, active) {
+                    accumulate(&mut adj[m], &a * &p);
                 }
             }
             adj[k] = Some(a);
@@ -401,7 +392,7 @@ fn jacobian_rows(outputs: &[Expr], wrt: &[Expr], lower: bool) -> SparseExpr {
             let Some(d) = adj[k].take() else {
                 continue;
             };
-            if d.is_zero() {
+            if d.is_zero() || !is_col[k] {
                 continue;
             }
             if let Some(cols) = cols_of.get(&k) {
@@ -434,11 +425,11 @@ pub fn jacobian(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
 /// Columns of `∂y/∂x`, one forward sweep per variable over the nodes that depend on it (its
 /// forward cone, found through parent links, so the cost is the size of the cone).
 fn jacobian_forward(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
-    let (order, stamp) = Expr::topo_order_stamped(outputs);
+    let t = Expr::flatten(outputs);
+    let order = &t.order;
     let mut parents: Vec<Vec<usize>> = vec![Vec::new(); order.len()];
-    for (k, e) in order.iter().enumerate() {
-        for c in e.children() {
-            let pc = c.ix(stamp);
+    for (k, f) in t.flat.iter().enumerate() {
+        for pc in f.children() {
             if parents[pc].last() != Some(&k) {
                 parents[pc].push(k);
             }
@@ -446,13 +437,13 @@ fn jacobian_forward(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
     }
     let mut rows_of: Vec<Vec<usize>> = vec![Vec::new(); order.len()];
     for (i, y) in outputs.iter().enumerate() {
-        rows_of[y.ix(stamp)].push(i);
+        rows_of[y.ix(t.stamp)].push(i);
     }
     let mut entries = Vec::new();
     let mut in_cone = vec![false; order.len()];
     let mut tan: Vec<Option<Expr>> = vec![None; order.len()];
     for (j, x) in wrt.iter().enumerate() {
-        let Some(start) = x.pos(stamp) else {
+        let Some(start) = x.pos(t.stamp) else {
             continue;
         };
         let mut cone = vec![start];
@@ -471,16 +462,15 @@ fn jacobian_forward(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
         tan[start] = Some(Expr::constant(1.0));
         for &k in &cone {
             in_cone[k] = false;
-            let e = &order[k];
             if k != start {
-                let mut t = Expr::constant(0.0);
-                for (child, p) in partials(e, |c| tan[c.ix(stamp)].is_some()) {
-                    if let Some(tc) = &tan[child.ix(stamp)] {
-                        t += &p * tc;
+                let mut d = Expr::constant(0.0);
+                for (i, p) in partials(order[k], t.flat[k].args, |c| tan[c].is_some()) {
+                    if let Some(tc) = &tan[i] {
+                        d += &p * tc;
                     }
                 }
-                if !t.is_zero() {
-                    tan[k] = Some(t);
+                if !d.is_zero() {
+                    tan[k] = Some(d);
                 }
             }
             if let Some(t) = &tan[k] {

@@ -921,11 +921,9 @@ pub(crate) struct Flat {
 impl Flat {
     /// Positions of the operands.
     #[inline]
-    pub(crate) fn children(&self) -> impl Iterator<Item = usize> + '_ {
-        self.args
-            .iter()
-            .take_while(|&&a| a != NO_ARG)
-            .map(|&a| a as usize)
+    pub(crate) fn children(&self) -> impl DoubleEndedIterator<Item = usize> + '_ {
+        let n = self.args.iter().position(|&a| a == NO_ARG).unwrap_or(3);
+        self.args[..n].iter().map(|&a| a as usize)
     }
 }
 
