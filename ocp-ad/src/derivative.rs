@@ -9,7 +9,7 @@
 
 use crate::fx::FxMap as HashMap;
 
-use crate::expr::{BinOp, Kind, Topo, UnOp};
+use crate::expr::{BinOp, Kind, Signed, Topo, UnOp};
 use crate::function::Sparsity;
 use crate::Expr;
 
@@ -66,24 +66,24 @@ impl SparseExpr {
 /// every node it visits.
 #[derive(Default)]
 struct Partials {
-    items: [Option<(usize, Expr)>; 2],
+    items: [Option<(usize, Signed)>; 2],
 }
 
 impl Partials {
-    fn of(child: usize, d: Expr) -> Partials {
+    fn of(child: usize, d: impl Into<Signed>) -> Partials {
         Partials {
-            items: [Some((child, d)), None],
+            items: [Some((child, d.into())), None],
         }
     }
-    fn push(&mut self, x: (usize, Expr)) {
+    fn push(&mut self, (child, d): (usize, impl Into<Signed>)) {
         let slot = if self.items[0].is_none() { 0 } else { 1 };
-        self.items[slot] = Some(x);
+        self.items[slot] = Some((child, d.into()));
     }
 }
 
 impl IntoIterator for Partials {
-    type Item = (usize, Expr);
-    type IntoIter = std::iter::Flatten<std::array::IntoIter<Option<(usize, Expr)>, 2>>;
+    type Item = (usize, Signed);
+    type IntoIter = std::iter::Flatten<std::array::IntoIter<Option<(usize, Signed)>, 2>>;
     fn into_iter(self) -> Self::IntoIter {
         self.items.into_iter().flatten()
     }
@@ -92,7 +92,8 @@ impl IntoIterator for Partials {
 /// Local partial derivatives `∂e/∂child` of one node, for the children where `need` holds
 /// (children may repeat, e.g. `a * a`). Skipping the others avoids building expressions that
 /// would be thrown away. `args` are the positions of the operands in the traversal (the
-/// node's [`Flat::args`]); `need` and the result speak of positions.
+/// node's [`Flat::args`]); `need` and the result speak of positions. Negated partials are
+/// left pending ([`Signed`]), for the sweep's products and sums to absorb.
 fn partials(e: &Expr, args: [u32; 3], need: impl Fn(usize) -> bool) -> Partials {
     let [pa, pb, pc] = args.map(|a| a as usize);
     let one = || Expr::constant(1.0);
@@ -106,7 +107,7 @@ fn partials(e: &Expr, args: [u32; 3], need: impl Fn(usize) -> bool) -> Partials 
             let d = match op {
                 UnOp::Neg => Expr::constant(-1.0),
                 UnOp::Sin => a.cos(),
-                UnOp::Cos => -a.sin(),
+                UnOp::Cos => return Partials::of(pa, Signed::from(a.sin()).negate()),
                 UnOp::Tan => 1.0 + e.square(),
                 UnOp::Asin => 1.0 / (1.0 - a.square()).sqrt(),
                 UnOp::Acos => -1.0 / (1.0 - a.square()).sqrt(),
@@ -159,7 +160,7 @@ fn partials(e: &Expr, args: [u32; 3], need: impl Fn(usize) -> bool) -> Partials 
                         v.push((pa, 1.0 / b));
                     }
                     if nb {
-                        v.push((pb, -(e / b)));
+                        v.push((pb, Signed::from(e / b).negate()));
                     }
                 }
                 BinOp::Pow => {
@@ -178,7 +179,7 @@ fn partials(e: &Expr, args: [u32; 3], need: impl Fn(usize) -> bool) -> Partials 
                             v.push((pa, b / &r2));
                         }
                         if nb {
-                            v.push((pb, -(a / &r2)));
+                            v.push((pb, Signed::from(a / &r2).negate()));
                         }
                     }
                 }
@@ -229,12 +230,12 @@ fn active_set(t: &Topo<'_>, wrt: &[Expr]) -> Vec<bool> {
 
 /// One reverse sweep over the traversal `t`, seeded with `(node, adjoint)` pairs; returns
 /// the adjoints by position.
-fn reverse_sweep(t: &Topo<'_>, seeds: &[(Expr, Expr)], active: &[bool]) -> Vec<Option<Expr>> {
-    let mut adj: Vec<Option<Expr>> = vec![None; t.order.len()];
+fn reverse_sweep(t: &Topo<'_>, seeds: &[(Expr, Expr)], active: &[bool]) -> Vec<Option<Signed>> {
+    let mut adj: Vec<Option<Signed>> = vec![None; t.order.len()];
     for (node, s) in seeds {
         if let Some(k) = node.pos(t.stamp) {
             if active[k] {
-                accumulate(&mut adj[k], s.clone());
+                accumulate(&mut adj[k], Signed::from(s));
             }
         }
     }
@@ -244,7 +245,7 @@ fn reverse_sweep(t: &Topo<'_>, seeds: &[(Expr, Expr)], active: &[bool]) -> Vec<O
         };
         if !a.is_zero() {
             for (i, p) in partials(e, t.flat[k].args, |c| active[c]) {
-                accumulate(&mut adj[i], &a * &p);
+                accumulate(&mut adj[i], a.clone().mul(p));
             }
         }
         adj[k] = Some(a);
@@ -252,12 +253,13 @@ fn reverse_sweep(t: &Topo<'_>, seeds: &[(Expr, Expr)], active: &[bool]) -> Vec<O
     adj
 }
 
-fn accumulate(slot: &mut Option<Expr>, v: Expr) {
+/// `slot += v` (an absent slot is zero).
+fn accumulate(slot: &mut Option<Signed>, v: Signed) {
     if v.is_zero() {
         return;
     }
     *slot = Some(match slot.take() {
-        Some(x) => x + v,
+        Some(x) => x.add(v),
         None => v,
     });
 }
@@ -272,7 +274,7 @@ pub fn vjp(outputs: &[Expr], wrt: &[Expr], w: &[Expr]) -> Vec<Expr> {
         .map(|x| {
             x.pos(t.stamp)
                 .and_then(|k| adj[k].clone())
-                .unwrap_or_else(|| Expr::constant(0.0))
+                .map_or_else(|| Expr::constant(0.0), Signed::into_expr)
         })
         .collect()
 }
@@ -281,12 +283,12 @@ pub fn vjp(outputs: &[Expr], wrt: &[Expr], w: &[Expr]) -> Vec<Expr> {
 pub fn jvp(outputs: &[Expr], wrt: &[Expr], v: &[Expr]) -> Vec<Expr> {
     let t = Expr::flatten(outputs);
     let active = active_set(&t, wrt);
-    let mut tan: Vec<Option<Expr>> = vec![None; t.order.len()];
+    let mut tan: Vec<Option<Signed>> = vec![None; t.order.len()];
     for (x, vx) in wrt.iter().zip(v) {
         if let Some(k) = x.pos(t.stamp) {
             tan[k] = Some(match tan[k].take() {
-                Some(t) => t + vx,
-                None => vx.clone(),
+                Some(t) => t.add(Signed::from(vx)),
+                None => Signed::from(vx),
             });
         }
     }
@@ -294,10 +296,10 @@ pub fn jvp(outputs: &[Expr], wrt: &[Expr], v: &[Expr]) -> Vec<Expr> {
         if !active[k] || tan[k].is_some() {
             continue;
         }
-        let mut d = Expr::constant(0.0);
+        let mut d = Signed::from(Expr::constant(0.0));
         for (i, p) in partials(e, t.flat[k].args, |c| tan[c].is_some()) {
             if let Some(tc) = &tan[i] {
-                d += &p * tc;
+                d = d.add(p.mul(tc.clone()));
             }
         }
         tan[k] = Some(d);
@@ -307,7 +309,7 @@ pub fn jvp(outputs: &[Expr], wrt: &[Expr], v: &[Expr]) -> Vec<Expr> {
         .map(|y| {
             tan[y.ix(t.stamp)]
                 .clone()
-                .unwrap_or_else(|| Expr::constant(0.0))
+                .map_or_else(|| Expr::constant(0.0), Signed::into_expr)
         })
         .collect()
 }
@@ -346,7 +348,7 @@ fn jacobian_rows(outputs: &[Expr], wrt: &[Expr], lower: bool) -> SparseExpr {
         }
     }
     // Buffers reused across rows (positions in `order`).
-    let mut adj: Vec<Option<Expr>> = vec![None; n];
+    let mut adj: Vec<Option<Signed>> = vec![None; n];
     let mut seen: Vec<usize> = vec![usize::MAX; n];
     let mut row_order: Vec<usize> = Vec::new();
     let mut stack: Vec<(usize, bool)> = Vec::new();
@@ -376,14 +378,14 @@ fn jacobian_rows(outputs: &[Expr], wrt: &[Expr], lower: bool) -> SparseExpr {
                 }
             }
         }
-        adj[ky] = Some(Expr::constant(1.0));
+        adj[ky] = Some(Signed::from(Expr::constant(1.0)));
         for &k in row_order.iter().rev() {
             let Some(a) = adj[k].take() else {
                 continue;
             };
             if !a.is_zero() {
                 for (m, p) in partials(t.order[k], t.flat[k].args, active) {
-                    accumulate(&mut adj[m], &a * &p);
+                    accumulate(&mut adj[m], a.clone().mul(p));
                 }
             }
             adj[k] = Some(a);
@@ -396,6 +398,7 @@ fn jacobian_rows(outputs: &[Expr], wrt: &[Expr], lower: bool) -> SparseExpr {
                 continue;
             }
             if let Some(cols) = cols_of.get(&k) {
+                let d = d.into_expr();
                 for &j in cols.iter().filter(|&&j| j <= limit) {
                     entries.push((i, j, d.clone()));
                 }
@@ -441,7 +444,7 @@ fn jacobian_forward(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
     }
     let mut entries = Vec::new();
     let mut in_cone = vec![false; order.len()];
-    let mut tan: Vec<Option<Expr>> = vec![None; order.len()];
+    let mut tan: Vec<Option<Signed>> = vec![None; order.len()];
     for (j, x) in wrt.iter().enumerate() {
         let Some(start) = x.pos(t.stamp) else {
             continue;
@@ -459,21 +462,22 @@ fn jacobian_forward(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
             k += 1;
         }
         cone.sort_unstable();
-        tan[start] = Some(Expr::constant(1.0));
+        tan[start] = Some(Signed::from(Expr::constant(1.0)));
         for &k in &cone {
             in_cone[k] = false;
             if k != start {
-                let mut d = Expr::constant(0.0);
+                let mut d = Signed::from(Expr::constant(0.0));
                 for (i, p) in partials(order[k], t.flat[k].args, |c| tan[c].is_some()) {
                     if let Some(tc) = &tan[i] {
-                        d += &p * tc;
+                        d = d.add(p.mul(tc.clone()));
                     }
                 }
                 if !d.is_zero() {
                     tan[k] = Some(d);
                 }
             }
-            if let Some(t) = &tan[k] {
+            if let (Some(t), false) = (&tan[k], rows_of[k].is_empty()) {
+                let t = t.clone().into_expr();
                 for &i in &rows_of[k] {
                     entries.push((i, j, t.clone()));
                 }
