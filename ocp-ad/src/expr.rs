@@ -1432,6 +1432,52 @@ mod tests {
         INTERNER.with(|t| t.borrow().live)
     }
 
+    /// A pending negation acts as the node `-e` in every operation: same result nodes.
+    #[test]
+    fn pending_negation_acts_as_the_node() {
+        let x = Expr::symbol("x");
+        let y = Expr::symbol("y");
+        let pool = [
+            x.clone(),
+            y.clone(),
+            -&x,
+            &x - &y,
+            &y - &x,
+            &x * &y,
+            -(&x * &y),
+            &x + &y,
+            x.sin(),
+            Expr::constant(0.0),
+            Expr::constant(1.0),
+            Expr::constant(-1.0),
+            Expr::constant(2.5),
+        ];
+        // `-e` kept pending, or built as a node.
+        let pending = |e: &Expr| Signed::from(e).negate();
+        let built = |e: &Expr| Signed::from(-e);
+        for a in &pool {
+            assert!(pending(a).into_expr() == -a);
+            for b in &pool {
+                for (sa, sb) in [(true, false), (false, true), (true, true)] {
+                    let pick = |e: &Expr, neg: bool, f: &dyn Fn(&Expr) -> Signed| {
+                        if neg {
+                            f(e)
+                        } else {
+                            Signed::from(e)
+                        }
+                    };
+                    let ops: [fn(Signed, Signed) -> Signed; 3] =
+                        [Signed::add, Signed::sub, Signed::mul];
+                    for op in ops {
+                        let lhs = op(pick(a, sa, &pending), pick(b, sb, &pending)).into_expr();
+                        let rhs = op(pick(a, sa, &built), pick(b, sb, &built)).into_expr();
+                        assert_eq!(lhs, rhs, "{a} {b} {sa} {sb}");
+                    }
+                }
+            }
+        }
+    }
+
     /// Nodes interned, half of them dropped, over several rounds (tombstones, rehashes): the
     /// survivors are still found, the dropped ones leave the table, equal structure is still
     /// one node.
