@@ -289,8 +289,9 @@ impl Table {
             return;
         }
         let n = ((self.live + 1) * 2).next_power_of_two().max(1 << 10);
-        // Slot indices are `u32` (`Node::entry`): 2^31 live nodes would be over 150 GB anyway.
-        assert!(n <= 1 << 32, "too many live expression nodes");
+        // Slot indices are `u32` (`Node::entry`, `NOT_INTERNED` excluded): 2^30 live nodes
+        // would be over 80 GB anyway.
+        assert!(n <= 1 << 31, "too many live expression nodes");
         let old = std::mem::replace(&mut self.slots, vec![EMPTY; n]);
         let mask = n - 1;
         for s in old {
@@ -307,6 +308,20 @@ impl Table {
         self.used = self.live;
     }
 
+    /// Starts loading the first slot that `find(_, hash)` reads.
+    #[inline]
+    fn prefetch(&self, hash: u64) {
+        #[cfg(target_arch = "x86_64")]
+        if !self.slots.is_empty() {
+            use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+            let i = hash as usize & (self.slots.len() - 1);
+            // SAFETY: a prefetch never faults; the address is in the table anyway.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(self.slots.as_ptr().add(i).cast()) };
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = hash;
+    }
+
     /// Puts `node` in slot `i` (a result of `find`).
     fn insert_at(&mut self, i: usize, hash: u64, node: *const Node) {
         if self.slots[i].node.is_null() {
@@ -320,6 +335,9 @@ impl Table {
 
     /// Removes the entry of `node` (a store: the node knows its slot).
     fn remove(&mut self, node: &Node) {
+        if node.entry.get() == NOT_INTERNED {
+            return;
+        }
         let i = node.entry.get() as usize;
         debug_assert!(std::ptr::eq(self.slots[i].node, node));
         self.live -= 1;
@@ -398,13 +416,16 @@ impl Drop for Node {
     }
 }
 
+/// `Node::entry` of a node not in the interner (a symbol, or a duplicate being dropped).
+const NOT_INTERNED: u32 = u32::MAX;
+
 fn new_node(kind: Kind) -> Rc<Node> {
     Rc::new(Node {
         id: next_id(),
         kind,
         mark: Cell::new(0),
         slot: Cell::new(0),
-        entry: Cell::new(0),
+        entry: Cell::new(NOT_INTERNED),
     })
 }
 
@@ -417,11 +438,15 @@ fn intern(kind: Kind) -> Expr {
     INTERNER.with(|t| {
         let mut t = t.borrow_mut();
         t.reserve_one();
-        match t.find(&kind, hash) {
+        // Most lookups miss (a new node): build the node while the slot's cache line comes.
+        t.prefetch(hash);
+        let node = new_node(kind);
+        match t.find(&node.kind, hash) {
             Ok(p) => {
-                // Nothing may die under the borrow: release it before dropping `kind`.
+                // Nothing may die under the borrow: release it before dropping the new node
+                // (never interned, so it leaves the table alone).
                 drop(t);
-                drop(kind);
+                drop(node);
                 // SAFETY: `p` is a live node (an interner entry), obtained from `Rc::as_ptr`.
                 unsafe {
                     Rc::increment_strong_count(p);
@@ -429,7 +454,6 @@ fn intern(kind: Kind) -> Expr {
                 }
             }
             Err(i) => {
-                let node = new_node(kind);
                 t.insert_at(i, hash, Rc::as_ptr(&node));
                 Expr(node)
             }
