@@ -530,14 +530,16 @@ struct Planned {
     imm: Option<u32>,
 }
 
-/// Choose instructions for the scheduled operation nodes (positions in `order`), fusing
-/// `p * q ± c` and `c - p * q` into one instruction when the product has no other use (fewer
-/// dispatches, same rounding: the fused instructions still round the product).
+/// Choose instructions for the operation nodes `ops` (all of them, positions in `flat`, in
+/// scheduled order), fusing `p * q ± c` and `c - p * q` into one instruction when the product
+/// has no other use (fewer dispatches, same rounding: the fused instructions still round the
+/// product).
 fn plan_instructions(ops: &[u32], flat: &[Flat], pinned: &[bool]) -> Vec<Planned> {
     const NONE: u32 = u32::MAX;
+    // `ops` are all the operation nodes; the passes that need no order read `flat` in order.
     let mut uses: Vec<u32> = vec![0; flat.len()];
-    for &k in ops {
-        for c in flat[k as usize].children() {
+    for f in flat {
+        for c in f.children() {
             uses[c] += 1;
         }
     }
@@ -555,11 +557,10 @@ fn plan_instructions(ops: &[u32], flat: &[Flat], pinned: &[bool]) -> Vec<Planned
     // sin(a) and cos(a) are computed by one instruction (indexed by the position of a).
     let mut sin_of: Vec<u32> = vec![NONE; flat.len()];
     let mut cos_of: Vec<u32> = vec![NONE; flat.len()];
-    for &k in ops {
-        let f = &flat[k as usize];
+    for (k, f) in flat.iter().enumerate() {
         match f.op {
-            Op::Unary(UnOp::Sin) => sin_of[f.args[0] as usize] = k,
-            Op::Unary(UnOp::Cos) => cos_of[f.args[0] as usize] = k,
+            Op::Unary(UnOp::Sin) => sin_of[f.args[0] as usize] = k as u32,
+            Op::Unary(UnOp::Cos) => cos_of[f.args[0] as usize] = k as u32,
             _ => {}
         }
     }
