@@ -12,8 +12,9 @@
 //!   the large one.
 //!
 //! For each: the time to build the expressions, to compile them (`Function::new`), the
-//! symbolic Jacobian / Hessian alone, and `Function::jacobian` / `hessian_of_weighted_sum`
-//! (rebuild + derivative + compile), with tape sizes. Each figure is the minimum over a few
+//! symbolic Jacobian / Hessian alone, the drop of the Hessian's expression graph, and
+//! `Function::jacobian` / `hessian_of_weighted_sum` (rebuild + derivative + compile + drop),
+//! with tape sizes. Each figure is the minimum over a few
 //! runs (the machine is shared). Run with `cargo bench -p ocp-ad --bench derivatives`.
 
 use std::time::Instant;

@@ -133,7 +133,8 @@ pub(crate) struct Node {
     mark: Cell<u64>,
     /// Index of this node in the order of that traversal.
     slot: Cell<u32>,
-    /// Index of this node's slot in the interner's table (unused for symbols).
+    /// Index of this node's slot in the interner's table (`NOT_INTERNED` for symbols and
+    /// for a duplicate that `intern` built and drops).
     entry: Cell<u32>,
 }
 

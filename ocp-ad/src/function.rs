@@ -292,6 +292,7 @@ impl Function {
                 }
                 Op::Const => {
                     reg[k] = (inputs.len() + consts.len()) as u32;
+                    // `Op::Const` is exactly a constant node, so the value is there.
                     consts.push(order[k].as_constant().unwrap_or(f64::NAN));
                 }
                 _ => {}
