@@ -284,7 +284,9 @@ pub struct KnotFunctions {
     start_c: Vec<usize>,
     end_c: Vec<usize>,
     mayer: bool,
-    n_path_out: usize,
+    /// Per whole-interval path constraint (position in `path_c`): its function alone, for the
+    /// check points, compiled when the first check point imposes it.
+    check_fn: Vec<Option<usize>>,
     /// Seconds spent building the symbolic knot expressions.
     pub build_s: f64,
     /// Seconds spent compiling them and their derivatives.
@@ -366,7 +368,7 @@ impl KnotFunctions {
             end_fn,
             lag_fn,
             bnd_fn,
-            n_path_out: path_out.len(),
+            check_fn: vec![None; path_c.len()],
             path_c,
             start_c,
             end_c,
@@ -374,6 +376,40 @@ impl KnotFunctions {
             build_s,
             derivatives_s,
         })
+    }
+
+    /// Number of compiled knot functions, the check-point functions compiled so far included
+    /// (refinement rounds reuse them).
+    pub fn n_functions(&self) -> usize {
+        self.funcs.len()
+    }
+
+    /// Compiles the function of each path constraint that `check_points` impose and that has
+    /// none yet: a check point imposes one constraint, and evaluating the whole path function
+    /// (every constraint and derivative definition) there would cost that many times more.
+    /// Returns the seconds spent. Check points that name no whole-interval path constraint
+    /// are left to [`TranscribedNlp::with_functions`] to report.
+    fn compile_checks(
+        &mut self,
+        model: &Model,
+        check_points: &[CheckPoint],
+    ) -> Result<f64, TranscribeError> {
+        let t = Instant::now();
+        let mut syms = None;
+        for cp in check_points.iter().filter(|cp| !cp.bound) {
+            let Some(pos) = self.path_c.iter().position(|&c| c == cp.c) else {
+                continue;
+            };
+            if self.check_fn[pos].is_some() {
+                continue;
+            }
+            let syms = syms.get_or_insert_with(|| point_symbols(model));
+            let name = format!("path[{}]", model.path[cp.c].name);
+            let kf = compile(&name, syms, std::slice::from_ref(&model.path[cp.c].expr))?;
+            self.funcs.push(kf);
+            self.check_fn[pos] = Some(self.funcs.len() - 1);
+        }
+        Ok(t.elapsed().as_secs_f64())
     }
 }
 
@@ -386,22 +422,25 @@ impl TranscribedNlp {
         check_points: &[CheckPoint],
         start: Option<&[f64]>,
     ) -> Result<TranscribedNlp, TranscribeError> {
-        let kf = KnotFunctions::new(model)?;
-        let mut nlp = Self::with_functions(model, &kf, grid, check_points, start)?;
+        let mut kf = KnotFunctions::new(model)?;
+        let mut nlp = Self::with_functions(model, &mut kf, grid, check_points, start)?;
         nlp.times.build_s += kf.build_s;
         nlp.times.derivatives_s += kf.derivatives_s;
         Ok(nlp)
     }
 
     /// [`TranscribedNlp::new`] with knot functions compiled earlier (the refinement loop
-    /// compiles them once per model, not once per round).
+    /// compiles them once per model, not once per round). The functions of the path
+    /// constraints that `check_points` impose are compiled into `kf` on first use and reused
+    /// by later calls; their compile time is this NLP's `times.derivatives_s`.
     pub fn with_functions(
         model: &Model,
-        kf: &KnotFunctions,
+        kf: &mut KnotFunctions,
         grid: Grid,
         check_points: &[CheckPoint],
         start: Option<&[f64]>,
     ) -> Result<TranscribedNlp, TranscribeError> {
+        let derivatives_s = kf.compile_checks(model, check_points)?;
         let t_build = Instant::now();
         let ns = model.states.len();
         let nc = model.controls.len();
@@ -452,11 +491,10 @@ impl TranscribedNlp {
             start_c,
             end_c,
             mayer,
-            n_path_out,
+            check_fn,
             ..
         } = kf.clone();
         let build_a = t_build.elapsed().as_secs_f64();
-        let derivatives_s = 0.0;
         let t_build2 = Instant::now();
 
         // Affine inputs of a point (grid point j, or an interpolation row at s).
@@ -624,15 +662,18 @@ impl TranscribedNlp {
                         cp.c
                     )));
                 };
-                let Some(f) = path_fn else { continue };
-                let mut targets = vec![Vec::new(); n_path_out];
+                let Some(f) = check_fn[pos] else {
+                    return Err(TranscribeError::Ad(format!(
+                        "internal: path constraint {} has no check-point function",
+                        cp.c
+                    )));
+                };
                 let row = push_row(
                     &mut rows,
                     RowKind::Check { c: cp.c, s: cp.s },
                     model.path[cp.c].bounds,
                 );
-                targets[pos].push((Target::Row(row), 1.0));
-                instances.push((f, interp_inputs(cp.s), targets));
+                instances.push((f, interp_inputs(cp.s), vec![vec![(Target::Row(row), 1.0)]]));
             }
         }
         // Lagrange cost by quadrature.

@@ -264,15 +264,16 @@ fn solve_from(
     let mut best_violation = f64::INFINITY;
     let mut stalled = 0;
     let sim = Simulator::new(model)?;
-    // Knot functions and their derivatives are compiled once for all rounds.
-    let kf = KnotFunctions::new(model)?;
+    // Knot functions and their derivatives are compiled once for all rounds (those of the
+    // checked path constraints when a round first checks them).
+    let mut kf = KnotFunctions::new(model)?;
     timings.build_s += kf.build_s;
     timings.derivatives_s += kf.derivatives_s;
     loop {
         let grid = tr.grid()?;
         let start = prev_owned.as_ref().map(|p| start_from(model, &grid, p));
         let mut nlp =
-            TranscribedNlp::with_functions(model, &kf, grid, &check_points, start.as_deref())?;
+            TranscribedNlp::with_functions(model, &mut kf, grid, &check_points, start.as_deref())?;
         timings.build_s += nlp.times.build_s;
         timings.derivatives_s += nlp.times.derivatives_s;
         let t_solve = Instant::now();
