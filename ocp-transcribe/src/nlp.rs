@@ -4,9 +4,11 @@
 //! Every nonlinear piece is an *instance* of a small compiled function (dynamics, path
 //! constraints, Lagrange integrand, boundary function) whose inputs are affine in the NLP
 //! variables: a knot's variables with their scale factors, `t = (1 - s) t0 + s tf`, or for a
-//! check point the interpolation row `sum_j l_j(s) X_j`. With `y = c + M x` the chain rule gives
-//! the NLP Jacobian `J_f M` and Hessian `M' H_f M` by scattering the small functions' sparse
-//! values with precomputed coefficients; nothing of size "whole NLP" is ever built symbolically.
+//! check point the interpolation row `sum_j l_j(s) X_j` (a check point is an instance of the
+//! one path constraint it imposes, compiled alone on first use). With `y = c + M x` the chain
+//! rule gives the NLP Jacobian `J_f M` and Hessian `M' H_f M` by scattering the small
+//! functions' sparse values with precomputed coefficients; nothing of size "whole NLP" is ever
+//! built symbolically.
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -270,7 +272,9 @@ pub fn point_symbols(model: &Model) -> Vec<Expr> {
 
 /// The knot functions of a model, compiled once with their sparse Jacobians and Lagrangian
 /// Hessians: dynamics, path constraints (with the `der` definitions), start/end constraints,
-/// Lagrange integrand, boundary function (with the Mayer cost).
+/// Lagrange integrand, boundary function (with the Mayer cost), and each path constraint
+/// alone once a check point imposes it ([`TranscribedNlp::with_functions`] compiles those on
+/// the caller's thread, which owns the model's expressions).
 #[derive(Clone)]
 pub struct KnotFunctions {
     funcs: Vec<KnotFn>,
