@@ -82,6 +82,13 @@ struct KnotFn {
     n_out: usize,
 }
 
+/// Where the Hessian entries of one pair of affine inputs go: for each pair of their terms
+/// `(ta, tb)` that lands in the lower triangle, the NLP Hessian index. One scatter serves every
+/// instance whose two inputs have the same columns: all check points on a pseudospectral grid
+/// share them, whose interpolation rows span every knot (a map per instance would stream
+/// `(N + 1)^2` entries per small Hessian entry from memory).
+type PairScatter = Vec<(usize, usize, usize)>;
+
 /// One evaluation site of a knot function.
 struct Instance {
     func: usize,
@@ -91,8 +98,10 @@ struct Instance {
     jac_map: Vec<(usize, usize, f64)>,
     /// (small Jacobian entry, gradient column, coefficient)
     grad_map: Vec<(usize, usize, f64)>,
-    /// (small Hessian entry, NLP Hessian index, coefficient)
-    hess_map: Vec<(usize, usize, f64)>,
+    /// (small Hessian entry `e` at inputs `(k1, k2)`, its [`PairScatter`]): entry `e` adds
+    /// `a_ta b_tb h_e` at each index of the scatter, with `a`, `b` the terms of inputs
+    /// `k1`, `k2`.
+    hess_map: Vec<(usize, usize, usize, usize)>,
     /// Offsets of this instance's values in the caches.
     val_at: usize,
     jac_at: usize,
@@ -232,6 +241,7 @@ pub struct TranscribedNlp {
     linear_jac: Vec<usize>,
     jac_pattern: Vec<(usize, usize)>,
     hess_pattern: Vec<(usize, usize)>,
+    hess_scatter: Vec<PairScatter>,
     // Caches and buffers.
     val_cache: Vec<f64>,
     val_x: Option<Vec<f64>>,
@@ -735,6 +745,11 @@ impl TranscribedNlp {
             .collect();
         let mut hess_index = PairMap::default();
         let mut hess_pattern = Vec::new();
+        let mut hess_scatter: Vec<PairScatter> = Vec::new();
+        // Scatters by (columns of the first input, of the second, same input), the column
+        // lists numbered.
+        let mut col_lists: HashMap<Vec<usize>, usize> = HashMap::new();
+        let mut scatter_of: HashMap<(usize, usize, bool), usize> = HashMap::new();
         let mut built = Vec::with_capacity(instances.len());
         let (mut val_at, mut jac_at) = (0, 0);
         for (func, inputs, outputs) in instances {
@@ -775,6 +790,14 @@ impl TranscribedNlp {
                         hess_pattern.len() - 1
                     })
                 };
+                let list: Vec<usize> = inputs
+                    .iter()
+                    .map(|a| {
+                        let cols: Vec<usize> = a.terms.iter().map(|t| t.0).collect();
+                        let next = col_lists.len();
+                        *col_lists.entry(cols).or_insert(next)
+                    })
+                    .collect();
                 for (e, (&k1, &k2)) in kf
                     .hess
                     .pattern
@@ -786,16 +809,23 @@ impl TranscribedNlp {
                     if !(deps[k1] && deps[k2]) {
                         continue;
                     }
-                    for &(ca, a) in &inputs[k1].terms {
-                        for &(cb, b) in &inputs[k2].terms {
-                            if ca >= cb {
-                                hess_map.push((e, hidx(ca, cb), a * b));
-                            }
-                            if k1 != k2 && cb >= ca {
-                                hess_map.push((e, hidx(cb, ca), a * b));
+                    let key = (list[k1], list[k2], k1 == k2);
+                    let scatter = *scatter_of.entry(key).or_insert_with(|| {
+                        let mut sc = Vec::new();
+                        for (ta, &(ca, _)) in inputs[k1].terms.iter().enumerate() {
+                            for (tb, &(cb, _)) in inputs[k2].terms.iter().enumerate() {
+                                if ca >= cb {
+                                    sc.push((ta, tb, hidx(ca, cb)));
+                                }
+                                if k1 != k2 && cb >= ca {
+                                    sc.push((ta, tb, hidx(cb, ca)));
+                                }
                             }
                         }
-                    }
+                        hess_scatter.push(sc);
+                        hess_scatter.len() - 1
+                    });
+                    hess_map.push((e, k1, k2, scatter));
                 }
             }
             let inst = Instance {
@@ -884,6 +914,7 @@ impl TranscribedNlp {
             linear_jac,
             jac_pattern,
             hess_pattern,
+            hess_scatter,
             val_cache: vec![0.0; n_vals],
             val_x: None,
             jac_cache: vec![0.0; n_jac_small],
@@ -1221,8 +1252,11 @@ impl NlpProblem for TranscribedNlp {
                     &mut self.ws_h[inst.func],
                 )
                 .map_err(|e| EvalError(format!("{} Hessian: {e}", kf.name)))?;
-            for &(e, idx, c) in &inst.hess_map {
-                vals[idx] += c * out[e];
+            for &(e, k1, k2, sc) in &inst.hess_map {
+                let (a, b, h) = (&inst.inputs[k1].terms, &inst.inputs[k2].terms, out[e]);
+                for &(ta, tb, idx) in &self.hess_scatter[sc] {
+                    vals[idx] += a[ta].1 * b[tb].1 * h;
+                }
             }
         }
         if vals.iter().any(|v| !v.is_finite()) {
