@@ -401,14 +401,15 @@ impl KnotFunctions {
     /// Compiles the function of each path constraint that `check_points` impose and that has
     /// none yet: a check point imposes one constraint, and evaluating the whole path function
     /// (every constraint and derivative definition) there would cost that many times more.
-    /// Returns the seconds spent. Check points that name no whole-interval path constraint
-    /// are left to [`TranscribedNlp::with_functions`] to report.
+    /// Returns the seconds spent compiling (0 when every constraint had its function). Check
+    /// points that name no whole-interval path constraint are left to
+    /// [`TranscribedNlp::with_functions`] to report.
     fn compile_checks(
         &mut self,
         model: &Model,
         check_points: &[CheckPoint],
     ) -> Result<f64, TranscribeError> {
-        let t = Instant::now();
+        let mut spent = 0.0;
         let mut syms = None;
         for cp in check_points.iter().filter(|cp| !cp.bound) {
             let Some(pos) = self.path_c.iter().position(|&c| c == cp.c) else {
@@ -417,13 +418,15 @@ impl KnotFunctions {
             if self.check_fn[pos].is_some() {
                 continue;
             }
+            let t = Instant::now();
             let syms = syms.get_or_insert_with(|| point_symbols(model));
             let name = format!("path[{}]", model.path[cp.c].name);
             let kf = compile(&name, syms, std::slice::from_ref(&model.path[cp.c].expr))?;
             self.funcs.push(kf);
             self.check_fn[pos] = Some(self.funcs.len() - 1);
+            spent += t.elapsed().as_secs_f64();
         }
-        Ok(t.elapsed().as_secs_f64())
+        Ok(spent)
     }
 }
 

@@ -211,17 +211,21 @@ fn rounds_compile_each_checked_constraint_once() {
     let base = kf.n_functions();
     let grid = || Grid::new(Method::ChebyshevLobatto, 6).unwrap();
     // No check points: nothing more is compiled.
-    TranscribedNlp::with_functions(&m, &mut kf, grid(), &[], None).unwrap();
+    let none = TranscribedNlp::with_functions(&m, &mut kf, grid(), &[], None).unwrap();
     assert_eq!(kf.n_functions(), base);
+    assert_eq!(none.times.derivatives_s, 0.0);
+    // The first check points on constraint 3 compile its function, and report the time.
     let first = [check_point(0.3, 3), check_point(0.6, 3)];
-    TranscribedNlp::with_functions(&m, &mut kf, grid(), &first, None).unwrap();
+    let nlp = TranscribedNlp::with_functions(&m, &mut kf, grid(), &first, None).unwrap();
     assert_eq!(kf.n_functions(), base + 1);
+    assert!(nlp.times.derivatives_s > 0.0);
     let mut second = first.to_vec();
     second.extend([check_point(0.45, 1), check_point(0.9, 3)]);
     let nlp = TranscribedNlp::with_functions(&m, &mut kf, grid(), &second, None).unwrap();
     assert_eq!(kf.n_functions(), base + 2);
     let again = TranscribedNlp::with_functions(&m, &mut kf, grid(), &second, None).unwrap();
     assert_eq!(kf.n_functions(), base + 2);
+    assert_eq!(again.times.derivatives_s, 0.0);
     // Same rows either way, one instance per check point.
     assert_eq!(nlp.rows, again.rows);
     assert_eq!(again.n_instances(), nlp.n_instances());
