@@ -21,7 +21,7 @@ use ocp_nlp::{EvalError, EvalResult, NlpProblem};
 use crate::error::TranscribeError;
 use crate::grid::Grid;
 
-/// A fast hasher for the `(row, col)` keys of the pattern maps (the default SipHash dominated
+/// A fast hasher for the integer keys of the pattern maps (the default SipHash dominated
 /// the build of NLPs with many check points, whose interpolation rows give dense blocks).
 #[derive(Default)]
 struct PairHasher(u64);
@@ -82,12 +82,18 @@ struct KnotFn {
     n_out: usize,
 }
 
-/// Where the Hessian entries of one pair of affine inputs go: for each pair of their terms
-/// `(ta, tb)` that lands in the lower triangle, the NLP Hessian index. One scatter serves every
-/// instance whose two inputs have the same columns: all check points on a pseudospectral grid
-/// share them, whose interpolation rows span every knot (a map per instance would stream
-/// `(N + 1)^2` entries per small Hessian entry from memory).
-type PairScatter = Vec<(usize, usize, usize)>;
+/// An entry `h` of a knot function's Hessian at inputs `(k1, k2)` in one instance: it adds
+/// `a_ta b_tb h` at NLP Hessian index `idx` for each `(ta, tb, idx)` of its scatter, with `a`,
+/// `b` the terms of inputs `k1`, `k2`. A scatter (the pairs of terms that land in the lower
+/// triangle, with their indices) serves every instance whose two inputs have the same
+/// columns: all check points on a pseudospectral grid share them, whose interpolation rows
+/// span every knot (a map per instance would stream `(N + 1)^2` entries per Hessian entry).
+struct HessEntry {
+    e: usize,
+    k1: usize,
+    k2: usize,
+    scatter: std::ops::Range<usize>,
+}
 
 /// One evaluation site of a knot function.
 struct Instance {
@@ -98,10 +104,8 @@ struct Instance {
     jac_map: Vec<(usize, usize, f64)>,
     /// (small Jacobian entry, gradient column, coefficient)
     grad_map: Vec<(usize, usize, f64)>,
-    /// (small Hessian entry `e` at inputs `(k1, k2)`, its [`PairScatter`]): entry `e` adds
-    /// `a_ta b_tb h_e` at each index of the scatter, with `a`, `b` the terms of inputs
-    /// `k1`, `k2`.
-    hess_map: Vec<(usize, usize, usize, usize)>,
+    /// The small Hessian entries and their scatters.
+    hess_map: Vec<HessEntry>,
     /// Offsets of this instance's values in the caches.
     val_at: usize,
     jac_at: usize,
@@ -241,7 +245,8 @@ pub struct TranscribedNlp {
     linear_jac: Vec<usize>,
     jac_pattern: Vec<(usize, usize)>,
     hess_pattern: Vec<(usize, usize)>,
-    hess_scatter: Vec<PairScatter>,
+    /// The scatters of [`HessEntry`], one after the other: `(ta, tb, NLP Hessian index)`.
+    hess_scatter: Vec<(usize, usize, usize)>,
     // Caches and buffers.
     val_cache: Vec<f64>,
     val_x: Option<Vec<f64>>,
@@ -748,11 +753,13 @@ impl TranscribedNlp {
             .collect();
         let mut hess_index = PairMap::default();
         let mut hess_pattern = Vec::new();
-        let mut hess_scatter: Vec<PairScatter> = Vec::new();
+        let mut hess_scatter = Vec::new();
         // Scatters by (columns of the first input, of the second, same input), the column
         // lists numbered.
-        let mut col_lists: HashMap<Vec<usize>, usize> = HashMap::new();
-        let mut scatter_of: HashMap<(usize, usize, bool), usize> = HashMap::new();
+        let mut col_lists: HashMap<Vec<usize>, usize, BuildHasherDefault<PairHasher>> =
+            HashMap::default();
+        let mut scatter_of: HashMap<_, _, BuildHasherDefault<PairHasher>> = HashMap::default();
+        let mut cols = Vec::new();
         let mut built = Vec::with_capacity(instances.len());
         let (mut val_at, mut jac_at) = (0, 0);
         for (func, inputs, outputs) in instances {
@@ -793,12 +800,23 @@ impl TranscribedNlp {
                         hess_pattern.len() - 1
                     })
                 };
-                let list: Vec<usize> = inputs
+                // An input's columns: its one column, or the number of its list of several
+                // (interpolation rows, the inputs worth sharing a scatter).
+                let list: Vec<(bool, usize)> = inputs
                     .iter()
-                    .map(|a| {
-                        let cols: Vec<usize> = a.terms.iter().map(|t| t.0).collect();
-                        let next = col_lists.len();
-                        *col_lists.entry(cols).or_insert(next)
+                    .map(|a| match a.terms.as_slice() {
+                        [] => (false, usize::MAX),
+                        [(c, _)] => (false, *c),
+                        terms => {
+                            cols.clear();
+                            cols.extend(terms.iter().map(|t| t.0));
+                            let next = col_lists.len();
+                            let id = match col_lists.get(cols.as_slice()) {
+                                Some(&i) => i,
+                                None => *col_lists.entry(cols.clone()).or_insert(next),
+                            };
+                            (true, id)
+                        }
                     })
                     .collect();
                 for (e, (&k1, &k2)) in kf
@@ -812,23 +830,30 @@ impl TranscribedNlp {
                     if !(deps[k1] && deps[k2]) {
                         continue;
                     }
-                    let key = (list[k1], list[k2], k1 == k2);
-                    let scatter = *scatter_of.entry(key).or_insert_with(|| {
-                        let mut sc = Vec::new();
+                    let mut push_scatter = |out: &mut Vec<(usize, usize, usize)>| {
+                        let from = out.len();
                         for (ta, &(ca, _)) in inputs[k1].terms.iter().enumerate() {
                             for (tb, &(cb, _)) in inputs[k2].terms.iter().enumerate() {
                                 if ca >= cb {
-                                    sc.push((ta, tb, hidx(ca, cb)));
+                                    out.push((ta, tb, hidx(ca, cb)));
                                 }
                                 if k1 != k2 && cb >= ca {
-                                    sc.push((ta, tb, hidx(cb, ca)));
+                                    out.push((ta, tb, hidx(cb, ca)));
                                 }
                             }
                         }
-                        hess_scatter.push(sc);
-                        hess_scatter.len() - 1
-                    });
-                    hess_map.push((e, k1, k2, scatter));
+                        from..out.len()
+                    };
+                    let (c1, c2) = (list[k1], list[k2]);
+                    let scatter = if c1.0 || c2.0 {
+                        scatter_of
+                            .entry((c1, c2, k1 == k2))
+                            .or_insert_with(|| push_scatter(&mut hess_scatter))
+                            .clone()
+                    } else {
+                        push_scatter(&mut hess_scatter)
+                    };
+                    hess_map.push(HessEntry { e, k1, k2, scatter });
                 }
             }
             let inst = Instance {
@@ -1255,9 +1280,10 @@ impl NlpProblem for TranscribedNlp {
                     &mut self.ws_h[inst.func],
                 )
                 .map_err(|e| EvalError(format!("{} Hessian: {e}", kf.name)))?;
-            for &(e, k1, k2, sc) in &inst.hess_map {
-                let (a, b, h) = (&inst.inputs[k1].terms, &inst.inputs[k2].terms, out[e]);
-                for &(ta, tb, idx) in &self.hess_scatter[sc] {
+            for he in &inst.hess_map {
+                let (a, b) = (&inst.inputs[he.k1].terms, &inst.inputs[he.k2].terms);
+                let h = out[he.e];
+                for &(ta, tb, idx) in &self.hess_scatter[he.scatter.clone()] {
                     vals[idx] += a[ta].1 * b[tb].1 * h;
                 }
             }
