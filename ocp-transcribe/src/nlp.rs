@@ -810,10 +810,13 @@ impl TranscribedNlp {
                         terms => {
                             cols.clear();
                             cols.extend(terms.iter().map(|t| t.0));
-                            let next = col_lists.len();
                             let id = match col_lists.get(cols.as_slice()) {
                                 Some(&i) => i,
-                                None => *col_lists.entry(cols.clone()).or_insert(next),
+                                None => {
+                                    let i = col_lists.len();
+                                    col_lists.insert(cols.clone(), i);
+                                    i
+                                }
                             };
                             (true, id)
                         }
