@@ -4,9 +4,11 @@
 //! Every nonlinear piece is an *instance* of a small compiled function (dynamics, path
 //! constraints, Lagrange integrand, boundary function) whose inputs are affine in the NLP
 //! variables: a knot's variables with their scale factors, `t = (1 - s) t0 + s tf`, or for a
-//! check point the interpolation row `sum_j l_j(s) X_j`. With `y = c + M x` the chain rule gives
-//! the NLP Jacobian `J_f M` and Hessian `M' H_f M` by scattering the small functions' sparse
-//! values with precomputed coefficients; nothing of size "whole NLP" is ever built symbolically.
+//! check point the interpolation row `sum_j l_j(s) X_j` (a check point is an instance of the
+//! one path constraint it imposes, compiled alone on first use). With `y = c + M x` the chain
+//! rule gives the NLP Jacobian `J_f M` and Hessian `M' H_f M` by scattering the small
+//! functions' sparse values with precomputed coefficients; nothing of size "whole NLP" is ever
+//! built symbolically.
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -19,7 +21,7 @@ use ocp_nlp::{EvalError, EvalResult, NlpProblem};
 use crate::error::TranscribeError;
 use crate::grid::Grid;
 
-/// A fast hasher for the `(row, col)` keys of the pattern maps (the default SipHash dominated
+/// A fast hasher for the integer keys of the pattern maps (the default SipHash dominated
 /// the build of NLPs with many check points, whose interpolation rows give dense blocks).
 #[derive(Default)]
 struct PairHasher(u64);
@@ -80,6 +82,19 @@ struct KnotFn {
     n_out: usize,
 }
 
+/// An entry `h` of a knot function's Hessian at inputs `(k1, k2)` in one instance: it adds
+/// `a_ta b_tb h` at NLP Hessian index `idx` for each `(ta, tb, idx)` of its scatter, with `a`,
+/// `b` the terms of inputs `k1`, `k2`. A scatter (the pairs of terms that land in the lower
+/// triangle, with their indices) serves every instance whose two inputs have the same
+/// columns: all check points on a pseudospectral grid share them, whose interpolation rows
+/// span every knot (a map per instance would stream `(N + 1)^2` entries per Hessian entry).
+struct HessEntry {
+    e: usize,
+    k1: usize,
+    k2: usize,
+    scatter: std::ops::Range<usize>,
+}
+
 /// One evaluation site of a knot function.
 struct Instance {
     func: usize,
@@ -89,8 +104,8 @@ struct Instance {
     jac_map: Vec<(usize, usize, f64)>,
     /// (small Jacobian entry, gradient column, coefficient)
     grad_map: Vec<(usize, usize, f64)>,
-    /// (small Hessian entry, NLP Hessian index, coefficient)
-    hess_map: Vec<(usize, usize, f64)>,
+    /// The small Hessian entries and their scatters.
+    hess_map: Vec<HessEntry>,
     /// Offsets of this instance's values in the caches.
     val_at: usize,
     jac_at: usize,
@@ -230,6 +245,8 @@ pub struct TranscribedNlp {
     linear_jac: Vec<usize>,
     jac_pattern: Vec<(usize, usize)>,
     hess_pattern: Vec<(usize, usize)>,
+    /// The scatters of [`HessEntry`], one after the other: `(ta, tb, NLP Hessian index)`.
+    hess_scatter: Vec<(usize, usize, usize)>,
     // Caches and buffers.
     val_cache: Vec<f64>,
     val_x: Option<Vec<f64>>,
@@ -270,7 +287,9 @@ pub fn point_symbols(model: &Model) -> Vec<Expr> {
 
 /// The knot functions of a model, compiled once with their sparse Jacobians and Lagrangian
 /// Hessians: dynamics, path constraints (with the `der` definitions), start/end constraints,
-/// Lagrange integrand, boundary function (with the Mayer cost).
+/// Lagrange integrand, boundary function (with the Mayer cost), and each path constraint
+/// alone once a check point imposes it ([`TranscribedNlp::with_functions`] compiles those on
+/// the caller's thread, which owns the model's expressions).
 #[derive(Clone)]
 pub struct KnotFunctions {
     funcs: Vec<KnotFn>,
@@ -284,7 +303,9 @@ pub struct KnotFunctions {
     start_c: Vec<usize>,
     end_c: Vec<usize>,
     mayer: bool,
-    n_path_out: usize,
+    /// Per whole-interval path constraint (position in `path_c`): its function alone, for the
+    /// check points, compiled when the first check point imposes it.
+    check_fn: Vec<Option<usize>>,
     /// Seconds spent building the symbolic knot expressions.
     pub build_s: f64,
     /// Seconds spent compiling them and their derivatives.
@@ -366,7 +387,7 @@ impl KnotFunctions {
             end_fn,
             lag_fn,
             bnd_fn,
-            n_path_out: path_out.len(),
+            check_fn: vec![None; path_c.len()],
             path_c,
             start_c,
             end_c,
@@ -374,6 +395,43 @@ impl KnotFunctions {
             build_s,
             derivatives_s,
         })
+    }
+
+    /// Number of compiled knot functions, the check-point functions compiled so far included
+    /// (refinement rounds reuse them).
+    pub fn n_functions(&self) -> usize {
+        self.funcs.len()
+    }
+
+    /// Compiles the function of each path constraint that `check_points` impose and that has
+    /// none yet: a check point imposes one constraint, and evaluating the whole path function
+    /// (every constraint and derivative definition) there would cost that many times more.
+    /// Returns the seconds spent compiling (0 when every constraint had its function). Check
+    /// points that name no whole-interval path constraint are left to
+    /// [`TranscribedNlp::with_functions`] to report.
+    fn compile_checks(
+        &mut self,
+        model: &Model,
+        check_points: &[CheckPoint],
+    ) -> Result<f64, TranscribeError> {
+        let mut spent = 0.0;
+        let mut syms = None;
+        for cp in check_points.iter().filter(|cp| !cp.bound) {
+            let Some(pos) = self.path_c.iter().position(|&c| c == cp.c) else {
+                continue;
+            };
+            if self.check_fn[pos].is_some() {
+                continue;
+            }
+            let t = Instant::now();
+            let syms = syms.get_or_insert_with(|| point_symbols(model));
+            let name = format!("path[{}]", model.path[cp.c].name);
+            let kf = compile(&name, syms, std::slice::from_ref(&model.path[cp.c].expr))?;
+            self.funcs.push(kf);
+            self.check_fn[pos] = Some(self.funcs.len() - 1);
+            spent += t.elapsed().as_secs_f64();
+        }
+        Ok(spent)
     }
 }
 
@@ -386,22 +444,25 @@ impl TranscribedNlp {
         check_points: &[CheckPoint],
         start: Option<&[f64]>,
     ) -> Result<TranscribedNlp, TranscribeError> {
-        let kf = KnotFunctions::new(model)?;
-        let mut nlp = Self::with_functions(model, &kf, grid, check_points, start)?;
+        let mut kf = KnotFunctions::new(model)?;
+        let mut nlp = Self::with_functions(model, &mut kf, grid, check_points, start)?;
         nlp.times.build_s += kf.build_s;
         nlp.times.derivatives_s += kf.derivatives_s;
         Ok(nlp)
     }
 
     /// [`TranscribedNlp::new`] with knot functions compiled earlier (the refinement loop
-    /// compiles them once per model, not once per round).
+    /// compiles them once per model, not once per round). The functions of the path
+    /// constraints that `check_points` impose are compiled into `kf` on first use and reused
+    /// by later calls; their compile time is this NLP's `times.derivatives_s`.
     pub fn with_functions(
         model: &Model,
-        kf: &KnotFunctions,
+        kf: &mut KnotFunctions,
         grid: Grid,
         check_points: &[CheckPoint],
         start: Option<&[f64]>,
     ) -> Result<TranscribedNlp, TranscribeError> {
+        let derivatives_s = kf.compile_checks(model, check_points)?;
         let t_build = Instant::now();
         let ns = model.states.len();
         let nc = model.controls.len();
@@ -452,11 +513,10 @@ impl TranscribedNlp {
             start_c,
             end_c,
             mayer,
-            n_path_out,
+            check_fn,
             ..
         } = kf.clone();
         let build_a = t_build.elapsed().as_secs_f64();
-        let derivatives_s = 0.0;
         let t_build2 = Instant::now();
 
         // Affine inputs of a point (grid point j, or an interpolation row at s).
@@ -624,15 +684,18 @@ impl TranscribedNlp {
                         cp.c
                     )));
                 };
-                let Some(f) = path_fn else { continue };
-                let mut targets = vec![Vec::new(); n_path_out];
+                let Some(f) = check_fn[pos] else {
+                    return Err(TranscribeError::Ad(format!(
+                        "internal: path constraint {} has no check-point function",
+                        cp.c
+                    )));
+                };
                 let row = push_row(
                     &mut rows,
                     RowKind::Check { c: cp.c, s: cp.s },
                     model.path[cp.c].bounds,
                 );
-                targets[pos].push((Target::Row(row), 1.0));
-                instances.push((f, interp_inputs(cp.s), targets));
+                instances.push((f, interp_inputs(cp.s), vec![vec![(Target::Row(row), 1.0)]]));
             }
         }
         // Lagrange cost by quadrature.
@@ -690,6 +753,13 @@ impl TranscribedNlp {
             .collect();
         let mut hess_index = PairMap::default();
         let mut hess_pattern = Vec::new();
+        let mut hess_scatter = Vec::new();
+        // Scatters by (columns of the first input, of the second, same input), the column
+        // lists numbered.
+        let mut col_lists: HashMap<Vec<usize>, usize, BuildHasherDefault<PairHasher>> =
+            HashMap::default();
+        let mut scatter_of: HashMap<_, _, BuildHasherDefault<PairHasher>> = HashMap::default();
+        let mut cols = Vec::new();
         let mut built = Vec::with_capacity(instances.len());
         let (mut val_at, mut jac_at) = (0, 0);
         for (func, inputs, outputs) in instances {
@@ -730,6 +800,28 @@ impl TranscribedNlp {
                         hess_pattern.len() - 1
                     })
                 };
+                // An input's columns: its one column, or the number of its list of several
+                // (interpolation rows, the inputs worth sharing a scatter).
+                let list: Vec<(bool, usize)> = inputs
+                    .iter()
+                    .map(|a| match a.terms.as_slice() {
+                        [] => (false, usize::MAX),
+                        [(c, _)] => (false, *c),
+                        terms => {
+                            cols.clear();
+                            cols.extend(terms.iter().map(|t| t.0));
+                            let id = match col_lists.get(cols.as_slice()) {
+                                Some(&i) => i,
+                                None => {
+                                    let i = col_lists.len();
+                                    col_lists.insert(cols.clone(), i);
+                                    i
+                                }
+                            };
+                            (true, id)
+                        }
+                    })
+                    .collect();
                 for (e, (&k1, &k2)) in kf
                     .hess
                     .pattern
@@ -741,16 +833,30 @@ impl TranscribedNlp {
                     if !(deps[k1] && deps[k2]) {
                         continue;
                     }
-                    for &(ca, a) in &inputs[k1].terms {
-                        for &(cb, b) in &inputs[k2].terms {
-                            if ca >= cb {
-                                hess_map.push((e, hidx(ca, cb), a * b));
-                            }
-                            if k1 != k2 && cb >= ca {
-                                hess_map.push((e, hidx(cb, ca), a * b));
+                    let mut push_scatter = |out: &mut Vec<(usize, usize, usize)>| {
+                        let from = out.len();
+                        for (ta, &(ca, _)) in inputs[k1].terms.iter().enumerate() {
+                            for (tb, &(cb, _)) in inputs[k2].terms.iter().enumerate() {
+                                if ca >= cb {
+                                    out.push((ta, tb, hidx(ca, cb)));
+                                }
+                                if k1 != k2 && cb >= ca {
+                                    out.push((ta, tb, hidx(cb, ca)));
+                                }
                             }
                         }
-                    }
+                        from..out.len()
+                    };
+                    let (c1, c2) = (list[k1], list[k2]);
+                    let scatter = if c1.0 || c2.0 {
+                        scatter_of
+                            .entry((c1, c2, k1 == k2))
+                            .or_insert_with(|| push_scatter(&mut hess_scatter))
+                            .clone()
+                    } else {
+                        push_scatter(&mut hess_scatter)
+                    };
+                    hess_map.push(HessEntry { e, k1, k2, scatter });
                 }
             }
             let inst = Instance {
@@ -839,6 +945,7 @@ impl TranscribedNlp {
             linear_jac,
             jac_pattern,
             hess_pattern,
+            hess_scatter,
             val_cache: vec![0.0; n_vals],
             val_x: None,
             jac_cache: vec![0.0; n_jac_small],
@@ -1176,8 +1283,12 @@ impl NlpProblem for TranscribedNlp {
                     &mut self.ws_h[inst.func],
                 )
                 .map_err(|e| EvalError(format!("{} Hessian: {e}", kf.name)))?;
-            for &(e, idx, c) in &inst.hess_map {
-                vals[idx] += c * out[e];
+            for he in &inst.hess_map {
+                let (a, b) = (&inst.inputs[he.k1].terms, &inst.inputs[he.k2].terms);
+                let h = out[he.e];
+                for &(ta, tb, idx) in &self.hess_scatter[he.scatter.clone()] {
+                    vals[idx] += a[ta].1 * b[tb].1 * h;
+                }
             }
         }
         if vals.iter().any(|v| !v.is_finite()) {
