@@ -195,7 +195,7 @@ where
 {
     if parts.len() == 1 {
         let mut outs = outs;
-        return f(parts[0].clone(), &mut evals[0], &mut outs[0]);
+        return f(parts[0].clone(), &mut evals[0], outs[0]);
     }
     use rayon::prelude::*;
     parts
