@@ -228,4 +228,75 @@ mod tests {
         check(&mut SparseLdlt::default());
         check(&mut DenseBunchKaufman::default());
     }
+
+    /// The quasi-definite `[[H, Jᵀ], [J, -I]]` with `H` = `n x n` positive definite, dense
+    /// when `dense` (faer then picks its supernodal kernel) and tridiagonal otherwise
+    /// (simplicial), `J` = `m x n` banded: the sparse solve against a dense one, inertia (n, m).
+    fn check_kkt(n: usize, m: usize, dense: bool) {
+        let mut pairs = Vec::new();
+        let mut vals = Vec::new();
+        for j in 0..n {
+            for i in j..n {
+                if dense || i - j <= 1 {
+                    pairs.push((i, j));
+                    // Diagonally dominant, with a pseudo-random off-diagonal part.
+                    vals.push(if i == j {
+                        2.0 * n as f64
+                    } else {
+                        ((i * 7 + j * 13) % 11) as f64 / 11.0 - 0.5
+                    });
+                }
+            }
+        }
+        for r in 0..m {
+            for c in [r, r + 1, (3 * r) % n] {
+                pairs.push((n + r, c));
+                vals.push(1.0 + (r + c) as f64 * 0.01);
+            }
+            pairs.push((n + r, n + r));
+            vals.push(-1.0);
+        }
+        let dim = n + m;
+        let (pat, slot) = LowerPattern::from_pairs(dim, &pairs);
+        let mut v = vec![0.0; pat.nnz()];
+        for (k, &s) in slot.iter().enumerate() {
+            v[s] += vals[k];
+        }
+        let mut probe = SparseLdlt::default();
+        probe.analyze(&pat).unwrap();
+        assert_eq!(probe.is_supernodal(), dense, "faer's kernel choice");
+        let b: Vec<f64> = (0..dim).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut solutions = Vec::new();
+        for solver in [
+            &mut SparseLdlt::default() as &mut dyn SymmetricSolver,
+            &mut DenseBunchKaufman::default(),
+        ] {
+            solver.analyze(&pat).unwrap();
+            let info = solver.factor(&v, 1e-14).unwrap();
+            assert_eq!((info.inertia.positive, info.inertia.negative), (n, m));
+            let mut x = b.clone();
+            solver.solve(&mut x).unwrap();
+            let mut ax = vec![0.0; dim];
+            pat.sym_matvec(&v, &x, &mut ax);
+            let res = ax
+                .iter()
+                .zip(&b)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(res < 1e-10, "residual {res}");
+            solutions.push(x);
+        }
+        let diff = solutions[0]
+            .iter()
+            .zip(&solutions[1])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(diff < 1e-10, "sparse and dense solutions differ by {diff}");
+    }
+
+    #[test]
+    fn sparse_ldlt_solves_kkt_systems_on_both_faer_kernels() {
+        check_kkt(120, 40, false);
+        check_kkt(160, 60, true);
+    }
 }

@@ -83,6 +83,13 @@ fn permuted_triangle(
     (col_ptr, row_idx, map)
 }
 
+impl SparseLdlt {
+    /// Whether the analysed pattern is factorised by faer's supernodal kernel (else simplicial).
+    pub fn is_supernodal(&self) -> bool {
+        self.side == Some(Side::Lower)
+    }
+}
+
 impl SymmetricSolver for SparseLdlt {
     fn analyze(&mut self, pattern: &LowerPattern) -> Result<(), FactorError> {
         let n = pattern.dim;
@@ -114,11 +121,13 @@ impl SymmetricSolver for SparseLdlt {
         for (new, &old) in perm.iter().enumerate() {
             inv[old] = new;
         }
-        let (col_ptr, row_idx, map) = permuted_triangle(pattern, &inv, side);
-        let ap = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
+        // faer reads the pattern as its upper triangle when no ordering is asked for; the
+        // numeric kernel reads the triangle `side`.
+        let (up_ptr, up_idx, up_map) = permuted_triangle(pattern, &inv, Side::Upper);
+        let ap = SymbolicSparseColMatRef::new_checked(n, n, &up_ptr, None, &up_idx);
         let symbolic = factorize_symbolic_cholesky(
             ap,
-            side,
+            Side::Upper,
             SymmetricOrdering::Identity,
             CholeskySymbolicParams {
                 supernodal_flop_ratio_threshold: threshold,
@@ -126,6 +135,10 @@ impl SymmetricSolver for SparseLdlt {
             },
         )
         .map_err(err)?;
+        let (col_ptr, row_idx, map) = match side {
+            Side::Upper => (up_ptr, up_idx, up_map),
+            Side::Lower => permuted_triangle(pattern, &inv, Side::Lower),
+        };
         let params: Spec<LdltParams, f64> = Default::default();
         let req = StackReq::any_of(&[
             symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, params),
