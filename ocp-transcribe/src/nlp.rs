@@ -95,28 +95,24 @@ struct Instance {
     /// Offsets of this instance's values in the caches.
     val_at: usize,
     jac_at: usize,
+    hess_at: usize,
 }
 
-/// Evaluation buffers of one thread: inputs, outputs, tape workspaces per knot function, and
-/// its share of the Hessian values.
+/// Evaluation buffers of one thread: inputs and tape workspaces per knot function.
 struct Evaluator {
     in_buf: Vec<f64>,
-    out_buf: Vec<f64>,
     ws_f: Vec<Workspace<f64>>,
     ws_j: Vec<Workspace<f64>>,
     ws_h: Vec<Workspace<f64>>,
-    hess: Vec<f64>,
 }
 
 impl Evaluator {
-    fn new(funcs: &[KnotFn], max_in: usize, max_out: usize, n_hess: usize) -> Evaluator {
+    fn new(funcs: &[KnotFn], max_in: usize) -> Evaluator {
         Evaluator {
             in_buf: vec![0.0; max_in],
-            out_buf: vec![0.0; max_out],
             ws_f: funcs.iter().map(|k| k.f.workspace()).collect(),
             ws_j: funcs.iter().map(|k| k.jac.function.workspace()).collect(),
             ws_h: funcs.iter().map(|k| k.hess.function.workspace()).collect(),
-            hess: vec![0.0; n_hess],
         }
     }
 
@@ -184,18 +180,20 @@ fn split_by_ends(cache: &mut [f64], ends: impl Iterator<Item = Option<usize>>) -
 
 /// Runs `f` on every part with its thread's buffers and output slice, in parallel when there
 /// are several parts; the first error wins.
-fn run_parts<F>(
+fn run_parts<O: Send, F>(
     parts: &[Range<usize>],
     evals: &mut [Evaluator],
-    outs: Vec<&mut [f64]>,
+    outs: Vec<O>,
     f: F,
 ) -> EvalResult
 where
-    F: Fn(Range<usize>, &mut Evaluator, &mut [f64]) -> EvalResult + Sync,
+    F: Fn(Range<usize>, &mut Evaluator, O) -> EvalResult + Sync,
 {
     if parts.len() == 1 {
-        let mut outs = outs;
-        return f(parts[0].clone(), &mut evals[0], outs[0]);
+        let Some(out) = outs.into_iter().next() else {
+            return Ok(());
+        };
+        return f(parts[0].clone(), &mut evals[0], out);
     }
     use rayon::prelude::*;
     parts
@@ -347,6 +345,9 @@ pub struct TranscribedNlp {
     val_x: Option<Vec<f64>>,
     jac_cache: Vec<f64>,
     jac_x: Option<Vec<f64>>,
+    /// Small Hessian values per instance, and whether an instance has any nonzero weight.
+    hess_cache: Vec<f64>,
+    hess_live: Vec<bool>,
     /// Contiguous ranges of `instances`, one per evaluating thread.
     parts: Vec<Range<usize>>,
     /// Buffers of each part's thread.
@@ -802,7 +803,7 @@ impl TranscribedNlp {
         let mut hess_index = PairMap::default();
         let mut hess_pattern = Vec::new();
         let mut built = Vec::with_capacity(instances.len());
-        let (mut val_at, mut jac_at) = (0, 0);
+        let (mut val_at, mut jac_at, mut hess_at) = (0, 0, 0);
         for (func, inputs, outputs) in instances {
             let kf = &funcs[func];
             let mut jac_map = Vec::new();
@@ -873,9 +874,11 @@ impl TranscribedNlp {
                 hess_map,
                 val_at,
                 jac_at,
+                hess_at,
             };
             val_at += kf.n_out;
             jac_at += kf.jac.pattern.rows.len();
+            hess_at += kf.hess.pattern.rows.len();
             built.push(inst);
         }
 
@@ -919,16 +922,8 @@ impl TranscribedNlp {
 
         let n_vals = val_at;
         let n_jac_small = jac_at;
+        let n_hess_small = hess_at;
         let max_in = funcs.iter().map(|f| f.n_in + f.n_out).max().unwrap_or(0);
-        let max_out = funcs
-            .iter()
-            .map(|f| {
-                f.n_out
-                    .max(f.jac.pattern.rows.len())
-                    .max(f.hess.pattern.rows.len())
-            })
-            .max()
-            .unwrap_or(0);
         let mut nlp = TranscribedNlp {
             grid,
             layout,
@@ -953,6 +948,8 @@ impl TranscribedNlp {
             val_cache: vec![0.0; n_vals],
             val_x: None,
             jac_cache: vec![0.0; n_jac_small],
+            hess_cache: vec![0.0; n_hess_small],
+            hess_live: Vec::new(),
             jac_x: None,
             parts: Vec::new(),
             evals: Vec::new(),
@@ -960,9 +957,9 @@ impl TranscribedNlp {
             path_fn,
         };
         nlp.parts = split_work(&nlp.funcs, &nlp.instances, rayon::current_num_threads());
-        let n_hess = nlp.hess_pattern.len();
+        nlp.hess_live = vec![false; nlp.instances.len()];
         nlp.evals = (0..nlp.parts.len())
-            .map(|_| Evaluator::new(&nlp.funcs, max_in, max_out, n_hess))
+            .map(|_| Evaluator::new(&nlp.funcs, max_in))
             .collect();
         nlp.x0 = nlp.initial_guess(model, start)?;
         nlp.times.build_s = build_a + t_build2.elapsed().as_secs_f64();
@@ -1161,6 +1158,12 @@ impl TranscribedNlp {
         }
     }
 
+    /// Number of threads the knot-function instances are evaluated on (1, or 2 when the
+    /// tape work per evaluation pays for a fork-join and rayon has two threads).
+    pub fn evaluation_parts(&self) -> usize {
+        self.parts.len()
+    }
+
     /// Number of nonlinear knot-function instances (for reports).
     pub fn n_instances(&self) -> usize {
         self.instances.len()
@@ -1261,51 +1264,71 @@ impl NlpProblem for TranscribedNlp {
         vals: &mut [f64],
     ) -> EvalResult {
         let (funcs, instances) = (&self.funcs, &self.instances);
-        // Each part scatters into its own buffer; the buffers are summed below.
-        let slices: Vec<&mut [f64]> = (0..self.parts.len()).map(|_| &mut [][..]).collect();
-        run_parts(&self.parts, &mut self.evals, slices, |part, ev, _| {
-            ev.hess.fill(0.0);
-            for inst in &instances[part] {
-                if inst.hess_map.is_empty() {
-                    continue;
-                }
-                let kf = &funcs[inst.func];
-                ev.set_inputs(inst, x);
-                let mut any = false;
-                for (k, targets) in inst.outputs.iter().enumerate() {
-                    let mut w = 0.0;
-                    for &(t, c) in targets {
-                        w += c * match t {
-                            Target::Row(r) => lambda[r],
-                            Target::Objective => sigma,
-                        };
+        // The small Hessians are evaluated in parallel into the per-instance cache, then
+        // scattered in instance order: the sums do not depend on the number of threads.
+        let ends = self
+            .parts
+            .iter()
+            .map(|r| end_offset(instances, r, |i| i.hess_at));
+        let slices = split_by_ends(&mut self.hess_cache, ends);
+        let mut live_parts: Vec<&mut [bool]> = Vec::with_capacity(self.parts.len());
+        let mut rest = &mut self.hess_live[..];
+        for part in &self.parts {
+            let (head, tail) = std::mem::take(&mut rest).split_at_mut(part.len());
+            live_parts.push(head);
+            rest = tail;
+        }
+        let outs: Vec<(&mut [f64], &mut [bool])> = slices.into_iter().zip(live_parts).collect();
+        run_parts(
+            &self.parts,
+            &mut self.evals,
+            outs,
+            |part, ev, (out, live)| {
+                let base = instances.get(part.start).map_or(0, |i| i.hess_at);
+                for (k0, inst) in instances[part].iter().enumerate() {
+                    live[k0] = false;
+                    if inst.hess_map.is_empty() {
+                        continue;
                     }
-                    any |= w != 0.0;
-                    ev.in_buf[kf.n_in + k] = w;
+                    let kf = &funcs[inst.func];
+                    ev.set_inputs(inst, x);
+                    let mut any = false;
+                    for (k, targets) in inst.outputs.iter().enumerate() {
+                        let mut w = 0.0;
+                        for &(t, c) in targets {
+                            w += c * match t {
+                                Target::Row(r) => lambda[r],
+                                Target::Objective => sigma,
+                            };
+                        }
+                        any |= w != 0.0;
+                        ev.in_buf[kf.n_in + k] = w;
+                    }
+                    if !any {
+                        continue;
+                    }
+                    let nnz = kf.hess.pattern.rows.len();
+                    let out = &mut out[inst.hess_at - base..inst.hess_at - base + nnz];
+                    kf.hess
+                        .function
+                        .eval_into(
+                            &ev.in_buf[..kf.n_in + kf.n_out],
+                            out,
+                            &mut ev.ws_h[inst.func],
+                        )
+                        .map_err(|e| EvalError(format!("{} Hessian: {e}", kf.name)))?;
+                    live[k0] = true;
                 }
-                if !any {
-                    continue;
-                }
-                let nnz = kf.hess.pattern.rows.len();
-                let out = &mut ev.out_buf[..nnz];
-                kf.hess
-                    .function
-                    .eval_into(
-                        &ev.in_buf[..kf.n_in + kf.n_out],
-                        out,
-                        &mut ev.ws_h[inst.func],
-                    )
-                    .map_err(|e| EvalError(format!("{} Hessian: {e}", kf.name)))?;
+                Ok(())
+            },
+        )?;
+        vals.fill(0.0);
+        for (inst, &live) in self.instances.iter().zip(&self.hess_live) {
+            if live {
+                let out = &self.hess_cache[inst.hess_at..];
                 for &(e, idx, c) in &inst.hess_map {
-                    ev.hess[idx] += c * out[e];
+                    vals[idx] += c * out[e];
                 }
-            }
-            Ok(())
-        })?;
-        vals.copy_from_slice(&self.evals[0].hess);
-        for ev in &self.evals[1..] {
-            for (v, h) in vals.iter_mut().zip(&ev.hess) {
-                *v += h;
             }
         }
         if vals.iter().any(|v| !v.is_finite()) {
