@@ -12,7 +12,6 @@
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
-use std::ops::Range;
 use std::time::Instant;
 
 use ocp_ad::{Expr, Function, SparseFunction, Workspace};
@@ -110,115 +109,6 @@ struct Instance {
     /// Offsets of this instance's values in the caches.
     val_at: usize,
     jac_at: usize,
-    hess_at: usize,
-}
-
-/// Evaluation buffers of one thread: inputs and tape workspaces per knot function.
-struct Evaluator {
-    in_buf: Vec<f64>,
-    ws_f: Vec<Workspace<f64>>,
-    ws_j: Vec<Workspace<f64>>,
-    ws_h: Vec<Workspace<f64>>,
-}
-
-impl Evaluator {
-    fn new(funcs: &[KnotFn], max_in: usize) -> Evaluator {
-        Evaluator {
-            in_buf: vec![0.0; max_in],
-            ws_f: funcs.iter().map(|k| k.f.workspace()).collect(),
-            ws_j: funcs.iter().map(|k| k.jac.function.workspace()).collect(),
-            ws_h: funcs.iter().map(|k| k.hess.function.workspace()).collect(),
-        }
-    }
-
-    /// The instance's inputs at `x` into `in_buf`.
-    fn set_inputs(&mut self, inst: &Instance, x: &[f64]) {
-        for (b, a) in self.in_buf.iter_mut().zip(&inst.inputs) {
-            *b = a.eval(x);
-        }
-    }
-}
-
-/// Tape instructions (values, Jacobian and Hessian) per evaluation below which the instances
-/// are evaluated on one thread: a fork-join costs a few microseconds, about 10k instructions.
-const PARALLEL_MIN_INSTRUCTIONS: usize = 50_000;
-
-/// Splits the instances into at most `threads` contiguous ranges of about equal tape work
-/// (one range when the work is too small to pay for a fork-join).
-fn split_work(funcs: &[KnotFn], instances: &[Instance], threads: usize) -> Vec<Range<usize>> {
-    let cost = |i: &Instance| {
-        let kf = &funcs[i.func];
-        kf.f.n_instructions() + kf.jac.function.n_instructions() + kf.hess.function.n_instructions()
-    };
-    let total: usize = instances.iter().map(cost).sum();
-    let parts = if total < PARALLEL_MIN_INSTRUCTIONS {
-        1
-    } else {
-        threads.clamp(1, 2)
-    };
-    let mut ranges = Vec::with_capacity(parts);
-    let (mut start, mut acc) = (0, 0);
-    for (k, inst) in instances.iter().enumerate() {
-        acc += cost(inst);
-        if ranges.len() + 1 < parts && acc * parts >= total * (ranges.len() + 1) {
-            ranges.push(start..k + 1);
-            start = k + 1;
-        }
-    }
-    ranges.push(start..instances.len());
-    ranges
-}
-
-/// The end of a part's block in a cache laid out by instance (`at` gives the block start of
-/// an instance; a part ends where the next part begins).
-fn end_offset(
-    instances: &[Instance],
-    part: &Range<usize>,
-    at: impl Fn(&Instance) -> usize,
-) -> Option<usize> {
-    instances.get(part.end).map(at)
-}
-
-/// Splits `cache` at the parts' ends (`None`: the end of the cache).
-fn split_by_ends(cache: &mut [f64], ends: impl Iterator<Item = Option<usize>>) -> Vec<&mut [f64]> {
-    let mut slices = Vec::new();
-    let (mut rest, mut done) = (cache, 0);
-    for end in ends {
-        let end = end.unwrap_or(done + rest.len());
-        let (head, tail) = std::mem::take(&mut rest).split_at_mut(end - done);
-        slices.push(head);
-        rest = tail;
-        done = end;
-    }
-    slices
-}
-
-/// Runs `f` on every part with its thread's buffers and output slice, in parallel when there
-/// are several parts; the first error wins.
-fn run_parts<O: Send, F>(
-    parts: &[Range<usize>],
-    evals: &mut [Evaluator],
-    outs: Vec<O>,
-    f: F,
-) -> EvalResult
-where
-    F: Fn(Range<usize>, &mut Evaluator, O) -> EvalResult + Sync,
-{
-    if parts.len() == 1 {
-        let Some(out) = outs.into_iter().next() else {
-            return Ok(());
-        };
-        return f(parts[0].clone(), &mut evals[0], out);
-    }
-    use rayon::prelude::*;
-    parts
-        .par_iter()
-        .zip(evals.par_iter_mut())
-        .zip(outs.into_par_iter())
-        .map(|((p, ev), out)| f(p.clone(), ev, out))
-        .collect::<Vec<_>>()
-        .into_iter()
-        .collect()
 }
 
 /// What a group of constraint rows is, for reports and multipliers.
@@ -362,13 +252,11 @@ pub struct TranscribedNlp {
     val_x: Option<Vec<f64>>,
     jac_cache: Vec<f64>,
     jac_x: Option<Vec<f64>>,
-    /// Small Hessian values per instance, and whether an instance has any nonzero weight.
-    hess_cache: Vec<f64>,
-    hess_live: Vec<bool>,
-    /// Contiguous ranges of `instances`, one per evaluating thread.
-    parts: Vec<Range<usize>>,
-    /// Buffers of each part's thread.
-    evals: Vec<Evaluator>,
+    in_buf: Vec<f64>,
+    out_buf: Vec<f64>,
+    ws_f: Vec<Workspace<f64>>,
+    ws_j: Vec<Workspace<f64>>,
+    ws_h: Vec<Workspace<f64>>,
     dyn_fn: Option<usize>,
     path_fn: Option<usize>,
 }
@@ -873,7 +761,7 @@ impl TranscribedNlp {
         let mut scatter_of: HashMap<_, _, BuildHasherDefault<PairHasher>> = HashMap::default();
         let mut cols = Vec::new();
         let mut built = Vec::with_capacity(instances.len());
-        let (mut val_at, mut jac_at, mut hess_at) = (0, 0, 0);
+        let (mut val_at, mut jac_at) = (0, 0);
         for (func, inputs, outputs) in instances {
             let kf = &funcs[func];
             let mut jac_map = Vec::new();
@@ -980,11 +868,9 @@ impl TranscribedNlp {
                 hess_map,
                 val_at,
                 jac_at,
-                hess_at,
             };
             val_at += kf.n_out;
             jac_at += kf.jac.pattern.rows.len();
-            hess_at += kf.hess.pattern.rows.len();
             built.push(inst);
         }
 
@@ -1028,8 +914,16 @@ impl TranscribedNlp {
 
         let n_vals = val_at;
         let n_jac_small = jac_at;
-        let n_hess_small = hess_at;
         let max_in = funcs.iter().map(|f| f.n_in + f.n_out).max().unwrap_or(0);
+        let max_out = funcs
+            .iter()
+            .map(|f| {
+                f.n_out
+                    .max(f.jac.pattern.rows.len())
+                    .max(f.hess.pattern.rows.len())
+            })
+            .max()
+            .unwrap_or(0);
         let mut nlp = TranscribedNlp {
             grid,
             layout,
@@ -1055,18 +949,25 @@ impl TranscribedNlp {
             val_cache: vec![0.0; n_vals],
             val_x: None,
             jac_cache: vec![0.0; n_jac_small],
-            hess_cache: vec![0.0; n_hess_small],
-            hess_live: Vec::new(),
             jac_x: None,
-            parts: Vec::new(),
-            evals: Vec::new(),
+            in_buf: vec![0.0; max_in],
+            out_buf: vec![0.0; max_out],
+            ws_f: Vec::new(),
+            ws_j: Vec::new(),
+            ws_h: Vec::new(),
             dyn_fn,
             path_fn,
         };
-        nlp.parts = split_work(&nlp.funcs, &nlp.instances, rayon::current_num_threads());
-        nlp.hess_live = vec![false; nlp.instances.len()];
-        nlp.evals = (0..nlp.parts.len())
-            .map(|_| Evaluator::new(&nlp.funcs, max_in))
+        nlp.ws_f = nlp.funcs.iter().map(|k| k.f.workspace()).collect();
+        nlp.ws_j = nlp
+            .funcs
+            .iter()
+            .map(|k| k.jac.function.workspace())
+            .collect();
+        nlp.ws_h = nlp
+            .funcs
+            .iter()
+            .map(|k| k.hess.function.workspace())
             .collect();
         nlp.x0 = nlp.initial_guess(model, start)?;
         nlp.times.build_s = build_a + t_build2.elapsed().as_secs_f64();
@@ -1193,26 +1094,18 @@ impl TranscribedNlp {
         if self.val_x.as_deref() == Some(x) {
             return Ok(());
         }
-        let (funcs, instances) = (&self.funcs, &self.instances);
-        let ends = self
-            .parts
-            .iter()
-            .map(|r| end_offset(instances, r, |i| i.val_at));
-        let slices = split_by_ends(&mut self.val_cache, ends);
-        run_parts(&self.parts, &mut self.evals, slices, |part, ev, out| {
-            let base = instances.get(part.start).map_or(0, |i| i.val_at);
-            for inst in &instances[part] {
-                let kf = &funcs[inst.func];
-                ev.set_inputs(inst, x);
-                let out = &mut out[inst.val_at - base..inst.val_at - base + kf.n_out];
-                kf.f.eval_into(&ev.in_buf[..kf.n_in], out, &mut ev.ws_f[inst.func])
-                    .map_err(|e| EvalError(format!("{}: {e}", kf.name)))?;
-                if out.iter().any(|v| !v.is_finite()) {
-                    return Err(EvalError(format!("{} is not finite", kf.name)));
-                }
+        for inst in &self.instances {
+            let kf = &self.funcs[inst.func];
+            for (b, a) in self.in_buf.iter_mut().zip(&inst.inputs) {
+                *b = a.eval(x);
             }
-            Ok(())
-        })?;
+            let out = &mut self.val_cache[inst.val_at..inst.val_at + kf.n_out];
+            kf.f.eval_into(&self.in_buf[..kf.n_in], out, &mut self.ws_f[inst.func])
+                .map_err(|e| EvalError(format!("{}: {e}", kf.name)))?;
+            if out.iter().any(|v| !v.is_finite()) {
+                return Err(EvalError(format!("{} is not finite", kf.name)));
+            }
+        }
         self.val_x = Some(x.to_vec());
         Ok(())
     }
@@ -1221,29 +1114,21 @@ impl TranscribedNlp {
         if self.jac_x.as_deref() == Some(x) {
             return Ok(());
         }
-        let (funcs, instances) = (&self.funcs, &self.instances);
-        let ends = self
-            .parts
-            .iter()
-            .map(|r| end_offset(instances, r, |i| i.jac_at));
-        let slices = split_by_ends(&mut self.jac_cache, ends);
-        run_parts(&self.parts, &mut self.evals, slices, |part, ev, out| {
-            let base = instances.get(part.start).map_or(0, |i| i.jac_at);
-            for inst in &instances[part] {
-                let kf = &funcs[inst.func];
-                ev.set_inputs(inst, x);
-                let nnz = kf.jac.pattern.rows.len();
-                let out = &mut out[inst.jac_at - base..inst.jac_at - base + nnz];
-                kf.jac
-                    .function
-                    .eval_into(&ev.in_buf[..kf.n_in], out, &mut ev.ws_j[inst.func])
-                    .map_err(|e| EvalError(format!("{} Jacobian: {e}", kf.name)))?;
-                if out.iter().any(|v| !v.is_finite()) {
-                    return Err(EvalError(format!("{} Jacobian is not finite", kf.name)));
-                }
+        for inst in &self.instances {
+            let kf = &self.funcs[inst.func];
+            for (b, a) in self.in_buf.iter_mut().zip(&inst.inputs) {
+                *b = a.eval(x);
             }
-            Ok(())
-        })?;
+            let nnz = kf.jac.pattern.rows.len();
+            let out = &mut self.jac_cache[inst.jac_at..inst.jac_at + nnz];
+            kf.jac
+                .function
+                .eval_into(&self.in_buf[..kf.n_in], out, &mut self.ws_j[inst.func])
+                .map_err(|e| EvalError(format!("{} Jacobian: {e}", kf.name)))?;
+            if out.iter().any(|v| !v.is_finite()) {
+                return Err(EvalError(format!("{} Jacobian is not finite", kf.name)));
+            }
+        }
         self.jac_x = Some(x.to_vec());
         Ok(())
     }
@@ -1263,12 +1148,6 @@ impl TranscribedNlp {
         if x0.len() == self.x0.len() {
             self.x0 = x0;
         }
-    }
-
-    /// Number of threads the knot-function instances are evaluated on (1, or 2 when the
-    /// tape work per evaluation pays for a fork-join and rayon has two threads).
-    pub fn evaluation_parts(&self) -> usize {
-        self.parts.len()
     }
 
     /// Number of nonlinear knot-function instances (for reports).
@@ -1370,75 +1249,45 @@ impl NlpProblem for TranscribedNlp {
         lambda: &[f64],
         vals: &mut [f64],
     ) -> EvalResult {
-        let (funcs, instances) = (&self.funcs, &self.instances);
-        // The small Hessians are evaluated in parallel into the per-instance cache, then
-        // scattered in instance order: the sums do not depend on the number of threads.
-        let ends = self
-            .parts
-            .iter()
-            .map(|r| end_offset(instances, r, |i| i.hess_at));
-        let slices = split_by_ends(&mut self.hess_cache, ends);
-        let mut live_parts: Vec<&mut [bool]> = Vec::with_capacity(self.parts.len());
-        let mut rest = &mut self.hess_live[..];
-        for part in &self.parts {
-            let (head, tail) = std::mem::take(&mut rest).split_at_mut(part.len());
-            live_parts.push(head);
-            rest = tail;
-        }
-        let outs: Vec<(&mut [f64], &mut [bool])> = slices.into_iter().zip(live_parts).collect();
-        run_parts(
-            &self.parts,
-            &mut self.evals,
-            outs,
-            |part, ev, (out, live)| {
-                let base = instances.get(part.start).map_or(0, |i| i.hess_at);
-                for (k0, inst) in instances[part].iter().enumerate() {
-                    live[k0] = false;
-                    if inst.hess_map.is_empty() {
-                        continue;
-                    }
-                    let kf = &funcs[inst.func];
-                    ev.set_inputs(inst, x);
-                    let mut any = false;
-                    for (k, targets) in inst.outputs.iter().enumerate() {
-                        let mut w = 0.0;
-                        for &(t, c) in targets {
-                            w += c * match t {
-                                Target::Row(r) => lambda[r],
-                                Target::Objective => sigma,
-                            };
-                        }
-                        any |= w != 0.0;
-                        ev.in_buf[kf.n_in + k] = w;
-                    }
-                    if !any {
-                        continue;
-                    }
-                    let nnz = kf.hess.pattern.rows.len();
-                    let out = &mut out[inst.hess_at - base..inst.hess_at - base + nnz];
-                    kf.hess
-                        .function
-                        .eval_into(
-                            &ev.in_buf[..kf.n_in + kf.n_out],
-                            out,
-                            &mut ev.ws_h[inst.func],
-                        )
-                        .map_err(|e| EvalError(format!("{} Hessian: {e}", kf.name)))?;
-                    live[k0] = true;
-                }
-                Ok(())
-            },
-        )?;
         vals.fill(0.0);
-        for (inst, &live) in self.instances.iter().zip(&self.hess_live) {
-            if live {
-                let out = &self.hess_cache[inst.hess_at..];
-                for he in &inst.hess_map {
-                    let (a, b) = (&inst.inputs[he.k1].terms, &inst.inputs[he.k2].terms);
-                    let h = out[he.e];
-                    for &(ta, tb, idx) in &self.hess_scatter[he.scatter.clone()] {
-                        vals[idx] += a[ta].1 * b[tb].1 * h;
-                    }
+        for inst in &self.instances {
+            if inst.hess_map.is_empty() {
+                continue;
+            }
+            let kf = &self.funcs[inst.func];
+            let mut any = false;
+            for (b, a) in self.in_buf.iter_mut().zip(&inst.inputs) {
+                *b = a.eval(x);
+            }
+            for (k, targets) in inst.outputs.iter().enumerate() {
+                let mut w = 0.0;
+                for &(t, c) in targets {
+                    w += c * match t {
+                        Target::Row(r) => lambda[r],
+                        Target::Objective => sigma,
+                    };
+                }
+                any |= w != 0.0;
+                self.in_buf[kf.n_in + k] = w;
+            }
+            if !any {
+                continue;
+            }
+            let nnz = kf.hess.pattern.rows.len();
+            let out = &mut self.out_buf[..nnz];
+            kf.hess
+                .function
+                .eval_into(
+                    &self.in_buf[..kf.n_in + kf.n_out],
+                    out,
+                    &mut self.ws_h[inst.func],
+                )
+                .map_err(|e| EvalError(format!("{} Hessian: {e}", kf.name)))?;
+            for he in &inst.hess_map {
+                let (a, b) = (&inst.inputs[he.k1].terms, &inst.inputs[he.k2].terms);
+                let h = out[he.e];
+                for &(ta, tb, idx) in &self.hess_scatter[he.scatter.clone()] {
+                    vals[idx] += a[ta].1 * b[tb].1 * h;
                 }
             }
         }
