@@ -81,6 +81,12 @@ pub struct SolverOptions {
     /// Barrier parameter at the start of the warm-started re-solves of the refinement loop
     /// (the previous iterate is nearly optimal: a large `mu` would only push it away).
     pub refine_mu_init: f64,
+    /// NLP tolerance of the refinement rounds (0, the default: `nlp.tol`). A looser one
+    /// spends no iterations on digits the next round's check points would move anyway: a
+    /// round that passes the dense check at this tolerance is then polished by one more
+    /// warm-started solve at `nlp.tol`, which is verified again (and refined further if it
+    /// fails), so the returned optimum always meets `nlp.tol`.
+    pub round_tol: f64,
     /// Most refinement rounds (solves after the first).
     pub max_rounds: usize,
     /// Most check points added per violated constraint per round (one per grid interval: the
@@ -119,6 +125,7 @@ impl Default for SolverOptions {
             bound_tolerance: 0.0,
             path_tolerances: Vec::new(),
             refine_mu_init: 1e-5,
+            round_tol: 0.0,
             max_rounds: 8,
             points_per_round: 64,
             mesh_refinement: true,
@@ -263,6 +270,9 @@ fn solve_from(
     let mut prev_owned: Option<OcpSolution> = previous.cloned();
     let mut best_violation = f64::INFINITY;
     let mut stalled = 0;
+    // Rounds at `round_tol` until one verifies, then a polish at `nlp.tol`.
+    let loose = opts.refine && opts.round_tol > opts.nlp.tol;
+    let mut polishing = false;
     let sim = Simulator::new(model)?;
     // Knot functions and their derivatives are compiled once for all rounds (those of the
     // checked path constraints when a round first checks them).
@@ -282,9 +292,15 @@ fn solve_from(
         if !rounds.is_empty() && warm.is_some() {
             nlp_opts.to_mut().mu_init = opts.refine_mu_init;
         }
+        let tight = !loose || polishing;
+        if !tight {
+            let o = nlp_opts.to_mut();
+            o.tol = opts.round_tol;
+            o.acceptable_tol = o.acceptable_tol.max(opts.round_tol);
+        }
         let res = match &warm {
             Some(w) => ocp_nlp::solve_warm(&mut nlp, &nlp_opts, w),
-            None => ocp_nlp::solve(&mut nlp, &opts.nlp),
+            None => ocp_nlp::solve(&mut nlp, &nlp_opts),
         }
         .map_err(|e| TranscribeError::Nlp(e.to_string()))?;
         timings.solve_s += t_solve.elapsed().as_secs_f64();
@@ -301,6 +317,13 @@ fn solve_from(
         });
         // Violation relative to what is accepted: <= 1 means verified.
         let v = excess(model, &sol.verification, &sim, opts);
+        if !tight && v <= 1.0 && res.status.is_success() {
+            // Verified at the round tolerance: polish at the full one, same grid and points.
+            polishing = true;
+            prev_owned = Some(sol);
+            continue;
+        }
+        polishing = false;
         let done = !opts.refine
             || v <= 1.0
             || rounds.len() > opts.max_rounds

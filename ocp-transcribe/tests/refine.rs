@@ -286,3 +286,36 @@ fn inconsistent_solution_files_are_rejected_not_panicked_on() {
     )
     .is_err());
 }
+
+#[test]
+fn loose_rounds_end_with_a_polish_at_the_full_tolerance() {
+    let m = model("triple_integrator_jerk.toml");
+    let tr = Transcription::chebyshev_lobatto(20);
+    let strict = SolverOptions {
+        refine: true,
+        tolerance: 1e-3,
+        ..SolverOptions::default()
+    };
+    let loose = SolverOptions {
+        round_tol: 1e-4,
+        ..strict.clone()
+    };
+    let a = solve(&m, &tr, &strict).unwrap();
+    let b = solve(&m, &tr, &loose).unwrap();
+    assert!(a.status.is_success() && b.status.is_success());
+    assert!(b.verification.max_violation_dense <= 1e-3, "{:?}", b.rounds);
+    // The last round re-solves the verified one at the full tolerance: same grid, same check
+    // points, and the optimum of the strict run (its check points may differ a little).
+    let n = b.rounds.len();
+    assert!(n >= 2, "{:?}", b.rounds);
+    assert_eq!(b.rounds[n - 1].check_points, b.rounds[n - 2].check_points);
+    assert_eq!(b.rounds[n - 1].knots, b.rounds[n - 2].knots);
+    assert!((b.tf - a.tf).abs() < 1e-3 * a.tf, "{} vs {}", b.tf, a.tf);
+    // The point of it: fewer iterations in all (measured 35 against 43).
+    assert!(
+        b.iterations < a.iterations,
+        "{:?} vs {:?}",
+        b.rounds,
+        a.rounds
+    );
+}
