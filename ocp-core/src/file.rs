@@ -47,6 +47,8 @@ pub struct SolveHints {
     pub refine: Option<bool>,
     /// Tolerance of the dense verification.
     pub tolerance: Option<f64>,
+    /// NLP tolerance of the refinement rounds (the verified one is polished at the full one).
+    pub round_tol: Option<f64>,
 }
 
 /// A loaded problem file: the builder (validated with [`Ocp::build`]) and the solver hints.

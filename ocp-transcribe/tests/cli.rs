@@ -127,3 +127,69 @@ fn bad_files_exit_with_a_located_error() {
     assert_eq!(out.status.code(), Some(2));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--round-tol` (and the `[solve]` hint `round_tol`): loose rounds, then a polish at the full
+/// tolerance; the same verified result as plain `--refine` in fewer iterations; a bad value is
+/// an error naming the option.
+#[test]
+fn round_tol_polishes_the_verified_round() {
+    let dir = out_dir("round-tol");
+    let run = |extra: &[&str], json: &std::path::Path| {
+        let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
+            .arg("solve")
+            .arg(problems().join("triple_integrator_jerk.toml"))
+            .args(["--refine", "--tolerance", "1e-3", "--json"])
+            .arg(json)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
+        v
+    };
+    let plain = run(&[], &dir.join("plain.json"));
+    let loose = run(&["--round-tol", "1e-4"], &dir.join("loose.json"));
+    let it = |v: &serde_json::Value| v["iterations"].as_u64().unwrap();
+    assert!(it(&loose) < it(&plain), "{} vs {}", it(&loose), it(&plain));
+    assert!(loose["max_violation_dense"].as_f64().unwrap() <= 1e-3);
+    let tf = |v: &serde_json::Value| v["tf"].as_f64().unwrap();
+    assert!((tf(&loose) - tf(&plain)).abs() < 1e-3 * tf(&plain));
+    // The hint in the file does the same.
+    let text = std::fs::read_to_string(problems().join("triple_integrator_jerk.toml")).unwrap();
+    let hinted = dir.join("hinted.toml");
+    let text = if text.contains("[solve]") {
+        text.replace("[solve]", "[solve]\nround_tol = 1e-4")
+    } else {
+        format!("{text}\n[solve]\nround_tol = 1e-4\n")
+    };
+    std::fs::write(&hinted, text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
+        .arg("solve")
+        .arg(&hinted)
+        .args(["--refine", "--tolerance", "1e-3", "--json"])
+        .arg(dir.join("hinted.json"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("hinted.json")).unwrap()).unwrap();
+    assert_eq!(it(&v), it(&loose));
+    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
+        .arg("solve")
+        .arg(problems().join("triple_integrator_jerk.toml"))
+        .arg("--round-tol=-1")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--round-tol"));
+    std::fs::remove_dir_all(&dir).ok();
+}

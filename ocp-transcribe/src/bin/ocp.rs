@@ -2,7 +2,8 @@
 //!
 //! ```text
 //! ocp solve FILE.toml [--knots N] [--method chebyshev-lobatto|trapezoidal|hermite-simpson]
-//!     [--check-points K] [--refine] [--tolerance TOL] [--json OUT.json] [--csv OUT.csv]
+//!     [--check-points K] [--refine] [--tolerance TOL] [--round-tol TOL] [--json OUT.json]
+//!     [--csv OUT.csv]
 //!     [--plot DIR] [--cost-state] [--verbose]
 //! ```
 //!
@@ -48,6 +49,10 @@ enum Command {
         /// Tolerance of the dense verification (default 1e-6).
         #[arg(long)]
         tolerance: Option<f64>,
+        /// NLP tolerance of the refinement rounds; the round that verifies is polished at the
+        /// full NLP tolerance (default: every round at the full tolerance).
+        #[arg(long)]
+        round_tol: Option<f64>,
         /// Write the JSON summary here.
         #[arg(long)]
         json: Option<PathBuf>,
@@ -85,6 +90,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
         check_points,
         refine,
         tolerance,
+        round_tol,
         json,
         csv: csv_out,
         plot,
@@ -115,6 +121,12 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             return Err(format!("--tolerance must be positive, got {t}"));
         }
         opts.tolerance = t;
+    }
+    if let Some(t) = round_tol.or(hints.round_tol) {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(format!("--round-tol must be positive, got {t}"));
+        }
+        opts.round_tol = t;
     }
     if verbose {
         opts.nlp.print_level = 5;
