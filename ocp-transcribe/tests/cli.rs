@@ -134,12 +134,15 @@ fn bad_files_exit_with_a_located_error() {
 #[test]
 fn round_tol_polishes_the_verified_round() {
     let dir = out_dir("round-tol");
-    let run = |extra: &[&str], json: &std::path::Path| {
+    let jerk = problems().join("triple_integrator_jerk.toml");
+    // `ocp solve FILE --refine --tolerance 1e-3 --json OUT EXTRA..`: its JSON.
+    let run = |file: &std::path::Path, extra: &[&str], name: &str| {
+        let json = dir.join(name);
         let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
             .arg("solve")
-            .arg(problems().join("triple_integrator_jerk.toml"))
+            .arg(file)
             .args(["--refine", "--tolerance", "1e-3", "--json"])
-            .arg(json)
+            .arg(&json)
             .args(extra)
             .output()
             .unwrap();
@@ -152,15 +155,15 @@ fn round_tol_polishes_the_verified_round() {
             serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
         v
     };
-    let plain = run(&[], &dir.join("plain.json"));
-    let loose = run(&["--round-tol", "1e-4"], &dir.join("loose.json"));
+    let plain = run(&jerk, &[], "plain.json");
+    let loose = run(&jerk, &["--round-tol", "1e-4"], "loose.json");
     let it = |v: &serde_json::Value| v["iterations"].as_u64().unwrap();
     assert!(it(&loose) < it(&plain), "{} vs {}", it(&loose), it(&plain));
     assert!(loose["max_violation_dense"].as_f64().unwrap() <= 1e-3);
     let tf = |v: &serde_json::Value| v["tf"].as_f64().unwrap();
     assert!((tf(&loose) - tf(&plain)).abs() < 1e-3 * tf(&plain));
     // The hint in the file does the same.
-    let text = std::fs::read_to_string(problems().join("triple_integrator_jerk.toml")).unwrap();
+    let text = std::fs::read_to_string(&jerk).unwrap();
     let hinted = dir.join("hinted.toml");
     let text = if text.contains("[solve]") {
         text.replace("[solve]", "[solve]\nround_tol = 1e-4")
@@ -168,24 +171,10 @@ fn round_tol_polishes_the_verified_round() {
         format!("{text}\n[solve]\nround_tol = 1e-4\n")
     };
     std::fs::write(&hinted, text).unwrap();
+    assert_eq!(it(&run(&hinted, &[], "hinted.json")), it(&loose));
     let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
         .arg("solve")
-        .arg(&hinted)
-        .args(["--refine", "--tolerance", "1e-3", "--json"])
-        .arg(dir.join("hinted.json"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("hinted.json")).unwrap()).unwrap();
-    assert_eq!(it(&v), it(&loose));
-    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
-        .arg("solve")
-        .arg(problems().join("triple_integrator_jerk.toml"))
+        .arg(&jerk)
         .arg("--round-tol=-1")
         .output()
         .unwrap();

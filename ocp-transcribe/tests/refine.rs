@@ -10,6 +10,15 @@ fn model(file: &str) -> Model {
     load(&p).unwrap().ocp.build().unwrap()
 }
 
+/// The refinement loop with a dense tolerance of 1e-3, the other options their defaults.
+fn refining() -> SolverOptions {
+    SolverOptions {
+        refine: true,
+        tolerance: 1e-3,
+        ..SolverOptions::default()
+    }
+}
+
 #[test]
 fn bang_bang_jerk_overshoots_between_knots_and_refinement_cures_it() {
     let m = model("double_integrator_der.toml");
@@ -23,11 +32,7 @@ fn bang_bang_jerk_overshoots_between_knots_and_refinement_cures_it() {
         "{:?}",
         plain.verification
     );
-    let opts = SolverOptions {
-        refine: true,
-        tolerance: 1e-3,
-        ..SolverOptions::default()
-    };
+    let opts = refining();
     let refined = solve(&m, &tr, &opts).unwrap();
     assert!(refined.status.is_success());
     assert!(refined.rounds.len() > 1);
@@ -50,11 +55,7 @@ fn bound_tolerance_relative_to_the_scale_accepts_small_overshoots_in_fewer_round
     // The jerk is a bounded control here (a variable bound, where `bound_tolerance` applies).
     let m = model("triple_integrator_jerk.toml");
     let tr = Transcription::chebyshev_lobatto(20);
-    let strict = SolverOptions {
-        refine: true,
-        tolerance: 1e-3,
-        ..SolverOptions::default()
-    };
+    let strict = refining();
     let loose = SolverOptions {
         bound_tolerance: 0.02,
         ..strict.clone()
@@ -87,11 +88,7 @@ fn path_tolerances_apply_to_the_named_path_constraints_only() {
     // or a matching `path_tolerances` entry applies.
     let m = model("double_integrator_der.toml");
     let tr = Transcription::chebyshev_lobatto(20);
-    let strict = SolverOptions {
-        refine: true,
-        tolerance: 1e-3,
-        ..SolverOptions::default()
-    };
+    let strict = refining();
     let other = SolverOptions {
         path_tolerances: vec![("no such constraint".into(), 0.02)],
         ..strict.clone()
@@ -236,10 +233,8 @@ fn mesh_refinement_is_the_second_lever() {
     // Without check points the loop raises the number of segments until the dense check passes.
     let m = model("bryson_denham.toml");
     let opts = SolverOptions {
-        refine: true,
-        tolerance: 1e-3,
         points_per_round: 0,
-        ..SolverOptions::default()
+        ..refining()
     };
     let sol = solve(&m, &Transcription::trapezoidal(6), &opts).unwrap();
     let knots: Vec<usize> = sol.rounds.iter().map(|r| r.knots).collect();
@@ -291,11 +286,7 @@ fn inconsistent_solution_files_are_rejected_not_panicked_on() {
 fn loose_rounds_end_with_a_polish_at_the_full_tolerance() {
     let m = model("triple_integrator_jerk.toml");
     let tr = Transcription::chebyshev_lobatto(20);
-    let strict = SolverOptions {
-        refine: true,
-        tolerance: 1e-3,
-        ..SolverOptions::default()
-    };
+    let strict = refining();
     let loose = SolverOptions {
         round_tol: 1e-4,
         ..strict.clone()

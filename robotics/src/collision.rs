@@ -88,6 +88,23 @@ impl<T> Default for ConstraintSet<T> {
     }
 }
 
+impl ConstraintSet<ocp_ad::Expr> {
+    /// Adds every row to `ocp` as a path constraint named by its label (the sphere rows
+    /// (5.10), (5.36e)-(5.36f), (5.41c)-(5.41e) of the planning problems).
+    pub fn add_as_path(&self, ocp: &mut ocp_core::Ocp) {
+        for (((e, lo), hi), label) in self
+            .values
+            .iter()
+            .zip(&self.lower)
+            .zip(&self.upper)
+            .zip(&self.labels)
+        {
+            ocp.path(e, (*lo, *hi));
+            ocp.name_last_path(label);
+        }
+    }
+}
+
 impl<T> ConstraintSet<T> {
     /// Number of rows.
     pub fn len(&self) -> usize {

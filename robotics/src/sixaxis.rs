@@ -191,17 +191,9 @@ impl SixAxisSettings {
 
 /// The sphere model's rows (5.41c)-(5.41e) as named path constraints on `q`.
 fn add_sphere_rows(ocp: &mut Ocp, q: &[Expr]) -> Result<(), RoboticsError> {
-    let rows = m16ib20_spheres().constraints(&m16ib20()?, q)?;
-    for (((e, lo), hi), label) in rows
-        .values
-        .iter()
-        .zip(&rows.lower)
-        .zip(&rows.upper)
-        .zip(&rows.labels)
-    {
-        ocp.path(e, (*lo, *hi));
-        ocp.name_last_path(label);
-    }
+    m16ib20_spheres()
+        .constraints(&m16ib20()?, q)?
+        .add_as_path(ocp);
     Ok(())
 }
 

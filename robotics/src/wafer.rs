@@ -118,17 +118,9 @@ pub fn wafer_ocp(q0: [f64; 3], qf: [f64; 3], margin: f64) -> Result<WaferOcp, Ro
         ocp.name_last_path(&format!("wafer acceleration {axis}"));
     }
     let chain = wafer_robot();
-    let rows = wafer_spheres().constraints(&chain, &q)?;
-    for (((e, lo), hi), label) in rows
-        .values
-        .iter()
-        .zip(&rows.lower)
-        .zip(&rows.upper)
-        .zip(&rows.labels)
-    {
-        ocp.path(e, (*lo, *hi));
-        ocp.name_last_path(label);
-    }
+    wafer_spheres()
+        .constraints(&chain, &q)?
+        .add_as_path(&mut ocp);
     Ok(WaferOcp {
         ocp,
         q,
