@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::RoboticsError;
 use crate::flexible::{simulate, JointTable, LineMotion, Payload, SCurve, SimResult, SimSettings};
-use crate::models::{m16ib20, m16ib20_drives};
+use crate::models::m16ib20;
 use crate::shaping::{
     compensate, design_si, recover_motion_length, ztd_scales, Shaper, SiSettings,
 };
@@ -130,32 +130,21 @@ pub fn limit_ratios_of(
     motion: &dyn Fn(f64) -> [[f64; 6]; 4],
     t_end: f64,
 ) -> Result<LimitRatios, RoboticsError> {
-    let chain = m16ib20()?;
-    let drives = m16ib20_drives()?;
-    let vmax = drives.velocity_limits();
-    let tmax = drives.torque_limits();
-    let rmax = drives.torque_rate_limits();
+    // The 6-axis problem's dense check against the full Table 5.2 limits.
+    let full_limits = crate::sixaxis::SixAxisSettings {
+        torque_fraction: 1.0,
+        margin: 0.0,
+        ..Default::default()
+    };
+    let n = (t_end / 1e-3).ceil().max(1.0) as usize;
+    let check = crate::sixaxis::check_dense(&full_limits, t_end, n, motion)?;
     let mut c = LimitRatios {
-        joint_velocity_ratio: [0.0; 6],
-        motor_torque_ratio: [0.0; 6],
-        torque_rate_ratio: [0.0; 6],
+        joint_velocity_ratio: check.joint_velocity_ratio,
+        motor_torque_ratio: check.motor_torque_ratio,
+        torque_rate_ratio: check.torque_rate_ratio,
         max_ratio: 0.0,
         within_limits: true,
     };
-    let n = (t_end / 1e-3).ceil().max(1.0) as usize;
-    for k in 0..=n {
-        let [q, qd, qdd, jerk] = motion(t_end * k as f64 / n as f64);
-        let tau = drives.scaled_motor_torque(&chain, &q, &qd, &qdd)?;
-        let rate = drives.scaled_torque_rate(&chain, &q, &qd, &qdd, &jerk)?;
-        for i in 0..6 {
-            let v = &mut c.joint_velocity_ratio[i];
-            *v = v.max(qd[i].abs() / vmax[i]);
-            let m = &mut c.motor_torque_ratio[i];
-            *m = m.max(tau[i].abs() / tmax[i]);
-            let r = &mut c.torque_rate_ratio[i];
-            *r = r.max(rate[i].abs() / rmax[i]);
-        }
-    }
     c.max_ratio = c
         .joint_velocity_ratio
         .iter()
