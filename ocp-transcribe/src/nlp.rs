@@ -21,6 +21,8 @@ use ocp_nlp::{EvalError, EvalResult, NlpProblem};
 use crate::error::TranscribeError;
 use crate::grid::Grid;
 
+pub mod export;
+
 /// A fast hasher for the integer keys of the pattern maps (the default SipHash dominated
 /// the build of NLPs with many check points, whose interpolation rows give dense blocks).
 #[derive(Default)]

@@ -163,7 +163,7 @@ impl Solve for Ocp {
 }
 
 /// Equally spaced check points on every whole-interval path constraint.
-fn uniform_check_points(model: &Model, k: usize) -> Vec<CheckPoint> {
+pub(crate) fn uniform_check_points(model: &Model, k: usize) -> Vec<CheckPoint> {
     let mut out = Vec::new();
     for (c, pc) in model.path.iter().enumerate() {
         if pc.at != At::Path {

@@ -1,0 +1,669 @@
+//! The transcribed NLP as one symbolic expression DAG, for solving it with another solver
+//! (e.g. CasADi + Ipopt, `scripts/ipopt_nlp.py`) on exactly the problem ocp-nlp sees.
+//!
+//! [`TranscribedNlp::symbolic_nlp`] runs every knot function's compiled tape on a recording
+//! scalar ([`Rec`]) whose inputs are the instance's affine inputs in the NLP variables, and
+//! sums the outputs into the objective and the constraint rows with the same coefficients, in
+//! the same order, as the numeric evaluation. Every tape instruction becomes one node, so the
+//! DAG is as large as the tapes times the instances (no tree blow-up), and evaluating it in
+//! `f64` performs the same floating-point operations as [`TranscribedNlp`]'s own evaluation
+//! (up to the identities `x + 0 = x`, `x * 1 = x` folded here). The numeric paths are not
+//! touched.
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+use std::rc::Rc;
+
+use ocp_ad::{Expr, Scalar};
+use ocp_core::Model;
+use serde::{Deserialize, Serialize};
+
+use super::{Affine, Target, TranscribedNlp};
+use crate::error::TranscribeError;
+use crate::grid::Grid;
+use crate::solve::{running_cost_as_state, uniform_check_points, RunningCost, SolverOptions};
+use crate::{CheckPoint, Transcription};
+
+/// One node of an [`NlpDag`]; operands are indices of earlier nodes.
+///
+/// In JSON (serde's external tagging): `{"const": 2.5}`, `{"var": 3}` (NLP variable 3),
+/// `{"sin": 7}`, `{"add": [4, 5]}`, `{"powi": [4, 3]}` (node 4 to the integer power 3),
+/// `{"select": [c, a, b]}` (`c > 0 ? a : b`).
+#[allow(missing_docs)] // the variants are the operations their names say
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DagNode {
+    Const(f64),
+    Var(usize),
+    Neg(usize),
+    Sin(usize),
+    Cos(usize),
+    Tan(usize),
+    Asin(usize),
+    Acos(usize),
+    Atan(usize),
+    Sinh(usize),
+    Cosh(usize),
+    Tanh(usize),
+    Exp(usize),
+    /// Natural logarithm.
+    Ln(usize),
+    Sqrt(usize),
+    Abs(usize),
+    /// `1` for positive, `-1` for negative, `0` at `0`.
+    Sign(usize),
+    Add(usize, usize),
+    Sub(usize, usize),
+    Mul(usize, usize),
+    Div(usize, usize),
+    /// `a^b` (real powers).
+    Pow(usize, usize),
+    /// `atan2(y, x)`, `y` first.
+    Atan2(usize, usize),
+    Min(usize, usize),
+    Max(usize, usize),
+    Powi(usize, i32),
+    /// `c > 0 ? a : b`.
+    Select(usize, usize, usize),
+}
+
+/// An NLP `min f(x) s.t. g_L <= g(x) <= g_U, x_L <= x <= x_U` as an expression DAG.
+///
+/// Infinite bounds are written to JSON as `null` (serde_json's encoding of infinities): a
+/// `null` lower bound is `-inf`, a `null` upper bound `+inf`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NlpDag {
+    /// A name for reports.
+    pub name: String,
+    /// Number of variables.
+    pub n: usize,
+    /// Number of constraint rows.
+    pub m: usize,
+    /// The nodes, operands before the nodes that use them.
+    pub nodes: Vec<DagNode>,
+    /// Node of the objective.
+    pub f: usize,
+    /// Node of each constraint row.
+    pub g: Vec<usize>,
+    /// Variable lower bounds.
+    #[serde(with = "inf_vec")]
+    pub x_l: Vec<f64>,
+    /// Variable upper bounds.
+    #[serde(with = "inf_vec")]
+    pub x_u: Vec<f64>,
+    /// Constraint lower bounds.
+    #[serde(with = "inf_vec")]
+    pub g_l: Vec<f64>,
+    /// Constraint upper bounds.
+    #[serde(with = "inf_vec")]
+    pub g_u: Vec<f64>,
+    /// The starting point.
+    pub x0: Vec<f64>,
+    /// Factor on the objective of the solve (`obj_scaling_factor`, 1 if none).
+    pub obj_scaling_factor: f64,
+    /// The NLP tolerance of the solve.
+    pub tol: f64,
+}
+
+/// Infinite bounds as `null` and back (serde_json writes infinities as `null` but cannot read
+/// them back into `f64`).
+mod inf_vec {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(v.iter().map(|x| x.is_finite().then_some(*x)))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        // Which infinity a `null` is depends on the side; the caller fixes the sign.
+        let v: Vec<Option<f64>> = Vec::deserialize(d)?;
+        Ok(v.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect())
+    }
+}
+
+impl NlpDag {
+    /// Reads the JSON written by `serde_json::to_string` of an [`NlpDag`], restoring the
+    /// infinite bounds, and checks the node references.
+    pub fn from_json(text: &str) -> Result<NlpDag, TranscribeError> {
+        let mut d: NlpDag = serde_json::from_str(text)
+            .map_err(|e| TranscribeError::Io(format!("reading the NLP DAG: {e}")))?;
+        for v in d.x_l.iter_mut().chain(d.g_l.iter_mut()) {
+            if v.is_nan() {
+                *v = f64::NEG_INFINITY;
+            }
+        }
+        for v in d.x_u.iter_mut().chain(d.g_u.iter_mut()) {
+            if v.is_nan() {
+                *v = f64::INFINITY;
+            }
+        }
+        d.check()?;
+        Ok(d)
+    }
+
+    /// Checks lengths and that every operand is an earlier node.
+    pub fn check(&self) -> Result<(), TranscribeError> {
+        let bad = |what: String| Err(TranscribeError::Io(format!("invalid NLP DAG: {what}")));
+        for (name, len, want) in [
+            ("x_l", self.x_l.len(), self.n),
+            ("x_u", self.x_u.len(), self.n),
+            ("x0", self.x0.len(), self.n),
+            ("g_l", self.g_l.len(), self.m),
+            ("g_u", self.g_u.len(), self.m),
+            ("g", self.g.len(), self.m),
+        ] {
+            if len != want {
+                return bad(format!("{name} has {len} entries, expected {want}"));
+            }
+        }
+        for (i, node) in self.nodes.iter().enumerate() {
+            let ok = match *node {
+                DagNode::Const(_) => true,
+                DagNode::Var(k) => k < self.n,
+                _ => operands(node).iter().all(|&a| a < i),
+            };
+            if !ok {
+                return bad(format!(
+                    "node {i} ({node:?}) refers to no earlier node or variable"
+                ));
+            }
+        }
+        let nn = self.nodes.len();
+        if self.f >= nn || self.g.iter().any(|&r| r >= nn) {
+            return bad("an output refers to no node".into());
+        }
+        Ok(())
+    }
+
+    /// The NLP as ocp-ad expressions: `(x, f, g)` with `x` new symbols `x_0 .. x_{n-1}`.
+    pub fn to_exprs(&self) -> Result<(Vec<Expr>, Expr, Vec<Expr>), TranscribeError> {
+        self.check()?;
+        let x = Expr::symbols("x", self.n);
+        let mut e: Vec<Expr> = Vec::with_capacity(self.nodes.len());
+        for node in &self.nodes {
+            let v = match *node {
+                DagNode::Const(c) => Expr::constant(c),
+                DagNode::Var(k) => x[k].clone(),
+                DagNode::Neg(a) => -&e[a],
+                DagNode::Sin(a) => e[a].sin(),
+                DagNode::Cos(a) => e[a].cos(),
+                DagNode::Tan(a) => e[a].tan(),
+                DagNode::Asin(a) => e[a].asin(),
+                DagNode::Acos(a) => e[a].acos(),
+                DagNode::Atan(a) => e[a].atan(),
+                DagNode::Sinh(a) => e[a].sinh(),
+                DagNode::Cosh(a) => e[a].cosh(),
+                DagNode::Tanh(a) => e[a].tanh(),
+                DagNode::Exp(a) => e[a].exp(),
+                DagNode::Ln(a) => e[a].ln(),
+                DagNode::Sqrt(a) => e[a].sqrt(),
+                DagNode::Abs(a) => e[a].abs(),
+                DagNode::Sign(a) => e[a].sign(),
+                DagNode::Add(a, b) => &e[a] + &e[b],
+                DagNode::Sub(a, b) => &e[a] - &e[b],
+                DagNode::Mul(a, b) => &e[a] * &e[b],
+                DagNode::Div(a, b) => &e[a] / &e[b],
+                DagNode::Pow(a, b) => e[a].pow(&e[b]),
+                DagNode::Atan2(a, b) => e[a].atan2(&e[b]),
+                DagNode::Min(a, b) => e[a].min(&e[b]),
+                DagNode::Max(a, b) => e[a].max(&e[b]),
+                DagNode::Powi(a, k) => e[a].powi(k),
+                DagNode::Select(c, a, b) => Expr::select(&e[c], &e[a], &e[b]),
+            };
+            e.push(v);
+        }
+        let f = e[self.f].clone();
+        let g = self.g.iter().map(|&r| e[r].clone()).collect();
+        Ok((x, f, g))
+    }
+}
+
+/// The operands of a node.
+fn operands(node: &DagNode) -> Vec<usize> {
+    use DagNode::*;
+    match *node {
+        Const(_) | Var(_) => vec![],
+        Neg(a)
+        | Sin(a)
+        | Cos(a)
+        | Tan(a)
+        | Asin(a)
+        | Acos(a)
+        | Atan(a)
+        | Sinh(a)
+        | Cosh(a)
+        | Tanh(a)
+        | Exp(a)
+        | Ln(a)
+        | Sqrt(a)
+        | Abs(a)
+        | Sign(a)
+        | Powi(a, _) => vec![a],
+        Add(a, b)
+        | Sub(a, b)
+        | Mul(a, b)
+        | Div(a, b)
+        | Pow(a, b)
+        | Atan2(a, b)
+        | Min(a, b)
+        | Max(a, b) => vec![a, b],
+        Select(c, a, b) => vec![c, a, b],
+    }
+}
+
+/// A hash key of a node (constants by their bits).
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+struct Key(u8, u64, usize, usize);
+
+fn key(node: &DagNode) -> Key {
+    use DagNode::*;
+    let tag = |n: &DagNode| -> u8 {
+        // The discriminant order of the enum, spelled out (no unsafe transmute).
+        match n {
+            Const(_) => 0,
+            Var(_) => 1,
+            Neg(_) => 2,
+            Sin(_) => 3,
+            Cos(_) => 4,
+            Tan(_) => 5,
+            Asin(_) => 6,
+            Acos(_) => 7,
+            Atan(_) => 8,
+            Sinh(_) => 9,
+            Cosh(_) => 10,
+            Tanh(_) => 11,
+            Exp(_) => 12,
+            Ln(_) => 13,
+            Sqrt(_) => 14,
+            Abs(_) => 15,
+            Sign(_) => 16,
+            Add(..) => 17,
+            Sub(..) => 18,
+            Mul(..) => 19,
+            Div(..) => 20,
+            Pow(..) => 21,
+            Atan2(..) => 22,
+            Min(..) => 23,
+            Max(..) => 24,
+            Powi(..) => 25,
+            Select(..) => 26,
+        }
+    };
+    let t = tag(node);
+    match *node {
+        Const(c) => Key(t, c.to_bits(), 0, 0),
+        Var(k) => Key(t, k as u64, 0, 0),
+        Powi(a, k) => Key(t, a as u64, k as usize, 0),
+        Select(c, a, b) => Key(t, c as u64, a, b),
+        _ => {
+            let o = operands(node);
+            Key(t, o[0] as u64, o.get(1).copied().unwrap_or(0), 0)
+        }
+    }
+}
+
+/// The node list being recorded, hash-consed.
+#[derive(Default)]
+struct Recorder {
+    nodes: Vec<DagNode>,
+    index: HashMap<Key, usize>,
+}
+
+impl Recorder {
+    fn push(&mut self, node: DagNode) -> usize {
+        let k = key(&node);
+        if let Some(&i) = self.index.get(&k) {
+            return i;
+        }
+        self.nodes.push(node);
+        self.index.insert(k, self.nodes.len() - 1);
+        self.nodes.len() - 1
+    }
+}
+
+/// A recording scalar: a number (folded exactly as `f64` would compute it) or a node of a
+/// shared [`Recorder`]. Running a compiled tape on it records the tape's instructions.
+#[derive(Clone)]
+struct Rec(RecValue);
+
+#[derive(Clone)]
+enum RecValue {
+    Num(f64),
+    Node(usize, Rc<RefCell<Recorder>>),
+}
+
+impl std::fmt::Debug for Rec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.0 {
+            RecValue::Num(v) => write!(f, "Rec({v})"),
+            RecValue::Node(i, _) => write!(f, "Rec(node {i})"),
+        }
+    }
+}
+
+impl From<f64> for Rec {
+    fn from(v: f64) -> Self {
+        Rec(RecValue::Num(v))
+    }
+}
+
+impl Rec {
+    fn num(&self) -> Option<f64> {
+        match self.0 {
+            RecValue::Num(v) => Some(v),
+            RecValue::Node(..) => None,
+        }
+    }
+
+    fn recorder(&self) -> Option<&Rc<RefCell<Recorder>>> {
+        match &self.0 {
+            RecValue::Node(_, r) => Some(r),
+            RecValue::Num(_) => None,
+        }
+    }
+
+    /// This value's node in `r` (a number becomes a constant node).
+    fn node_in(&self, r: &Rc<RefCell<Recorder>>) -> usize {
+        match self.0 {
+            RecValue::Node(i, _) => i,
+            RecValue::Num(v) => r.borrow_mut().push(DagNode::Const(v)),
+        }
+    }
+
+    fn unary(&self, num: fn(f64) -> f64, node: fn(usize) -> DagNode) -> Rec {
+        match &self.0 {
+            RecValue::Num(v) => Rec(RecValue::Num(num(*v))),
+            RecValue::Node(i, r) => {
+                let k = r.borrow_mut().push(node(*i));
+                Rec(RecValue::Node(k, r.clone()))
+            }
+        }
+    }
+
+    fn binary(&self, o: &Rec, num: fn(f64, f64) -> f64, node: fn(usize, usize) -> DagNode) -> Rec {
+        let Some(r) = self.recorder().or_else(|| o.recorder()).cloned() else {
+            let (a, b) = (self.num().unwrap_or(0.0), o.num().unwrap_or(0.0));
+            return Rec(RecValue::Num(num(a, b)));
+        };
+        let (a, b) = (self.node_in(&r), o.node_in(&r));
+        let k = r.borrow_mut().push(node(a, b));
+        Rec(RecValue::Node(k, r))
+    }
+
+    fn add_rec(&self, o: &Rec) -> Rec {
+        // x + 0 = x exactly (up to the sign of zero).
+        match (self.num(), o.num()) {
+            (Some(0.0), None) => o.clone(),
+            (None, Some(0.0)) => self.clone(),
+            _ => self.binary(o, |a, b| a + b, DagNode::Add),
+        }
+    }
+
+    fn sub_rec(&self, o: &Rec) -> Rec {
+        self.binary(o, |a, b| a - b, DagNode::Sub)
+    }
+
+    fn mul_rec(&self, o: &Rec) -> Rec {
+        match (self.num(), o.num()) {
+            (Some(1.0), _) => o.clone(),
+            (_, Some(1.0)) => self.clone(),
+            _ => self.binary(o, |a, b| a * b, DagNode::Mul),
+        }
+    }
+
+    fn div_rec(&self, o: &Rec) -> Rec {
+        self.binary(o, |a, b| a / b, DagNode::Div)
+    }
+}
+
+macro_rules! rec_ops {
+    ($tr:ident, $m:ident, $tra:ident, $ma:ident, $rec:ident) => {
+        impl $tr for Rec {
+            type Output = Rec;
+            fn $m(self, o: Rec) -> Rec {
+                self.$rec(&o)
+            }
+        }
+        impl $tr<f64> for Rec {
+            type Output = Rec;
+            fn $m(self, o: f64) -> Rec {
+                self.$rec(&Rec::from(o))
+            }
+        }
+        impl $tra for Rec {
+            fn $ma(&mut self, o: Rec) {
+                *self = self.$rec(&o);
+            }
+        }
+    };
+}
+
+rec_ops!(Add, add, AddAssign, add_assign, add_rec);
+rec_ops!(Sub, sub, SubAssign, sub_assign, sub_rec);
+rec_ops!(Mul, mul, MulAssign, mul_assign, mul_rec);
+rec_ops!(Div, div, DivAssign, div_assign, div_rec);
+
+impl Neg for Rec {
+    type Output = Rec;
+    fn neg(self) -> Rec {
+        self.unary(|x| -x, DagNode::Neg)
+    }
+}
+
+fn sign_f64(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        x * 0.0
+    }
+}
+
+impl Scalar for Rec {
+    fn sin(&self) -> Self {
+        self.unary(f64::sin, DagNode::Sin)
+    }
+    fn cos(&self) -> Self {
+        self.unary(f64::cos, DagNode::Cos)
+    }
+    fn tan(&self) -> Self {
+        self.unary(f64::tan, DagNode::Tan)
+    }
+    fn asin(&self) -> Self {
+        self.unary(f64::asin, DagNode::Asin)
+    }
+    fn acos(&self) -> Self {
+        self.unary(f64::acos, DagNode::Acos)
+    }
+    fn atan(&self) -> Self {
+        self.unary(f64::atan, DagNode::Atan)
+    }
+    fn sinh(&self) -> Self {
+        self.unary(f64::sinh, DagNode::Sinh)
+    }
+    fn cosh(&self) -> Self {
+        self.unary(f64::cosh, DagNode::Cosh)
+    }
+    fn tanh(&self) -> Self {
+        self.unary(f64::tanh, DagNode::Tanh)
+    }
+    fn exp(&self) -> Self {
+        self.unary(f64::exp, DagNode::Exp)
+    }
+    fn ln(&self) -> Self {
+        self.unary(f64::ln, DagNode::Ln)
+    }
+    fn sqrt(&self) -> Self {
+        self.unary(f64::sqrt, DagNode::Sqrt)
+    }
+    fn abs(&self) -> Self {
+        self.unary(f64::abs, DagNode::Abs)
+    }
+    fn sign(&self) -> Self {
+        self.unary(sign_f64, DagNode::Sign)
+    }
+    fn square(&self) -> Self {
+        // As f64's `square` (a product), not a power.
+        self.binary(self, |a, b| a * b, DagNode::Mul)
+    }
+    fn powi(&self, n: i32) -> Self {
+        match &self.0 {
+            RecValue::Num(v) => Rec(RecValue::Num(v.powi(n))),
+            RecValue::Node(i, r) => {
+                let k = r.borrow_mut().push(DagNode::Powi(*i, n));
+                Rec(RecValue::Node(k, r.clone()))
+            }
+        }
+    }
+    fn powf(&self, p: f64) -> Self {
+        self.pow(&Rec::from(p))
+    }
+    fn pow(&self, p: &Self) -> Self {
+        self.binary(p, f64::powf, DagNode::Pow)
+    }
+    fn atan2(&self, x: &Self) -> Self {
+        self.binary(x, f64::atan2, DagNode::Atan2)
+    }
+    fn min(&self, o: &Self) -> Self {
+        self.binary(o, |a, b| if a < b { a } else { b }, DagNode::Min)
+    }
+    fn max(&self, o: &Self) -> Self {
+        self.binary(o, |a, b| if a > b { a } else { b }, DagNode::Max)
+    }
+    fn select(cond: &Self, a: &Self, b: &Self) -> Self {
+        let r = [cond, a, b].into_iter().find_map(|v| v.recorder()).cloned();
+        match r {
+            None => {
+                let c = cond.num().unwrap_or(0.0);
+                if c > 0.0 {
+                    a.clone()
+                } else {
+                    b.clone()
+                }
+            }
+            Some(r) => {
+                let (c, x, y) = (cond.node_in(&r), a.node_in(&r), b.node_in(&r));
+                let k = r.borrow_mut().push(DagNode::Select(c, x, y));
+                Rec(RecValue::Node(k, r))
+            }
+        }
+    }
+    fn to_f64(&self) -> Option<f64> {
+        self.num()
+    }
+}
+
+impl TranscribedNlp {
+    /// The NLP as an expression DAG (see the [module documentation](self)): the same
+    /// variables, bounds, start point, objective and constraint rows as this problem's
+    /// [`ocp_nlp::NlpProblem`] implementation. `obj_scaling_factor` is 1 and `tol` 1e-8
+    /// (Ipopt's default); set them from the solve's options.
+    pub fn symbolic_nlp(&self, name: &str) -> Result<NlpDag, TranscribeError> {
+        let rec = Rc::new(RefCell::new(Recorder::default()));
+        let n = self.layout.n();
+        let x: Vec<Rec> = (0..n)
+            .map(|k| {
+                let i = rec.borrow_mut().push(DagNode::Var(k));
+                Rec(RecValue::Node(i, rec.clone()))
+            })
+            .collect();
+        // As `Affine::eval`: offset, then `+ a x_c` term by term.
+        let affine = |a: &Affine| -> Rec {
+            a.terms.iter().fold(Rec::from(a.offset), |acc, &(c, w)| {
+                acc + Rec::from(w) * x[c].clone()
+            })
+        };
+        let mut f = Rec::from(0.0);
+        let mut g: Vec<Rec> = vec![Rec::from(0.0); self.rows.len()];
+        // As `constraints`: the linear part first, then the instances in order.
+        for &(r, c, a) in &self.linear {
+            g[r] += Rec::from(a) * x[c].clone();
+        }
+        let mut vals = Vec::with_capacity(self.instances.len());
+        for inst in &self.instances {
+            let kf = &self.funcs[inst.func];
+            let ins: Vec<Rec> = inst.inputs.iter().map(affine).collect();
+            let out =
+                kf.f.eval(&ins)
+                    .map_err(|e| TranscribeError::Ad(format!("{}: {e}", kf.name)))?;
+            vals.push(out);
+        }
+        // Objective terms in the order of `objective`, rows in the order of `constraints`.
+        for (inst, out) in self.instances.iter().zip(&vals) {
+            for (k, targets) in inst.outputs.iter().enumerate() {
+                for &(t, c) in targets {
+                    match t {
+                        Target::Objective => f += Rec::from(c) * out[k].clone(),
+                        Target::Row(r) => g[r] += Rec::from(c) * out[k].clone(),
+                    }
+                }
+            }
+        }
+        let f = f.node_in(&rec);
+        let g: Vec<usize> = g.iter().map(|v| v.node_in(&rec)).collect();
+        drop(x);
+        drop(vals);
+        let nodes = std::mem::take(&mut rec.borrow_mut().nodes);
+        Ok(NlpDag {
+            name: name.to_string(),
+            n,
+            m: self.rows.len(),
+            nodes,
+            f,
+            g,
+            x_l: self.x_l.clone(),
+            x_u: self.x_u.clone(),
+            g_l: self.g_l.clone(),
+            g_u: self.g_u.clone(),
+            x0: self.x0.clone(),
+            obj_scaling_factor: 1.0,
+            tol: 1e-8,
+        })
+    }
+}
+
+/// The NLP of the first solve of [`crate::solve()`] (no warm start, the uniform check points
+/// of `opts.check_points`, the running cost as `opts.running_cost` says) and the NLP options
+/// that solve uses: with `opts.refine` and a looser `opts.round_tol`, the first round's
+/// tolerance is `round_tol`.
+pub fn first_round(
+    model: &Model,
+    tr: &Transcription,
+    opts: &SolverOptions,
+) -> Result<(TranscribedNlp, ocp_nlp::Options), TranscribeError> {
+    let transformed;
+    let model = match opts.running_cost {
+        RunningCost::Quadrature => model,
+        RunningCost::State => {
+            transformed = running_cost_as_state(model);
+            &transformed
+        }
+    };
+    let grid = Grid::new(tr.method, tr.knots).ok_or(TranscribeError::TooFewKnots {
+        method: tr.method.name(),
+        min: 2,
+        got: tr.knots,
+    })?;
+    let check_points: Vec<CheckPoint> = uniform_check_points(model, opts.check_points);
+    let nlp = TranscribedNlp::new(model, grid, &check_points, None)?;
+    let mut nlp_opts = opts.nlp.clone();
+    if opts.refine && opts.round_tol > opts.nlp.tol {
+        nlp_opts.tol = opts.round_tol;
+        nlp_opts.acceptable_tol = nlp_opts.acceptable_tol.max(opts.round_tol);
+    }
+    Ok((nlp, nlp_opts))
+}
+
+/// [`TranscribedNlp::symbolic_nlp`] with the solve's objective scaling and tolerance.
+pub fn symbolic_nlp_for(
+    nlp: &TranscribedNlp,
+    opts: &ocp_nlp::Options,
+    name: &str,
+) -> Result<NlpDag, TranscribeError> {
+    let mut d = nlp.symbolic_nlp(name)?;
+    d.obj_scaling_factor = opts.obj_scaling_factor;
+    d.tol = opts.tol;
+    Ok(d)
+}

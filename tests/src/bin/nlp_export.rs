@@ -1,0 +1,158 @@
+//! Writes the first-round (raw) NLP of a thesis robot problem exactly as ocp-nlp sees it, as
+//! an expression DAG in JSON ([`ocp_transcribe::NlpDag`]), for `scripts/ipopt_nlp.py` (CasADi +
+//! Ipopt on the same NLP); or solves that NLP with ocp-nlp and prints the result as JSON.
+//!
+//! ```text
+//! cargo run --release -p tests --bin nlp_export -- wafer1 --out /tmp/wafer1.json
+//! cargo run --release -p tests --bin nlp_export -- wafer1 --solve 5
+//! ```
+//! Problems: `wafer1`, `wafer2` (N + 1 = 20, `wafer_options(false)`), `sixaxis` (N + 1 = 12,
+//! μ = 0.3, intuitive start, `sixaxis_options(false)`), `itee` (nominal, N + 1 = 15, the first
+//! round of `itee_options()`: no check points, NLP tol 1e-4, objective scaling 1000).
+//!
+//! `--solve R`: R solves (each from a new transcription of the same model), the best by
+//! solve time printed: iterations, status, objective, the times of the transcription (knot
+//! functions, derivatives, patterns) and of the solve, and the optimum `x`.
+
+use std::time::Instant;
+
+use ocp_core::{Model, Ocp};
+use ocp_transcribe::{first_round, symbolic_nlp_for, SolverOptions, Transcription};
+use robotics::flexible::{simulate, Payload, SimSettings};
+use robotics::itee::{itee_ocp, IteeSettings};
+use robotics::models::m16ib20;
+use robotics::sixaxis::{sixaxis_middle, sixaxis_ocp, Init, SixAxisSettings};
+use robotics::table53::sixaxis_options;
+use robotics::thesis_ch6::{chapter6_reference, itee_options};
+use robotics::wafer::{wafer_case, wafer_ocp, wafer_options};
+use serde_json::json;
+
+/// The problem's OCP, knots and solver options.
+fn problem(name: &str) -> Result<(Ocp, usize, SolverOptions), String> {
+    let e = |e: robotics::RoboticsError| e.to_string();
+    match name {
+        "wafer1" | "wafer2" => {
+            let case = if name == "wafer1" { 1 } else { 2 };
+            let (q0, qf) = wafer_case(case).map_err(e)?;
+            Ok((
+                wafer_ocp(q0, qf, 0.0).map_err(e)?.ocp,
+                20,
+                wafer_options(false),
+            ))
+        }
+        "sixaxis" => {
+            let s = SixAxisSettings {
+                mu: 0.3,
+                init: Init::Intuitive(sixaxis_middle()),
+                ..Default::default()
+            };
+            Ok((sixaxis_ocp(&s).map_err(e)?.ocp, 12, sixaxis_options(false)))
+        }
+        "itee" => {
+            // As `solve_itee`: the flexible model simulated along the S-curve reference.
+            let (_, sc, reference) = chapter6_reference(0.01).map_err(e)?;
+            let s = IteeSettings::nominal(Payload::default(), sc.duration());
+            let chain = m16ib20().map_err(e)?;
+            let sims = s
+                .payloads
+                .iter()
+                .map(|p| {
+                    simulate(
+                        &chain,
+                        p,
+                        |t| reference.at(t),
+                        s.tf,
+                        &SimSettings::default(),
+                    )
+                })
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(e)?;
+            Ok((
+                itee_ocp(&s, &reference, &sims).map_err(e)?.ocp,
+                15,
+                itee_options(),
+            ))
+        }
+        _ => Err(format!(
+            "unknown problem {name:?} (wafer1, wafer2, sixaxis, itee)"
+        )),
+    }
+}
+
+fn run() -> Result<(), String> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let name = args
+        .first()
+        .ok_or("usage: nlp_export PROBLEM [--out FILE | --solve R]")?;
+    let flag = |f: &str| {
+        args.iter()
+            .position(|a| a == f)
+            .and_then(|i| args.get(i + 1))
+    };
+    let (ocp, knots, opts) = problem(name)?;
+    let tr = Transcription::chebyshev_lobatto(knots);
+    let t = Instant::now();
+    let model: Model = ocp.build().map_err(|e| e.to_string())?;
+    let model_s = t.elapsed().as_secs_f64();
+
+    if let Some(reps) = flag("--solve") {
+        let reps: usize = reps.parse().map_err(|_| format!("bad --solve {reps:?}"))?;
+        let mut best: Option<serde_json::Value> = None;
+        let mut best_s = f64::INFINITY;
+        for _ in 0..reps.max(1) {
+            let t = Instant::now();
+            let (mut nlp, nlp_opts) = first_round(&model, &tr, &opts).map_err(|e| e.to_string())?;
+            let setup_s = t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            let sol = ocp_nlp::solve(&mut nlp, &nlp_opts).map_err(|e| e.to_string())?;
+            let solve_s = t.elapsed().as_secs_f64();
+            if solve_s < best_s {
+                best_s = solve_s;
+                best = Some(json!({
+                    "problem": name,
+                    "n": nlp.layout.n(),
+                    "m": nlp.rows.len(),
+                    "iterations": sol.stats.iterations,
+                    "status": format!("{:?}", sol.status),
+                    "objective": sol.objective,
+                    "model_s": model_s,
+                    "setup_s": setup_s,
+                    "build_s": nlp.times.build_s,
+                    "derivatives_s": nlp.times.derivatives_s,
+                    "solve_s": solve_s,
+                    "tol": nlp_opts.tol,
+                    "obj_scaling_factor": nlp_opts.obj_scaling_factor,
+                    "x": sol.x,
+                }));
+            }
+        }
+        println!("{}", best.unwrap_or_default());
+        return Ok(());
+    }
+
+    let t = Instant::now();
+    let (nlp, nlp_opts) = first_round(&model, &tr, &opts).map_err(|e| e.to_string())?;
+    let dag = symbolic_nlp_for(&nlp, &nlp_opts, name).map_err(|e| e.to_string())?;
+    let text = serde_json::to_string(&dag).map_err(|e| e.to_string())?;
+    eprintln!(
+        "{name}: n {}, m {}, {} nodes, exported in {:.1} ms",
+        dag.n,
+        dag.m,
+        dag.nodes.len(),
+        t.elapsed().as_secs_f64() * 1e3
+    );
+    match flag("--out") {
+        Some(path) => std::fs::write(path, text).map_err(|e| format!("{path}: {e}")),
+        None => {
+            println!("{text}");
+            Ok(())
+        }
+    }
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("nlp_export: {e}");
+        std::process::exit(1);
+    }
+}
