@@ -12,7 +12,9 @@
 //!
 //! `--solve R`: R solves (each from a new transcription of the same model), the best by
 //! solve time printed: iterations, status, objective, the times of the transcription (knot
-//! functions, derivatives, patterns) and of the solve, and the optimum `x`.
+//! functions, derivatives, patterns) and of the solve, and the optimum `x`. `--print-level L`
+//! prints ocp-nlp's iteration log (level 5: Ipopt's columns) to stderr; `--tol T` replaces
+//! the NLP tolerance (and raises the acceptable one to at least `T`), in both modes.
 
 use std::time::Instant;
 
@@ -89,7 +91,17 @@ fn run() -> Result<(), String> {
             .position(|a| a == f)
             .and_then(|i| args.get(i + 1))
     };
-    let (ocp, knots, opts) = problem(name)?;
+    let (ocp, knots, mut opts) = problem(name)?;
+    if let Some(t) = flag("--tol") {
+        let tol: f64 = t.parse().map_err(|_| format!("bad --tol {t:?}"))?;
+        // The first round uses `round_tol` when refining; these are the raw solves.
+        opts.refine = false;
+        opts.nlp.tol = tol;
+        opts.nlp.acceptable_tol = opts.nlp.acceptable_tol.max(tol);
+    }
+    if let Some(l) = flag("--print-level") {
+        opts.nlp.print_level = l.parse().map_err(|_| format!("bad --print-level {l:?}"))?;
+    }
     let tr = Transcription::chebyshev_lobatto(knots);
     let t = Instant::now();
     let model: Model = ocp.build().map_err(|e| e.to_string())?;
