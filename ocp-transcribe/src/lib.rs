@@ -45,7 +45,7 @@ pub mod solve;
 
 pub use error::TranscribeError;
 pub use grid::{Grid, Method};
-pub use nlp::export::{first_round, symbolic_nlp_for, DagNode, NlpDag};
+pub use nlp::export::{cold_round, first_round, symbolic_nlp_for, DagNode, NlpDag};
 pub use nlp::{CheckPoint, TranscribedNlp};
 pub use solution::{OcpSolution, Timings, Verification};
 pub use solve::{solve, solve_warm, RunningCost, Solve, SolverOptions, Transcription};

@@ -30,39 +30,60 @@ use crate::{CheckPoint, Transcription};
 /// In JSON (serde's external tagging): `{"const": 2.5}`, `{"var": 3}` (NLP variable 3),
 /// `{"sin": 7}`, `{"add": [4, 5]}`, `{"powi": [4, 3]}` (node 4 to the integer power 3),
 /// `{"select": [c, a, b]}` (`c > 0 ? a : b`).
-#[allow(missing_docs)] // the variants are the operations their names say
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DagNode {
+    /// A constant.
     Const(f64),
+    /// NLP variable `k` (scaled, as the solver sees it).
     Var(usize),
+    /// `-a`.
     Neg(usize),
+    /// `sin a`.
     Sin(usize),
+    /// `cos a`.
     Cos(usize),
+    /// `tan a`.
     Tan(usize),
+    /// `asin a`.
     Asin(usize),
+    /// `acos a`.
     Acos(usize),
+    /// `atan a`.
     Atan(usize),
+    /// `sinh a`.
     Sinh(usize),
+    /// `cosh a`.
     Cosh(usize),
+    /// `tanh a`.
     Tanh(usize),
+    /// `exp a`.
     Exp(usize),
     /// Natural logarithm.
     Ln(usize),
+    /// `sqrt a`.
     Sqrt(usize),
+    /// `|a|`.
     Abs(usize),
     /// `1` for positive, `-1` for negative, `0` at `0`.
     Sign(usize),
+    /// `a + b`.
     Add(usize, usize),
+    /// `a - b`.
     Sub(usize, usize),
+    /// `a * b`.
     Mul(usize, usize),
+    /// `a / b`.
     Div(usize, usize),
     /// `a^b` (real powers).
     Pow(usize, usize),
     /// `atan2(y, x)`, `y` first.
     Atan2(usize, usize),
+    /// `min(a, b)` (`a < b ? a : b`).
     Min(usize, usize),
+    /// `max(a, b)` (`a > b ? a : b`).
     Max(usize, usize),
+    /// `a^k`, `k` an integer.
     Powi(usize, i32),
     /// `c > 0 ? a : b`.
     Select(usize, usize, usize),
@@ -633,6 +654,38 @@ pub fn first_round(
     tr: &Transcription,
     opts: &SolverOptions,
 ) -> Result<(TranscribedNlp, ocp_nlp::Options), TranscribeError> {
+    let mut nlp_opts = opts.nlp.clone();
+    if opts.refine && opts.round_tol > opts.nlp.tol {
+        nlp_opts.tol = opts.round_tol;
+        nlp_opts.acceptable_tol = nlp_opts.acceptable_tol.max(opts.round_tol);
+    }
+    let nlp = transcribe(model, tr, opts, None)?;
+    Ok((nlp, nlp_opts))
+}
+
+/// The NLP of a round of [`crate::solve()`] with the given check points (e.g. the final
+/// round's, [`crate::OcpSolution::check_points`]) started from the model's guesses, not warm,
+/// and the NLP options at the full tolerance `opts.nlp.tol` (that of the final round).
+pub fn cold_round(
+    model: &Model,
+    tr: &Transcription,
+    opts: &SolverOptions,
+    check_points: &[CheckPoint],
+) -> Result<(TranscribedNlp, ocp_nlp::Options), TranscribeError> {
+    Ok((
+        transcribe(model, tr, opts, Some(check_points))?,
+        opts.nlp.clone(),
+    ))
+}
+
+/// The transcription of `model` as [`crate::solve()`] builds it, with `check_points` or the
+/// uniform ones of `opts`, from the model's guesses.
+fn transcribe(
+    model: &Model,
+    tr: &Transcription,
+    opts: &SolverOptions,
+    check_points: Option<&[CheckPoint]>,
+) -> Result<TranscribedNlp, TranscribeError> {
     let transformed;
     let model = match opts.running_cost {
         RunningCost::Quadrature => model,
@@ -646,14 +699,11 @@ pub fn first_round(
         min: 2,
         got: tr.knots,
     })?;
-    let check_points: Vec<CheckPoint> = uniform_check_points(model, opts.check_points);
-    let nlp = TranscribedNlp::new(model, grid, &check_points, None)?;
-    let mut nlp_opts = opts.nlp.clone();
-    if opts.refine && opts.round_tol > opts.nlp.tol {
-        nlp_opts.tol = opts.round_tol;
-        nlp_opts.acceptable_tol = nlp_opts.acceptable_tol.max(opts.round_tol);
-    }
-    Ok((nlp, nlp_opts))
+    let cps: Vec<CheckPoint> = match check_points {
+        Some(c) => c.to_vec(),
+        None => uniform_check_points(model, opts.check_points),
+    };
+    TranscribedNlp::new(model, grid, &cps, None)
 }
 
 /// [`TranscribedNlp::symbolic_nlp`] with the solve's objective scaling and tolerance.

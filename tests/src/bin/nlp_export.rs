@@ -15,11 +15,18 @@
 //! functions, derivatives, patterns) and of the solve, and the optimum `x`. `--print-level L`
 //! prints ocp-nlp's iteration log (level 5: Ipopt's columns) to stderr; `--tol T` replaces
 //! the NLP tolerance (and raises the acceptable one to at least `T`), in both modes.
+//!
+//! `--refined`: instead of the first round, the NLP of the final round of the verified solve
+//! (the problem's options with `refine = true`: its knots and check points, found by running
+//! that solve once first, untimed), at the full NLP tolerance and from the model's guesses
+//! (a cold start: our pipeline warm-starts that round from the previous one).
 
 use std::time::Instant;
 
 use ocp_core::{Model, Ocp};
-use ocp_transcribe::{first_round, symbolic_nlp_for, SolverOptions, Transcription};
+use ocp_transcribe::{
+    cold_round, first_round, symbolic_nlp_for, CheckPoint, Solve, SolverOptions, Transcription,
+};
 use robotics::flexible::{simulate, Payload, SimSettings};
 use robotics::itee::{itee_ocp, IteeSettings};
 use robotics::models::m16ib20;
@@ -29,8 +36,8 @@ use robotics::thesis_ch6::{chapter6_reference, itee_options};
 use robotics::wafer::{wafer_case, wafer_ocp, wafer_options};
 use serde_json::json;
 
-/// The problem's OCP, knots and solver options.
-fn problem(name: &str) -> Result<(Ocp, usize, SolverOptions), String> {
+/// The problem's OCP, knots and solver options (`refine` selects the verified solve's).
+fn problem(name: &str, refine: bool) -> Result<(Ocp, usize, SolverOptions), String> {
     let e = |e: robotics::RoboticsError| e.to_string();
     match name {
         "wafer1" | "wafer2" => {
@@ -39,7 +46,7 @@ fn problem(name: &str) -> Result<(Ocp, usize, SolverOptions), String> {
             Ok((
                 wafer_ocp(q0, qf, 0.0).map_err(e)?.ocp,
                 20,
-                wafer_options(false),
+                wafer_options(refine),
             ))
         }
         "sixaxis" => {
@@ -48,7 +55,7 @@ fn problem(name: &str) -> Result<(Ocp, usize, SolverOptions), String> {
                 init: Init::Intuitive(sixaxis_middle()),
                 ..Default::default()
             };
-            Ok((sixaxis_ocp(&s).map_err(e)?.ocp, 12, sixaxis_options(false)))
+            Ok((sixaxis_ocp(&s).map_err(e)?.ocp, 12, sixaxis_options(refine)))
         }
         "itee" => {
             // As `solve_itee`: the flexible model simulated along the S-curve reference.
@@ -72,7 +79,10 @@ fn problem(name: &str) -> Result<(Ocp, usize, SolverOptions), String> {
             Ok((
                 itee_ocp(&s, &reference, &sims).map_err(e)?.ocp,
                 15,
-                itee_options(),
+                SolverOptions {
+                    refine,
+                    ..itee_options()
+                },
             ))
         }
         _ => Err(format!(
@@ -91,11 +101,34 @@ fn run() -> Result<(), String> {
             .position(|a| a == f)
             .and_then(|i| args.get(i + 1))
     };
-    let (ocp, knots, mut opts) = problem(name)?;
+    let refined = args.iter().any(|a| a == "--refined");
+    let (ocp, mut knots, mut opts) = problem(name, refined)?;
+    // The final round's knots and check points, from one verified solve.
+    let mut final_cps: Option<Vec<CheckPoint>> = None;
+    if refined {
+        let sol = ocp
+            .solve(&Transcription::chebyshev_lobatto(knots), &opts)
+            .map_err(|e| e.to_string())?;
+        if let Some(r) = sol.rounds.last() {
+            knots = r.knots;
+        }
+        eprintln!(
+            "{name}: verified solve {:?}, {} rounds, final round {} knots, {} check points",
+            sol.status,
+            sol.rounds.len(),
+            knots,
+            sol.check_points.len()
+        );
+        final_cps = Some(sol.check_points);
+    }
+    let round = |model: &Model, tr: &Transcription, opts: &SolverOptions| match &final_cps {
+        Some(cps) => cold_round(model, tr, opts, cps),
+        None => first_round(model, tr, opts),
+    };
     if let Some(t) = flag("--tol") {
         let tol: f64 = t.parse().map_err(|_| format!("bad --tol {t:?}"))?;
-        // The first round uses `round_tol` when refining; these are the raw solves.
-        opts.refine = false;
+        // No `round_tol` for the first round: this tolerance.
+        opts.round_tol = 0.0;
         opts.nlp.tol = tol;
         opts.nlp.acceptable_tol = opts.nlp.acceptable_tol.max(tol);
     }
@@ -113,7 +146,7 @@ fn run() -> Result<(), String> {
         let mut best_s = f64::INFINITY;
         for _ in 0..reps.max(1) {
             let t = Instant::now();
-            let (mut nlp, nlp_opts) = first_round(&model, &tr, &opts).map_err(|e| e.to_string())?;
+            let (mut nlp, nlp_opts) = round(&model, &tr, &opts).map_err(|e| e.to_string())?;
             let setup_s = t.elapsed().as_secs_f64();
             let t = Instant::now();
             let sol = ocp_nlp::solve(&mut nlp, &nlp_opts).map_err(|e| e.to_string())?;
@@ -122,6 +155,7 @@ fn run() -> Result<(), String> {
                 best_s = solve_s;
                 best = Some(json!({
                     "problem": name,
+                    "check_points": nlp.check_points.len(),
                     "n": nlp.layout.n(),
                     "m": nlp.rows.len(),
                     "iterations": sol.stats.iterations,
@@ -143,7 +177,7 @@ fn run() -> Result<(), String> {
     }
 
     let t = Instant::now();
-    let (nlp, nlp_opts) = first_round(&model, &tr, &opts).map_err(|e| e.to_string())?;
+    let (nlp, nlp_opts) = round(&model, &tr, &opts).map_err(|e| e.to_string())?;
     let dag = symbolic_nlp_for(&nlp, &nlp_opts, name).map_err(|e| e.to_string())?;
     let text = serde_json::to_string(&dag).map_err(|e| e.to_string())?;
     eprintln!(
