@@ -166,6 +166,8 @@ fn run() -> Result<(), String> {
                     "build_s": nlp.times.build_s,
                     "derivatives_s": nlp.times.derivatives_s,
                     "solve_s": solve_s,
+                    "eval_s": sol.stats.time_eval_s,
+                    "linalg_s": sol.stats.time_linalg_s,
                     "tol": nlp_opts.tol,
                     "obj_scaling_factor": nlp_opts.obj_scaling_factor,
                     "x": sol.x,
