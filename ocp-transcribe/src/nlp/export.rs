@@ -92,7 +92,8 @@ pub enum DagNode {
 /// An NLP `min f(x) s.t. g_L <= g(x) <= g_U, x_L <= x <= x_U` as an expression DAG.
 ///
 /// Infinite bounds are written to JSON as `null` (serde_json's encoding of infinities): a
-/// `null` lower bound is `-inf`, a `null` upper bound `+inf`.
+/// `null` lower bound is `-inf`, a `null` upper bound `+inf`. Read the JSON back with
+/// [`NlpDag::from_json`], which restores them (plain deserialisation leaves them NaN).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct NlpDag {
     /// A name for reports.
@@ -716,4 +717,101 @@ pub fn symbolic_nlp_for(
     d.obj_scaling_factor = opts.obj_scaling_factor;
     d.tol = opts.tol;
     Ok(d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ocp_ad::Function;
+
+    /// A DAG with `outs` of `f` recorded on the NLP variables, as `symbolic_nlp` records.
+    fn record(f: &Function, n: usize) -> NlpDag {
+        let rec = Rc::new(RefCell::new(Recorder::default()));
+        let x: Vec<Rec> = (0..n)
+            .map(|k| {
+                let i = rec.borrow_mut().push(DagNode::Var(k));
+                Rec(RecValue::Node(i, rec.clone()))
+            })
+            .collect();
+        let out = f.eval(&x).expect("recording");
+        let ids: Vec<usize> = out.iter().map(|v| v.node_in(&rec)).collect();
+        drop(out);
+        drop(x);
+        let nodes = std::mem::take(&mut rec.borrow_mut().nodes);
+        NlpDag {
+            name: "ops".into(),
+            n,
+            m: ids.len() - 1,
+            nodes,
+            f: ids[0],
+            g: ids[1..].to_vec(),
+            x_l: vec![f64::NEG_INFINITY; n],
+            x_u: vec![f64::INFINITY; n],
+            g_l: vec![0.0; ids.len() - 1],
+            g_u: vec![f64::INFINITY; ids.len() - 1],
+            x0: vec![0.0; n],
+            obj_scaling_factor: 1.0,
+            tol: 1e-8,
+        }
+    }
+
+    #[test]
+    fn every_operation_is_recorded_as_the_tape_evaluates_it() {
+        let x = Expr::symbols("x", 3);
+        let (a, b, c) = (&x[0], &x[1], &x[2]);
+        let outs = vec![
+            a.sin() + b.cos() * c.tan(),
+            (a * 0.5).asin() + (b * 0.3).acos() + c.atan(),
+            a.sinh() - b.cosh() / c.tanh(),
+            a.exp() + b.ln() * c.sqrt(),
+            (a - b).abs() + (a - 0.2).sign() + (b - b).sign(),
+            a.powi(3) + b.powi(-2) + c.square(),
+            b.powf(1.5) + b.pow(c),
+            a.atan2(b) + a.min(c) + a.max(c),
+            Expr::select(&(a - 0.1), b, c) + Expr::select(&(0.1 - a), b, c),
+            -(a / b) - (b - 2.0 * c),
+        ];
+        let f = Function::new("ops", &x, &outs).expect("function");
+        let dag = record(&f, 3);
+        let text = serde_json::to_string(&dag).expect("JSON");
+        let back = NlpDag::from_json(&text).expect("read");
+        assert_eq!(back, dag);
+        let (xs, fe, ge) = back.to_exprs().expect("expressions");
+        let mut all = vec![fe];
+        all.extend(ge);
+        let rebuilt = Function::new("rebuilt", &xs, &all).expect("rebuilt");
+        for p in [[0.3, 1.7, 0.8], [-0.4, 0.6, 2.1], [0.1, 1.0, 0.5]] {
+            let want = f.eval(&p).expect("eval");
+            let got = rebuilt.eval(&p).expect("eval rebuilt");
+            for (k, (w, g)) in want.iter().zip(&got).enumerate() {
+                assert!(
+                    (w - g).abs() <= 1e-14 * w.abs().max(1.0),
+                    "output {k} at {p:?}: {g} vs {w}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn invalid_dags_are_errors_that_say_why() {
+        let x = Expr::symbols("x", 2);
+        let f = Function::new("f", &x, &[&x[0] * &x[1], x[0].sin()]).expect("function");
+        let good = record(&f, 2);
+        let mut forward = good.clone();
+        forward.nodes[0] = DagNode::Add(0, 1);
+        let e = forward.check().expect_err("forward reference");
+        assert!(e.to_string().contains("node 0"), "{e}");
+        let mut short = good.clone();
+        short.x0.pop();
+        let e = short.check().expect_err("short x0");
+        assert!(
+            e.to_string().contains("x0 has 1 entries, expected 2"),
+            "{e}"
+        );
+        let mut bad_var = good.clone();
+        bad_var.nodes[0] = DagNode::Var(5);
+        assert!(bad_var.to_exprs().is_err());
+        let e = NlpDag::from_json("{\"name\": 1}").expect_err("not a DAG");
+        assert!(e.to_string().contains("reading the NLP DAG"), "{e}");
+    }
 }
