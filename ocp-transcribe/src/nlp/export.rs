@@ -274,53 +274,21 @@ fn operands(node: &DagNode) -> Vec<usize> {
     }
 }
 
-/// A hash key of a node (constants by their bits).
+/// A hash key of a node: its variant and payload (constants by their bits).
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
-struct Key(u8, u64, usize, usize);
+struct Key(std::mem::Discriminant<DagNode>, u64, usize, usize);
 
 fn key(node: &DagNode) -> Key {
-    use DagNode::*;
-    let tag = |n: &DagNode| -> u8 {
-        // The discriminant order of the enum, spelled out (no unsafe transmute).
-        match n {
-            Const(_) => 0,
-            Var(_) => 1,
-            Neg(_) => 2,
-            Sin(_) => 3,
-            Cos(_) => 4,
-            Tan(_) => 5,
-            Asin(_) => 6,
-            Acos(_) => 7,
-            Atan(_) => 8,
-            Sinh(_) => 9,
-            Cosh(_) => 10,
-            Tanh(_) => 11,
-            Exp(_) => 12,
-            Ln(_) => 13,
-            Sqrt(_) => 14,
-            Abs(_) => 15,
-            Sign(_) => 16,
-            Add(..) => 17,
-            Sub(..) => 18,
-            Mul(..) => 19,
-            Div(..) => 20,
-            Pow(..) => 21,
-            Atan2(..) => 22,
-            Min(..) => 23,
-            Max(..) => 24,
-            Powi(..) => 25,
-            Select(..) => 26,
-        }
-    };
-    let t = tag(node);
+    let d = std::mem::discriminant(node);
     match *node {
-        Const(c) => Key(t, c.to_bits(), 0, 0),
-        Var(k) => Key(t, k as u64, 0, 0),
-        Powi(a, k) => Key(t, a as u64, k as usize, 0),
-        Select(c, a, b) => Key(t, c as u64, a, b),
+        DagNode::Const(c) => Key(d, c.to_bits(), 0, 0),
+        DagNode::Var(k) => Key(d, k as u64, 0, 0),
+        // The exponent's bits (a negative one too).
+        DagNode::Powi(a, k) => Key(d, a as u64, k as u32 as usize, 0),
         _ => {
             let o = operands(node);
-            Key(t, o[0] as u64, o.get(1).copied().unwrap_or(0), 0)
+            let at = |i: usize| o.get(i).copied().unwrap_or(0);
+            Key(d, at(0) as u64, at(1), at(2))
         }
     }
 }
