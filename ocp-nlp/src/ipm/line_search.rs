@@ -82,7 +82,12 @@ impl Ipm<'_> {
             return rejected;
         }
         if theta_t <= (1.0 - o.gamma_theta) * theta || phi_t <= phi - o.gamma_phi * theta {
-            return Trial::Accepted { h_type: true };
+            // As Ipopt (`FilterLSAcceptor::UpdateForNextIteration`): the filter grows unless
+            // the switching condition and Armijo both hold, whether or not theta <= theta_min.
+            let armijo = phi_t <= phi + o.eta_phi * alpha * gphi_d;
+            return Trial::Accepted {
+                h_type: !(switching && armijo),
+            };
         }
         rejected
     }
