@@ -2,7 +2,7 @@
 //! (e.g. CasADi + Ipopt, `scripts/ipopt_nlp.py`) on exactly the problem ocp-nlp sees.
 //!
 //! [`TranscribedNlp::symbolic_nlp`] runs every knot function's compiled tape on a recording
-//! scalar ([`Rec`]) whose inputs are the instance's affine inputs in the NLP variables, and
+//! scalar (`Rec`) whose inputs are the instance's affine inputs in the NLP variables, and
 //! sums the outputs into the objective and the constraint rows with the same coefficients, in
 //! the same order, as the numeric evaluation. Every tape instruction becomes one node, so the
 //! DAG is as large as the tapes times the instances (no tree blow-up), and evaluating it in
