@@ -1,5 +1,6 @@
 //! Solving a model: transcription, NLP solve, extraction, verification, and the refinement loop.
 
+use std::borrow::Cow;
 use std::time::Instant;
 
 use ocp_ad::{Expr, Function};
@@ -227,6 +228,14 @@ pub fn running_cost_as_state(model: &Model) -> Model {
     m
 }
 
+/// The model as the transcription sees it: the running cost moved into a state if `opts` ask.
+pub(crate) fn costed_model<'a>(model: &'a Model, opts: &SolverOptions) -> Cow<'a, Model> {
+    match opts.running_cost {
+        RunningCost::Quadrature => Cow::Borrowed(model),
+        RunningCost::State => Cow::Owned(running_cost_as_state(model)),
+    }
+}
+
 /// [`solve`] warm-started from a previous solution (same transcription: its NLP iterate and
 /// multipliers; otherwise its interpolated trajectories).
 pub fn solve_warm(
@@ -248,14 +257,8 @@ fn solve_from(
     previous: Option<&OcpSolution>,
 ) -> Result<OcpSolution, TranscribeError> {
     let t_total = Instant::now();
-    let transformed;
-    let model = match opts.running_cost {
-        RunningCost::Quadrature => model,
-        RunningCost::State => {
-            transformed = running_cost_as_state(model);
-            &transformed
-        }
-    };
+    let costed = costed_model(model, opts);
+    let model: &Model = &costed;
     let mut timings = Timings::default();
     let mut tr = *tr;
     let mut check_points = uniform_check_points(model, opts.check_points);

@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 use super::{Affine, Target, TranscribedNlp};
 use crate::error::TranscribeError;
 use crate::grid::Grid;
-use crate::solve::{running_cost_as_state, uniform_check_points, RunningCost, SolverOptions};
+use crate::solve::{costed_model, uniform_check_points, SolverOptions};
 use crate::{CheckPoint, Transcription};
 
 /// One node of an [`NlpDag`]; operands are indices of earlier nodes.
@@ -441,16 +441,6 @@ impl Neg for Rec {
     }
 }
 
-fn sign_f64(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        x * 0.0
-    }
-}
-
 impl Scalar for Rec {
     fn sin(&self) -> Self {
         self.unary(f64::sin, DagNode::Sin)
@@ -492,7 +482,7 @@ impl Scalar for Rec {
         self.unary(f64::abs, DagNode::Abs)
     }
     fn sign(&self) -> Self {
-        self.unary(sign_f64, DagNode::Sign)
+        self.unary(|x| Scalar::sign(&x), DagNode::Sign)
     }
     fn square(&self) -> Self {
         // As f64's `square` (a product), not a power.
@@ -655,14 +645,8 @@ fn transcribe(
     opts: &SolverOptions,
     check_points: Option<&[CheckPoint]>,
 ) -> Result<TranscribedNlp, TranscribeError> {
-    let transformed;
-    let model = match opts.running_cost {
-        RunningCost::Quadrature => model,
-        RunningCost::State => {
-            transformed = running_cost_as_state(model);
-            &transformed
-        }
-    };
+    let costed = costed_model(model, opts);
+    let model: &Model = &costed;
     let grid = Grid::new(tr.method, tr.knots).ok_or(TranscribeError::TooFewKnots {
         method: tr.method.name(),
         min: 2,
