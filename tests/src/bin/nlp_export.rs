@@ -8,7 +8,9 @@
 //! ```
 //! Problems: `wafer1`, `wafer2` (N + 1 = 20, `wafer_options(false)`), `sixaxis` (N + 1 = 12,
 //! μ = 0.3, intuitive start, `sixaxis_options(false)`), `itee` (nominal, N + 1 = 15, the first
-//! round of `itee_options()`: no check points, NLP tol 1e-4, objective scaling 1000).
+//! round of `itee_options()`: no check points, NLP tol 1e-4, objective scaling 1000), or a
+//! problem file `FILE.toml` (the default `SolverOptions`). `--method M` (`chebyshev-lobatto`,
+//! `trapezoidal`, `hermite-simpson`) and `--knots K` override the transcription.
 //!
 //! `--solve R`: R solves (each from a new transcription of the same model), the best by
 //! solve time printed: iterations, status, objective, the times of the transcription (knot
@@ -25,7 +27,8 @@ use std::time::Instant;
 
 use ocp_core::{Model, Ocp};
 use ocp_transcribe::{
-    cold_round, first_round, symbolic_nlp_for, CheckPoint, Solve, SolverOptions, Transcription,
+    cold_round, first_round, symbolic_nlp_for, CheckPoint, Method, Solve, SolverOptions,
+    Transcription,
 };
 use robotics::flexible::{simulate, Payload, SimSettings};
 use robotics::itee::{itee_ocp, IteeSettings};
@@ -85,8 +88,19 @@ fn problem(name: &str, refine: bool) -> Result<(Ocp, usize, SolverOptions), Stri
                 },
             ))
         }
+        file if file.ends_with(".toml") => {
+            let p = ocp_core::load(std::path::Path::new(file)).map_err(|e| e.to_string())?;
+            Ok((
+                p.ocp,
+                20,
+                SolverOptions {
+                    refine,
+                    ..Default::default()
+                },
+            ))
+        }
         _ => Err(format!(
-            "unknown problem {name:?} (wafer1, wafer2, sixaxis, itee)"
+            "unknown problem {name:?} (wafer1, wafer2, sixaxis, itee, or a problem file FILE.toml)"
         )),
     }
 }
@@ -103,11 +117,18 @@ fn run() -> Result<(), String> {
     };
     let refined = args.iter().any(|a| a == "--refined");
     let (ocp, mut knots, mut opts) = problem(name, refined)?;
+    let method = match flag("--method") {
+        Some(m) => Method::from_name(m).ok_or_else(|| format!("unknown --method {m:?}"))?,
+        None => Method::ChebyshevLobatto,
+    };
+    if let Some(k) = flag("--knots") {
+        knots = k.parse().map_err(|_| format!("bad --knots {k:?}"))?;
+    }
     // The final round's knots and check points, from one verified solve.
     let mut final_cps: Option<Vec<CheckPoint>> = None;
     if refined {
         let sol = ocp
-            .solve(&Transcription::chebyshev_lobatto(knots), &opts)
+            .solve(&Transcription { method, knots }, &opts)
             .map_err(|e| e.to_string())?;
         if let Some(r) = sol.rounds.last() {
             knots = r.knots;
@@ -135,7 +156,7 @@ fn run() -> Result<(), String> {
     if let Some(l) = flag("--print-level") {
         opts.nlp.print_level = l.parse().map_err(|_| format!("bad --print-level {l:?}"))?;
     }
-    let tr = Transcription::chebyshev_lobatto(knots);
+    let tr = Transcription { method, knots };
     let t = Instant::now();
     let model: Model = ocp.build().map_err(|e| e.to_string())?;
     let model_s = t.elapsed().as_secs_f64();
