@@ -70,11 +70,10 @@ fn hs106_with_the_interior_point() {
     }
 }
 
-/// The SQP solver stops with `Failed` after 2 iterations on the same file (it solves HS106
-/// with the constants in the bodies, tests/hock_schittkowski.rs): a known SQP weakness, left
-/// open. Run with `--ignored`.
+/// The same file with the SQP solver. Its QPs have rows with coefficients 5e3 and
+/// right-hand sides 1e5 next to rows of 2.5e-3; clarabel stalled on them until the SQP
+/// scaled each QP row to unit max-norm (`sqp/qp.rs`).
 #[test]
-#[ignore = "the SQP solver fails on HS106 with its constants in the bounds (known, open)"]
 fn hs106_with_sqp() {
     for file in ["hs106.nl", "hs106.bin.nl"] {
         check_optimum("hs106", file, Algorithm::Sqp, 1e-7);

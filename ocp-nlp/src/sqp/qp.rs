@@ -160,6 +160,18 @@ enum RowKind {
     Elastic,
 }
 
+/// The factor of each row of `A` (given as triplets) that gives it unit max-norm; empty
+/// rows keep 1.
+fn row_scaling(nrows: usize, a_trip: &[(usize, usize, f64)]) -> Vec<f64> {
+    let mut norm = vec![0.0f64; nrows];
+    for &(r, _, v) in a_trip {
+        norm[r] = norm[r].max(v.abs());
+    }
+    norm.iter()
+        .map(|&v| if v > 0.0 { 1.0 / v } else { 1.0 })
+        .collect()
+}
+
 /// Solves the QP with clarabel.
 pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
     let n = qp.grad.len();
@@ -252,6 +264,17 @@ pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
             }
         }
     }
+    // Each row of A scaled to unit max-norm (b with it). Clarabel's own equilibration is
+    // bounded and iterates only a few times; rows like HS106's (coefficients 5e3, right-hand
+    // sides 1e5, next to rows of 2.5e-3) leave its KKT system so badly scaled that the
+    // static regularisation dominates and the solve stalls (`InsufficientProgress`).
+    let row_scale = row_scaling(kinds.len(), &a_trip);
+    for t in &mut a_trip {
+        t.2 *= row_scale[t.0];
+    }
+    for (b, s) in b.iter_mut().zip(&row_scale) {
+        *b *= s;
+    }
     // Upper triangle of P from the lower triangle of B.
     let p_trip: Vec<(usize, usize, f64)> = hess.iter().map(|&(i, j, v)| (j, i, v)).collect();
     let p = csc(nv, nv, p_trip);
@@ -308,7 +331,8 @@ pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
         active_bounds: Vec::new(),
     };
     for (r, kind) in kinds.iter().enumerate() {
-        let (z, s) = (sol.z[r], sol.s[r]);
+        // Back to the unscaled row: `z_r = e_r z~_r`, `s_r = s~_r / e_r`.
+        let (z, s) = (sol.z[r] * row_scale[r], sol.s[r] / row_scale[r]);
         let active = z > s;
         match *kind {
             RowKind::Eq(i) => {
@@ -408,5 +432,125 @@ mod tests {
         };
         assert!((s.lin_viol - 2.0).abs() < 1e-6, "{}", s.lin_viol);
         assert!(s.d[0].abs() < 1e-6);
+    }
+
+    /// The second QP of HS106 from its published start (the exact Hessian with rho = 10 on
+    /// the active row): rows with coefficients 5e3 and right-hand sides 1.7e5 next to rows of
+    /// 2.5e-3. Clarabel stalled on it (`InsufficientProgress`) before the rows were scaled.
+    #[test]
+    fn badly_scaled_rows_of_hs106_are_solved_to_kkt_accuracy() {
+        let hess = [
+            (5, 0, -1.7012057995322435e-17),
+            (3, 1, 0.0015390532453342014),
+            (6, 1, -0.0015390532453342014),
+            (4, 2, 9.16607030871318e-15),
+            (7, 2, -9.16607030871318e-15),
+            (0, 0, 1.0 / 3.0),
+            (1, 1, 1.0 / 3.0),
+            (2, 2, 1.0 / 3.0),
+            (3, 3, 1.0 / 3.0),
+            (4, 4, 1.0 / 3.0),
+            (5, 5, 1.0 / 3.0),
+            (6, 6, 1.0 / 3.0),
+            (7, 7, 1.0 / 3.0),
+        ];
+        let grad = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let jac_rows = vec![
+            vec![(0, 50.00000000000006), (3, -833.33252), (5, 4999.0)],
+            vec![
+                (1, 38.466715896673975),
+                (3, -3749.038476331133),
+                (4, -1250.0),
+                (6, 4999.038476331133),
+            ],
+            vec![
+                (2, 76.92381655673643),
+                (4, -2499.000000000001),
+                (7, 4999.000000000001),
+            ],
+            vec![(3, -0.0025), (5, -0.0025)],
+            vec![(3, 0.0025), (4, -0.0025), (6, -0.0025)],
+            vec![(4, 0.01), (7, -0.01)],
+        ];
+        let c_lo = [
+            -171426.3656975571,
+            12.948566068866057,
+            -4732.6175753984135,
+            -0.13942862417500768,
+            -0.033642751650041935,
+            -0.2307618344326352,
+        ];
+        let c_hi = [f64::INFINITY; 6];
+        let d_lo = [
+            -4899.0,
+            -3999.038476331133,
+            -3999.000000000001,
+            -184.22855032999686,
+            -338.0761834433093,
+            -140.00000000000006,
+            -222.69526622667084,
+            -415.0000000000457,
+        ];
+        let d_hi = [
+            5001.0,
+            5000.961523668867,
+            5000.999999999999,
+            805.7714496700031,
+            651.9238165566908,
+            850.0,
+            767.3047337733292,
+            574.9999999999543,
+        ];
+        let qp = Qp {
+            hess: &hess,
+            grad: &grad,
+            jac_rows: &jac_rows,
+            c_lo: &c_lo,
+            c_hi: &c_hi,
+            d_lo: &d_lo,
+            d_hi: &d_hi,
+            elastic: None,
+            rho: 10.0,
+            active_rows: &[(1, Side::Lower)],
+            active_bounds: &[],
+        };
+        let QpOutcome::Solved(s) = solve(&qp, 1e-10) else {
+            panic!("QP not solved")
+        };
+        // Stationarity of the convexified QP in the NLP's signs:
+        // grad + B d + J' lambda - z_l + z_u = 0.
+        let (mut h, mut g) = (hess.to_vec(), grad.to_vec());
+        convexify_terms(&qp, &mut h, &mut g);
+        for &(i, j, v) in &h {
+            g[i] += v * s.d[j];
+            if i != j {
+                g[j] += v * s.d[i];
+            }
+        }
+        for (row, l) in jac_rows.iter().zip(&s.lambda) {
+            for &(j, v) in row {
+                g[j] += v * l;
+            }
+        }
+        for j in 0..8 {
+            g[j] += s.z_u[j] - s.z_l[j];
+        }
+        let scale = 1.0 + s.lambda.iter().fold(0.0f64, |a, l| a.max(l.abs()));
+        assert!(g.iter().all(|r| r.abs() <= 1e-7 * scale), "{g:?}");
+        // Feasibility of the rows, relative to their size.
+        for (i, row) in jac_rows.iter().enumerate() {
+            let jd: f64 = row.iter().map(|&(j, v)| v * s.d[j]).sum();
+            let size = row.iter().fold(0.0f64, |a, e| a.max(e.1.abs()));
+            assert!(jd >= c_lo[i] - 1e-7 * size, "row {i}: {jd} < {}", c_lo[i]);
+        }
+        // Complementarity: lambda <= 0 on these lower-bounded rows, zero unless active.
+        for (i, row) in jac_rows.iter().enumerate() {
+            let jd: f64 = row.iter().map(|&(j, v)| v * s.d[j]).sum();
+            assert!(s.lambda[i] <= 1e-9 * scale, "lambda {i} = {}", s.lambda[i]);
+            assert!(
+                (s.lambda[i] * (jd - c_lo[i])).abs() <= 1e-6 * scale,
+                "row {i}"
+            );
+        }
     }
 }
