@@ -19,12 +19,14 @@
 //!    shift `delta I` on top of a moderate `rho` (Wächter & Biegler 2006, Algorithm IC: the
 //!    shift is remembered between iterations, decreased by 3 and increased by 8 or 100).
 //!
-//! The step is globalised by a backtracking line search on the l1 merit function
-//! `phi(x) = f(x) + nu * ||viol(x)||_1` with a second-order correction against the Maratos
+//! The step is globalised by a backtracking line search on the weighted l1 merit function
+//! `phi(x) = f(x) + nu * sum_i w_i viol_i(x)` (the weights `w_i` shrink the rows much larger
+//! than the smallest, so one penalty fits badly scaled rows; see `row_weights`) with a
+//! second-order correction against the Maratos
 //! effect (Nocedal & Wright 2006, Algorithm 18.3 and Section 15.6); `nu` is raised at once to
 //! the requirement of (18.36) and lowered towards it gradually (Powell's rule), so an early
 //! large penalty does not throttle later steps. An infeasible linearisation switches to
-//! elastic mode (Sl1QP: every row gets elastic variables with cost `nu`). When that cannot
+//! elastic mode (Sl1QP: every row gets elastic variables with cost `nu w_i`). When that cannot
 //! reduce the linearised violation, or the line search fails or takes tiny steps while the
 //! iterate is infeasible, a feasibility restoration phase runs an SQP on the l1 violation
 //! (the elastic QP with zero objective and the Hessian of `y' g`, `y` the elastic
@@ -180,6 +182,8 @@ struct Data {
     g_u: Vec<f64>,
     jac: Vec<(usize, usize)>,
     hess: Vec<(usize, usize)>,
+    /// The weight of each row's violation in the merit function (see [`row_weights`]).
+    w: Vec<f64>,
 }
 
 fn read_data<P: NlpProblem + ?Sized>(p: &P) -> Result<Data, NlpError> {
@@ -193,6 +197,7 @@ fn read_data<P: NlpProblem + ?Sized>(p: &P) -> Result<Data, NlpError> {
         g_u: vec![f64::INFINITY; m],
         jac: p.jacobian_structure(),
         hess: p.hessian_structure(),
+        w: vec![1.0; m],
     };
     p.bounds(&mut d.x_l, &mut d.x_u, &mut d.g_l, &mut d.g_u);
     let check = |kind: &'static str, lo: &[f64], hi: &[f64]| {
@@ -290,16 +295,51 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// The l1 and max-norm violations of `g_L <= g <= g_U`.
-fn violation(g: &[f64], g_l: &[f64], g_u: &[f64]) -> (f64, f64) {
+/// The weighted l1 violation `sum w_i v_i` and the max-norm violation `max v_i` of
+/// `g_L <= g <= g_U`.
+fn violation(g: &[f64], d: &Data) -> (f64, f64) {
     let mut l1 = 0.0;
     let mut inf: f64 = 0.0;
     for i in 0..g.len() {
-        let v = (g_l[i] - g[i]).max(g[i] - g_u[i]).max(0.0);
-        l1 += v;
+        let v = (d.g_l[i] - g[i]).max(g[i] - d.g_u[i]).max(0.0);
+        l1 += d.w[i] * v;
         inf = inf.max(v);
     }
     (l1, inf)
+}
+
+/// The weights of the rows in the l1 merit: `min(1, 10 s / max_j |J_ij|)` at the start, `s`
+/// the smallest row size (so rows within a factor 10 of the smallest keep weight 1; at
+/// least 1e-12; 1 for an empty row). With a single penalty on unweighted rows, HS106's rows
+/// of size 2.5e-3 (multipliers ~5e3) force `nu ~ 5e3` onto its rows of size 5e3
+/// (multipliers ~1e-2), whose violation then costs 5e5 times its price: every step was cut
+/// short (94 iterations; 16 with the weights).
+fn row_weights(m: usize, jac: &[(usize, usize)], values: &[f64]) -> Vec<f64> {
+    let mut norm = vec![0.0f64; m];
+    for (&(i, _), v) in jac.iter().zip(values) {
+        norm[i] = norm[i].max(v.abs());
+    }
+    let smallest = norm
+        .iter()
+        .filter(|&&v| v > 0.0)
+        .fold(f64::INFINITY, |a, &v| a.min(v));
+    norm.iter()
+        .map(|&v| {
+            if v > 0.0 {
+                (10.0 * smallest / v).clamp(1e-12, 1.0)
+            } else {
+                1.0
+            }
+        })
+        .collect()
+}
+
+/// `max_i |lambda_i| / w_i`: the penalty that makes the weighted l1 merit exact.
+fn weighted_norm_inf(lambda: &[f64], w: &[f64]) -> f64 {
+    lambda
+        .iter()
+        .zip(w)
+        .fold(0.0, |a, (l, w)| a.max(l.abs() / w))
 }
 
 /// A sparse matrix as `(row, col, value)` triplets.
@@ -337,7 +377,7 @@ fn kkt_error(d: &Data, pt: &Point, lambda: &[f64], z_l: &[f64], z_u: &[f64]) -> 
         r[j] += z_u[j] - z_l[j];
     }
     let dual = norm_inf(&r);
-    let primal = violation(&pt.g, &d.g_l, &d.g_u).1;
+    let primal = violation(&pt.g, d).1;
     let mut compl: f64 = 0.0;
     for i in 0..d.m {
         let l = lambda[i];
@@ -590,6 +630,7 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, P> {
                 d_lo,
                 d_hi,
                 elastic: None,
+                row_weights: &self.data.w,
                 rho,
                 active_rows,
                 active_bounds,
@@ -687,7 +728,11 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, P> {
             return self.finish(Status::EvaluationError, &pt, lambda, z_l, z_u, 0);
         };
         let f_start = pt.f;
-        let mut nu = self.settings.penalty_init.max(norm_inf(&lambda) * 1.1);
+        self.data.w = row_weights(m, &self.data.jac, &pt.jac);
+        let mut nu = self
+            .settings
+            .penalty_init
+            .max(weighted_norm_inf(&lambda, &self.data.w) * 1.1);
         let mut shift = Shift { last: 0.0 };
         let mut bfgs = match self.settings.hessian {
             SqpHessian::DampedBfgs => Some(DampedBfgs::new(n)),
@@ -753,12 +798,13 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, P> {
 
             let t_la = Instant::now();
             let jac_rows = self.jac_rows(&pt);
+            let row_w = self.data.w.clone();
             let c_lo: Vec<f64> = (0..m).map(|i| self.data.g_l[i] - pt.g[i]).collect();
             let c_hi: Vec<f64> = (0..m).map(|i| self.data.g_u[i] - pt.g[i]).collect();
             let d_lo: Vec<f64> = (0..n).map(|j| self.data.x_l[j] - pt.x[j]).collect();
             let d_hi: Vec<f64> = (0..n).map(|j| self.data.x_u[j] - pt.x[j]).collect();
             let bounds = [&c_lo[..], &c_hi[..], &d_lo[..], &d_hi[..]];
-            let (l1_viol, _) = violation(&pt.g, &self.data.g_l, &self.data.g_u);
+            let (l1_viol, _) = violation(&pt.g, &self.data);
             let infeasible = l1_viol > self.settings.tol;
 
             if let Some((lambda_r, viol_entry)) = resto.as_mut() {
@@ -792,6 +838,7 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, P> {
                     d_lo: &d_lo,
                     d_hi: &d_hi,
                     elastic: Some(1.0),
+                    row_weights: &row_w,
                     rho,
                     active_rows: &active_rows,
                     active_bounds: &active_bounds,
@@ -832,7 +879,7 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, P> {
                 }
                 active_rows = s.active_rows;
                 active_bounds = s.active_bounds;
-                let viol_new = violation(&acc.pt.g, &self.data.g_l, &self.data.g_u).0;
+                let viol_new = violation(&acc.pt.g, &self.data).0;
                 self.log(format_args!(
                     "{iter:4}r{:14.7e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:8.2e} {:3}",
                     pt.f,
@@ -902,6 +949,7 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, P> {
                 d_lo: &d_lo,
                 d_hi: &d_hi,
                 elastic: None,
+                row_weights: &row_w,
                 rho,
                 active_rows: &active_rows,
                 active_bounds: &active_bounds,
@@ -924,7 +972,10 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, P> {
                     // Sl1QP: elastic variables with the penalty as their cost.
                     self.log(format_args!("QP: {other:?}; elastic mode"));
                     elastic = true;
-                    qp.elastic = Some(nu.max(10.0 * norm_inf(&lambda)).max(1.0));
+                    qp.elastic = Some(
+                        nu.max(10.0 * weighted_norm_inf(&lambda, &self.data.w))
+                            .max(1.0),
+                    );
                     match self.qp_with_retries(&qp).0 {
                         QpOutcome::Solved(s)
                             if !infeasible || l1_viol - s.lin_viol > 1e-3 * l1_viol.max(1e-6) =>
@@ -950,9 +1001,12 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, P> {
 
             // Penalty update (Nocedal & Wright (18.36)) and the merit's directional derivative.
             let gd = dot(&pt.grad, &s.d);
-            let dbd = dot(&sym_mul(&h, &s.d), &s.d);
+            // The curvature term counts only when positive (sigma of (18.36)): `h` lacks the
+            // convexification terms, so `d' h d` may be negative, and the merit's
+            // derivative `gd - nu * reduction` is negative only if `nu >= gd / reduction`.
+            let dbd = dot(&sym_mul(&h, &s.d), &s.d).max(0.0);
             let reduction = l1_viol - s.lin_viol;
-            let mut nu_req = norm_inf(&s.lambda);
+            let mut nu_req = weighted_norm_inf(&s.lambda, &self.data.w);
             if reduction > 0.0 && gd + 0.5 * dbd > 0.0 {
                 nu_req = nu_req.max((gd + 0.5 * dbd) / (0.9 * reduction));
             }
@@ -1086,7 +1140,7 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, P> {
     ) -> Option<Accepted> {
         let n = self.data.n;
         let eta = self.settings.armijo;
-        let merit = |p: &Point, d: &Data| w_f * p.f + nu * violation(&p.g, &d.g_l, &d.g_u).0;
+        let merit = |p: &Point, d: &Data| w_f * p.f + nu * violation(&p.g, d).0;
         let trial_x = |alpha: f64, d: &[f64], data: &Data| -> Vec<f64> {
             (0..n)
                 .map(|j| (pt.x[j] + alpha * d[j]).clamp(data.x_l[j], data.x_u[j]))

@@ -42,6 +42,9 @@ pub(crate) struct Qp<'a> {
     /// `Some(nu)`: every row gets elastic variables with cost `nu` (Sl1QP), so the QP is
     /// always feasible.
     pub elastic: Option<f64>,
+    /// The weight of each row's elastic variables: their cost is `nu * w_i`, and
+    /// `lin_viol` sums `w_i` times them (the SQP's weighted l1 merit).
+    pub row_weights: &'a [f64],
     /// Augmented-Lagrangian convexification: adds `rho/2 (J_r d - target_r)^2 / |J_r|^2` for the rows
     /// and bounds predicted active. Zero on the predicted active face, so it leaves the QP's
     /// solution unchanged when that prediction holds; it makes `B` convex on the whole space
@@ -58,7 +61,8 @@ pub(crate) struct QpSolution {
     pub lambda: Vec<f64>,
     pub z_l: Vec<f64>,
     pub z_u: Vec<f64>,
-    /// The l1 violation of the linearised constraints at `d` (the sum of elastic variables).
+    /// The weighted l1 violation of the linearised constraints at `d` (`sum w_i` times the
+    /// elastic variables).
     pub lin_viol: f64,
     /// Rows and bounds active at the solution.
     pub active_rows: Vec<(usize, Side)>,
@@ -222,6 +226,8 @@ pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
     let mut a_trip: Vec<(usize, usize, f64)> = Vec::new();
     let mut b = Vec::with_capacity(kinds.len());
     let mut el = n; // next elastic column
+                    // The weight of each elastic column.
+    let mut el_w: Vec<f64> = Vec::with_capacity(n_el);
     for (r, kind) in kinds.iter().enumerate() {
         match *kind {
             RowKind::Eq(i) => {
@@ -230,6 +236,7 @@ pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
                     a_trip.push((r, el, 1.0));
                     a_trip.push((r, el + 1, -1.0));
                     el += 2;
+                    el_w.extend([qp.row_weights[i]; 2]);
                 }
                 b.push(qp.c_hi[i]);
             }
@@ -238,6 +245,7 @@ pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
                 if qp.elastic.is_some() {
                     a_trip.push((r, el, -1.0));
                     el += 1;
+                    el_w.push(qp.row_weights[i]);
                 }
                 b.push(qp.c_hi[i]);
             }
@@ -246,6 +254,7 @@ pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
                 if qp.elastic.is_some() {
                     a_trip.push((r, el, -1.0));
                     el += 1;
+                    el_w.push(qp.row_weights[i]);
                 }
                 b.push(-qp.c_lo[i]);
             }
@@ -280,7 +289,8 @@ pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
     let p = csc(nv, nv, p_trip);
     let a = csc(kinds.len(), nv, a_trip);
     let mut q = grad;
-    q.resize(nv, qp.elastic.unwrap_or(0.0));
+    let nu = qp.elastic.unwrap_or(0.0);
+    q.extend(el_w.iter().map(|w| nu * w));
 
     let mut cones = Vec::new();
     if n_eq > 0 {
@@ -326,7 +336,11 @@ pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
         lambda: vec![0.0; m],
         z_l: vec![0.0; n],
         z_u: vec![0.0; n],
-        lin_viol: sol.x[n..].iter().map(|t| t.max(0.0)).sum(),
+        lin_viol: sol.x[n..]
+            .iter()
+            .zip(&el_w)
+            .map(|(t, w)| w * t.max(0.0))
+            .sum(),
         active_rows: Vec::new(),
         active_bounds: Vec::new(),
     };
@@ -392,6 +406,7 @@ mod tests {
             d_lo: &[f64::NEG_INFINITY, f64::NEG_INFINITY],
             d_hi: &[0.2, f64::INFINITY],
             elastic: None,
+            row_weights: &[1.0],
             rho: 0.0,
             active_rows: &[],
             active_bounds: &[],
@@ -421,6 +436,7 @@ mod tests {
             d_lo: &[f64::NEG_INFINITY],
             d_hi: &[f64::INFINITY],
             elastic: None,
+            row_weights: &[1.0; 2],
             rho: 0.0,
             active_rows: &[],
             active_bounds: &[],
@@ -510,6 +526,7 @@ mod tests {
             d_lo: &d_lo,
             d_hi: &d_hi,
             elastic: None,
+            row_weights: &[1.0; 6],
             rho: 10.0,
             active_rows: &[(1, Side::Lower)],
             active_bounds: &[],
