@@ -48,4 +48,10 @@ fn hs106_with_the_constants_in_the_bodies_reaches_its_optimum() {
         sol.constraint_violation
     );
     eprintln!("hs106 (bodies): sqp {} iterations", sol.stats.iterations);
+    // 16 with the weighted merit; 94 when one penalty weighed all rows alike (Ipopt: 17).
+    assert!(
+        sol.stats.iterations <= 30,
+        "{} iterations",
+        sol.stats.iterations
+    );
 }
