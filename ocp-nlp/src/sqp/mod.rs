@@ -1218,3 +1218,26 @@ impl<P: NlpProblem + ?Sized> Sqp<'_, P> {
         None
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn row_weights_shrink_only_rows_much_larger_than_the_smallest() {
+        // Row sizes 2.5e-3, 1e-2 (within 10x: weight 1), 5e3 (weight 10 * 2.5e-3 / 5e3),
+        // and an empty row (weight 1); the sign and the column do not matter.
+        let jac = [(0, 0), (0, 1), (1, 1), (2, 0), (2, 1)];
+        let values = [-0.0025, 0.001, 0.01, 833.0, -5000.0];
+        let w = row_weights(4, &jac, &values);
+        let want = [1.0, 1.0, 5e-6, 1.0];
+        for (a, b) in w.iter().zip(want) {
+            assert!((a - b).abs() <= 1e-15, "{w:?}");
+        }
+        // Multiplying one row by a constant leaves the weighted violation unchanged.
+        let scaled = [-0.0025, 0.001, 0.01, 8330.0, -50000.0];
+        let w2 = row_weights(4, &jac, &scaled);
+        assert!((w2[2] * 10.0 - w[2]).abs() <= 1e-18, "{w2:?}");
+        assert_eq!(weighted_norm_inf(&[2.0, -3.0, 1e-5, 0.0], &w), 3.0);
+    }
+}

@@ -448,6 +448,14 @@ mod tests {
         };
         assert!((s.lin_viol - 2.0).abs() < 1e-6, "{}", s.lin_viol);
         assert!(s.d[0].abs() < 1e-6);
+        // Weights 1 and 0.5: the elastic costs are 10 and 5, so the first row holds
+        // (d0 = 1) and the second is violated by 2, a weighted violation of 1.
+        qp.row_weights = &[1.0, 0.5];
+        let QpOutcome::Solved(s) = solve(&qp, 1e-10) else {
+            panic!("weighted elastic QP not solved")
+        };
+        assert!((s.d[0] - 1.0).abs() < 1e-6, "{}", s.d[0]);
+        assert!((s.lin_viol - 1.0).abs() < 1e-6, "{}", s.lin_viol);
     }
 
     /// The second QP of HS106 from its published start (the exact Hessian with rho = 10 on
