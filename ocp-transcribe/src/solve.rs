@@ -93,6 +93,15 @@ pub struct SolverOptions {
     /// Most check points added per violated constraint per round (one per grid interval: the
     /// worst local maximum of the violation in it).
     pub points_per_round: usize,
+    /// Once a variable bound is violated beyond its accepted level, check points go also to
+    /// its lesser local maxima whose violation exceeds this fraction of that level. A bound's
+    /// check row is linear (cheap), and a control at its bound overshoots between the knots in
+    /// every interval of the arc: imposing the lesser peaks at once saves the rounds that
+    /// would find them one by one. 1 (the default): only the peaks above the accepted level.
+    /// Measured with 0.25: wafer robot case 2 50 -> 38 iterations (5 -> 4 solves), case 1
+    /// 41 -> 40; `triple_integrator_jerk.toml` refined 43 -> 34 (but then `round_tol` 1e-4
+    /// no longer saves iterations there: 35).
+    pub bound_peak_fraction: f64,
     /// Raise the number of knots when check points stop helping.
     pub mesh_refinement: bool,
     /// Upper limit of knots for mesh refinement.
@@ -129,6 +138,7 @@ impl Default for SolverOptions {
             round_tol: 0.0,
             max_rounds: 8,
             points_per_round: 64,
+            bound_peak_fraction: 1.0,
             mesh_refinement: true,
             max_knots: 200,
             dense_factor: 20,
@@ -835,12 +845,20 @@ fn worst_samples(
             Some(b) => bound_allowance(opts, Some(bounded[b].1)),
             None => path_allowance(model, opts, Some(sim.path_index[i])),
         };
-        // Local maxima above the accepted level, strictly inside (the ends are knots): the
-        // worst of each grid interval (the others of the same bump move once it is imposed),
-        // worst first.
+        // Local maxima above the accepted level (for a violated bound, above a fraction of it:
+        // `bound_peak_fraction`), strictly inside (the ends are knots): the worst of each grid
+        // interval (the others of the same bump move once it is imposed), worst first.
+        if !v.iter().any(|&x| x > allowed) {
+            continue;
+        }
+        let level = if i >= nc {
+            opts.bound_peak_fraction.clamp(0.0, 1.0) * allowed
+        } else {
+            allowed
+        };
         let mut peaks: Vec<(f64, usize)> = Vec::new();
         for k in 1..n_samples - 1 {
-            if !(v[k] > allowed && v[k] >= v[k - 1] && v[k] >= v[k + 1]) {
+            if !(v[k] > level && v[k] >= v[k - 1] && v[k] >= v[k + 1]) {
                 continue;
             }
             match peaks.last_mut() {

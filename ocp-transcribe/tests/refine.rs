@@ -83,6 +83,45 @@ fn bound_tolerance_relative_to_the_scale_accepts_small_overshoots_in_fewer_round
 }
 
 #[test]
+fn lesser_peaks_of_a_violated_bound_are_checked_in_the_same_round() {
+    // A bang-bang jerk (a bounded control) overshoots between the knots in every interval of
+    // its arcs, by different amounts: with `bound_peak_fraction` the peaks above a quarter of
+    // the accepted level are imposed together with the violated ones.
+    let m = model("triple_integrator_jerk.toml");
+    let tr = Transcription::chebyshev_lobatto(20);
+    let one_by_one = refining();
+    let together = SolverOptions {
+        bound_peak_fraction: 0.25,
+        ..one_by_one.clone()
+    };
+    let a = solve(&m, &tr, &one_by_one).unwrap();
+    let b = solve(&m, &tr, &together).unwrap();
+    assert!(a.status.is_success() && b.status.is_success());
+    for s in [&a, &b] {
+        assert!(s.verification.max_violation_dense <= 1e-3, "{:?}", s.rounds);
+    }
+    // Check points imposed a round earlier, fewer rounds and iterations in all, the same
+    // verified motion time.
+    assert!(
+        b.rounds
+            .iter()
+            .zip(&a.rounds)
+            .any(|(x, y)| x.check_points > y.check_points),
+        "{:?} vs {:?}",
+        b.rounds,
+        a.rounds
+    );
+    assert!(
+        b.rounds.len() < a.rounds.len(),
+        "{:?} vs {:?}",
+        b.rounds,
+        a.rounds
+    );
+    assert!(b.iterations < a.iterations);
+    assert!((a.tf - b.tf).abs() < 1e-3 * a.tf, "{} vs {}", a.tf, b.tf);
+}
+
+#[test]
 fn path_tolerances_apply_to_the_named_path_constraints_only() {
     // The jerk is a path constraint here (`der(a)`, named "jerk_limit"), where `tolerance`
     // or a matching `path_tolerances` entry applies.

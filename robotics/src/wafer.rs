@@ -36,6 +36,10 @@ pub fn wafer_options(refine: bool) -> SolverOptions {
         // Rounds at NLP tolerance 1e-4, the verified one polished at 1e-8 (measured, best of
         // 5: case 1 63 -> 53 ms, 52 -> 41 iterations; case 2 121 -> 81 ms, 80 -> 50).
         round_tol: 1e-4,
+        // The jerk is bang-bang: once its bound is violated between knots, check it at the
+        // lesser overshoots too (measured, instructions of the verified solve: case 2 -27 %,
+        // 50 -> 38 iterations; case 1 -2 %).
+        bound_peak_fraction: 0.25,
         ..Default::default()
     }
 }
