@@ -225,8 +225,8 @@ pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
 
     let mut a_trip: Vec<(usize, usize, f64)> = Vec::new();
     let mut b = Vec::with_capacity(kinds.len());
-    let mut el = n; // next elastic column
-                    // The weight of each elastic column.
+    // The next elastic column, and the weight of each elastic column.
+    let mut el = n;
     let mut el_w: Vec<f64> = Vec::with_capacity(n_el);
     for (r, kind) in kinds.iter().enumerate() {
         match *kind {
