@@ -49,6 +49,9 @@ pub struct SolveHints {
     pub tolerance: Option<f64>,
     /// NLP tolerance of the refinement rounds (the verified one is polished at the full one).
     pub round_tol: Option<f64>,
+    /// Check points also at a violated bound's lesser overshoots above this fraction of the
+    /// accepted level, in the same round.
+    pub bound_peak_fraction: Option<f64>,
 }
 
 /// A loaded problem file: the builder (validated with [`Ocp::build`]) and the solver hints.

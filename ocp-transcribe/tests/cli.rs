@@ -131,30 +131,49 @@ fn bad_files_exit_with_a_located_error() {
 /// `--round-tol` (and the `[solve]` hint `round_tol`): loose rounds, then a polish at the full
 /// tolerance; the same verified result as plain `--refine` in fewer iterations; a bad value is
 /// an error naming the option.
+/// `ocp solve FILE --refine --tolerance 1e-3 --json DIR/NAME EXTRA..`: its JSON.
+fn refined_json(
+    dir: &std::path::Path,
+    file: &std::path::Path,
+    extra: &[&str],
+    name: &str,
+) -> serde_json::Value {
+    let json = dir.join(name);
+    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
+        .arg("solve")
+        .arg(file)
+        .args(["--refine", "--tolerance", "1e-3", "--json"])
+        .arg(&json)
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap()
+}
+
+/// The problem file with `line` added to its `[solve]` table, written into `dir`.
+fn with_hint(dir: &std::path::Path, file: &std::path::Path, line: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(file).unwrap();
+    let text = if text.contains("[solve]") {
+        text.replace("[solve]", &format!("[solve]\n{line}"))
+    } else {
+        format!("{text}\n[solve]\n{line}\n")
+    };
+    let hinted = dir.join("hinted.toml");
+    std::fs::write(&hinted, text).unwrap();
+    hinted
+}
+
 #[test]
 fn round_tol_polishes_the_verified_round() {
     let dir = out_dir("round-tol");
     let jerk = problems().join("triple_integrator_jerk.toml");
-    // `ocp solve FILE --refine --tolerance 1e-3 --json OUT EXTRA..`: its JSON.
-    let run = |file: &std::path::Path, extra: &[&str], name: &str| {
-        let json = dir.join(name);
-        let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
-            .arg("solve")
-            .arg(file)
-            .args(["--refine", "--tolerance", "1e-3", "--json"])
-            .arg(&json)
-            .args(extra)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
-        v
-    };
+    let run =
+        |file: &std::path::Path, extra: &[&str], name: &str| refined_json(&dir, file, extra, name);
     let plain = run(&jerk, &[], "plain.json");
     let loose = run(&jerk, &["--round-tol", "1e-4"], "loose.json");
     let it = |v: &serde_json::Value| v["iterations"].as_u64().unwrap();
@@ -163,14 +182,7 @@ fn round_tol_polishes_the_verified_round() {
     let tf = |v: &serde_json::Value| v["tf"].as_f64().unwrap();
     assert!((tf(&loose) - tf(&plain)).abs() < 1e-3 * tf(&plain));
     // The hint in the file does the same.
-    let text = std::fs::read_to_string(&jerk).unwrap();
-    let hinted = dir.join("hinted.toml");
-    let text = if text.contains("[solve]") {
-        text.replace("[solve]", "[solve]\nround_tol = 1e-4")
-    } else {
-        format!("{text}\n[solve]\nround_tol = 1e-4\n")
-    };
-    std::fs::write(&hinted, text).unwrap();
+    let hinted = with_hint(&dir, &jerk, "round_tol = 1e-4");
     assert_eq!(it(&run(&hinted, &[], "hinted.json")), it(&loose));
     let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
         .arg("solve")
@@ -180,5 +192,40 @@ fn round_tol_polishes_the_verified_round() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--round-tol"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `--bound-peak-fraction` (and the hint `bound_peak_fraction`): the lesser overshoots of the
+/// bang-bang jerk checked in the same round, fewer iterations for the same verified motion
+/// time; a value outside [0, 1] is an error naming the option.
+#[test]
+fn bound_peak_fraction_checks_the_lesser_overshoots_together() {
+    let dir = out_dir("bound-peak-fraction");
+    let jerk = problems().join("triple_integrator_jerk.toml");
+    let plain = refined_json(&dir, &jerk, &[], "plain.json");
+    let together = refined_json(&dir, &jerk, &["--bound-peak-fraction", "0.25"], "bpf.json");
+    let it = |v: &serde_json::Value| v["iterations"].as_u64().unwrap();
+    let tf = |v: &serde_json::Value| v["tf"].as_f64().unwrap();
+    assert!(
+        it(&together) < it(&plain),
+        "{} vs {}",
+        it(&together),
+        it(&plain)
+    );
+    assert!(together["max_violation_dense"].as_f64().unwrap() <= 1e-3);
+    assert!((tf(&together) - tf(&plain)).abs() < 1e-3 * tf(&plain));
+    let hinted = with_hint(&dir, &jerk, "bound_peak_fraction = 0.25");
+    assert_eq!(
+        it(&refined_json(&dir, &hinted, &[], "hinted.json")),
+        it(&together)
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
+        .arg("solve")
+        .arg(&jerk)
+        .args(["--bound-peak-fraction", "1.5"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--bound-peak-fraction"));
     std::fs::remove_dir_all(&dir).ok();
 }

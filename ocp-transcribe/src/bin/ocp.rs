@@ -53,6 +53,11 @@ enum Command {
         /// full NLP tolerance (default: every round at the full tolerance).
         #[arg(long)]
         round_tol: Option<f64>,
+        /// Once a variable bound is violated between the knots, check points also at its lesser
+        /// overshoots above this fraction (0 to 1) of the accepted level, in the same round
+        /// (default 1: only the violated ones).
+        #[arg(long)]
+        bound_peak_fraction: Option<f64>,
         /// Write the JSON summary here.
         #[arg(long)]
         json: Option<PathBuf>,
@@ -91,6 +96,7 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
         refine,
         tolerance,
         round_tol,
+        bound_peak_fraction,
         json,
         csv: csv_out,
         plot,
@@ -127,6 +133,12 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
             return Err(format!("--round-tol must be positive, got {t}"));
         }
         opts.round_tol = t;
+    }
+    if let Some(f) = bound_peak_fraction.or(hints.bound_peak_fraction) {
+        if !(0.0..=1.0).contains(&f) {
+            return Err(format!("--bound-peak-fraction must be in [0, 1], got {f}"));
+        }
+        opts.bound_peak_fraction = f;
     }
     if verbose {
         opts.nlp.print_level = 5;
