@@ -112,3 +112,27 @@ impl NlpProblem for Sym {
         Ok(())
     }
 }
+
+/// Hock–Schittkowski 106 (a heat-exchanger design, badly scaled: constraint coefficients from
+/// 2.5e-3 to 1.25e6, variables from 10 to 1e4) with the constants in the constraint bodies,
+/// from its standard start; optimum f* = 7049.24802052.
+#[allow(dead_code)]
+pub fn hs106() -> Sym {
+    let x: Vec<Expr> = (0..8)
+        .map(|i| Expr::symbol(&format!("x{}", i + 1)))
+        .collect();
+    let f = &x[0] + &x[1] + &x[2];
+    let g = [
+        1.0 - 0.0025 * (&x[3] + &x[5]),
+        1.0 - 0.0025 * (&x[4] + &x[6] - &x[3]),
+        1.0 - 0.01 * (&x[7] - &x[4]),
+        &x[0] * &x[5] - 833.33252 * &x[3] - 100.0 * &x[0] + 83333.333,
+        &x[1] * &x[6] - 1250.0 * &x[4] - &x[1] * &x[3] + 1250.0 * &x[3],
+        &x[2] * &x[7] - 1250000.0 - &x[2] * &x[4] + 2500.0 * &x[4],
+    ];
+    let x0 = vec![5000.0, 5000.0, 5000.0, 200.0, 350.0, 150.0, 225.0, 425.0];
+    let mut p = Sym::new(&x, &f, &g, vec![0.0; 6], vec![f64::INFINITY; 6], x0);
+    p.x_l = vec![100.0, 1000.0, 1000.0, 10.0, 10.0, 10.0, 10.0, 10.0];
+    p.x_u = vec![1e4, 1e4, 1e4, 1e3, 1e3, 1e3, 1e3, 1e3];
+    p
+}
