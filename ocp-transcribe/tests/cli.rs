@@ -1,9 +1,24 @@
 //! The `ocp` command end to end: summary, JSON fields, CSV, SVG plots, error exit codes.
 
-use std::process::Command;
+use std::process::{Command, Output};
 
 fn problems() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/problems")
+}
+
+/// `ocp solve FILE ARGS..`: its exit status and output.
+fn ocp_solve(file: &std::path::Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ocp"))
+        .arg("solve")
+        .arg(file)
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// A test's temporary path as an argument (the temporary directory's paths are UTF-8).
+fn path(p: &std::path::Path) -> &str {
+    p.to_str().unwrap()
 }
 
 fn out_dir(name: &str) -> std::path::PathBuf {
@@ -18,18 +33,22 @@ fn solve_writes_json_csv_and_plots() {
     let json = dir.join("out.json");
     let csv = dir.join("out.csv");
     let plots = dir.join("plots");
-    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
-        .arg("solve")
-        .arg(problems().join("double_integrator.toml"))
-        .args(["--knots", "16", "--method", "chebyshev-lobatto"])
-        .arg("--json")
-        .arg(&json)
-        .arg("--csv")
-        .arg(&csv)
-        .arg("--plot")
-        .arg(&plots)
-        .output()
-        .unwrap();
+    let (json_s, csv_s, plots_s) = (path(&json), path(&csv), path(&plots));
+    let out = ocp_solve(
+        &problems().join("double_integrator.toml"),
+        &[
+            "--knots",
+            "16",
+            "--method",
+            "chebyshev-lobatto",
+            "--json",
+            json_s,
+            "--csv",
+            csv_s,
+            "--plot",
+            plots_s,
+        ],
+    );
     assert!(
         out.status.success(),
         "{}",
@@ -81,10 +100,9 @@ fn solve_writes_json_csv_and_plots() {
 #[test]
 fn every_method_runs_from_the_command_line() {
     for method in ["trapezoidal", "hermite-simpson"] {
-        let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
-            .arg("solve")
-            .arg(problems().join("bryson_denham.toml"))
-            .args([
+        let out = ocp_solve(
+            &problems().join("bryson_denham.toml"),
+            &[
                 "--method",
                 method,
                 "--knots",
@@ -92,9 +110,8 @@ fn every_method_runs_from_the_command_line() {
                 "--refine",
                 "--tolerance",
                 "1e-4",
-            ])
-            .output()
-            .unwrap();
+            ],
+        );
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.success(), "{method}: {stdout}");
         assert!(stdout.contains("refinement"), "{stdout}");
@@ -110,27 +127,18 @@ fn bad_files_exit_with_a_located_error() {
         "[time]\ntf = 1.0\n[[states]]\nname = \"x\"\n[dynamics]\nx = \"2 * * x\"\n",
     )
     .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
-        .arg("solve")
-        .arg(&bad)
-        .output()
-        .unwrap();
+    let out = ocp_solve(&bad, &[]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("bad.toml:6:10:"), "{err}");
-    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
-        .arg("solve")
-        .arg(problems().join("double_integrator.toml"))
-        .args(["--method", "euler"])
-        .output()
-        .unwrap();
+    let out = ocp_solve(
+        &problems().join("double_integrator.toml"),
+        &["--method", "euler"],
+    );
     assert_eq!(out.status.code(), Some(2));
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// `--round-tol` (and the `[solve]` hint `round_tol`): loose rounds, then a polish at the full
-/// tolerance; the same verified result as plain `--refine` in fewer iterations; a bad value is
-/// an error naming the option.
 /// `ocp solve FILE --refine --tolerance 1e-3 --json DIR/NAME EXTRA..`: its JSON.
 fn refined_json(
     dir: &std::path::Path,
@@ -139,14 +147,9 @@ fn refined_json(
     name: &str,
 ) -> serde_json::Value {
     let json = dir.join(name);
-    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
-        .arg("solve")
-        .arg(file)
-        .args(["--refine", "--tolerance", "1e-3", "--json"])
-        .arg(&json)
-        .args(extra)
-        .output()
-        .unwrap();
+    let mut args = vec!["--refine", "--tolerance", "1e-3", "--json", path(&json)];
+    args.extend(extra);
+    let out = ocp_solve(file, &args);
     assert!(
         out.status.success(),
         "{}",
@@ -168,6 +171,9 @@ fn with_hint(dir: &std::path::Path, file: &std::path::Path, line: &str) -> std::
     hinted
 }
 
+/// `--round-tol` (and the `[solve]` hint `round_tol`): loose rounds, then a polish at the full
+/// tolerance; the same verified result as plain `--refine` in fewer iterations; a bad value is
+/// an error naming the option.
 #[test]
 fn round_tol_polishes_the_verified_round() {
     let dir = out_dir("round-tol");
@@ -184,12 +190,7 @@ fn round_tol_polishes_the_verified_round() {
     // The hint in the file does the same.
     let hinted = with_hint(&dir, &jerk, "round_tol = 1e-4");
     assert_eq!(it(&run(&hinted, &[], "hinted.json")), it(&loose));
-    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
-        .arg("solve")
-        .arg(&jerk)
-        .arg("--round-tol=-1")
-        .output()
-        .unwrap();
+    let out = ocp_solve(&jerk, &["--round-tol=-1"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--round-tol"));
     std::fs::remove_dir_all(&dir).ok();
@@ -219,12 +220,7 @@ fn bound_peak_fraction_checks_the_lesser_overshoots_together() {
         it(&refined_json(&dir, &hinted, &[], "hinted.json")),
         it(&together)
     );
-    let out = Command::new(env!("CARGO_BIN_EXE_ocp"))
-        .arg("solve")
-        .arg(&jerk)
-        .args(["--bound-peak-fraction", "1.5"])
-        .output()
-        .unwrap();
+    let out = ocp_solve(&jerk, &["--bound-peak-fraction", "1.5"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--bound-peak-fraction"));
     std::fs::remove_dir_all(&dir).ok();
