@@ -339,6 +339,13 @@ impl Default for Options {
 }
 
 impl Options {
+    /// Sets the convergence tolerance `tol` and raises `acceptable_tol` to at least `tol` (an
+    /// acceptable point is never held to a stricter tolerance than an optimal one).
+    pub fn set_tol(&mut self, tol: f64) {
+        self.tol = tol;
+        self.acceptable_tol = self.acceptable_tol.max(tol);
+    }
+
     /// Checks every field; the error names the first offending option.
     pub fn validate(&self) -> Result<(), NlpError> {
         let bad = |name: &'static str, value: f64, need: &'static str| {

@@ -49,7 +49,8 @@ impl Transcription {
         }
     }
 
-    fn grid(&self) -> Result<Grid, TranscribeError> {
+    /// The grid of this transcription (an error for too few knots).
+    pub(crate) fn grid(&self) -> Result<Grid, TranscribeError> {
         Grid::new(self.method, self.knots).ok_or(TranscribeError::TooFewKnots {
             method: self.method.name(),
             min: 2,
@@ -238,6 +239,11 @@ pub fn running_cost_as_state(model: &Model) -> Model {
     m
 }
 
+/// Whether the refinement rounds are solved at the looser `round_tol` (then polished).
+pub(crate) fn loose_rounds(opts: &SolverOptions) -> bool {
+    opts.refine && opts.round_tol > opts.nlp.tol
+}
+
 /// The model as the transcription sees it: the running cost moved into a state if `opts` ask.
 pub(crate) fn costed_model<'a>(model: &'a Model, opts: &SolverOptions) -> Cow<'a, Model> {
     match opts.running_cost {
@@ -284,7 +290,7 @@ fn solve_from(
     let mut best_violation = f64::INFINITY;
     let mut stalled = 0;
     // Rounds at `round_tol` until one verifies, then a polish at `nlp.tol`.
-    let loose = opts.refine && opts.round_tol > opts.nlp.tol;
+    let loose = loose_rounds(opts);
     let mut polishing = false;
     let sim = Simulator::new(model)?;
     // Knot functions and their derivatives are compiled once for all rounds (those of the
@@ -307,9 +313,7 @@ fn solve_from(
         }
         let tight = !loose || polishing;
         if !tight {
-            let o = nlp_opts.to_mut();
-            o.tol = opts.round_tol;
-            o.acceptable_tol = o.acceptable_tol.max(opts.round_tol);
+            nlp_opts.to_mut().set_tol(opts.round_tol);
         }
         let res = match &warm {
             Some(w) => ocp_nlp::solve_warm(&mut nlp, &nlp_opts, w),

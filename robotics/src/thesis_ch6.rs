@@ -538,11 +538,13 @@ pub fn itee_options() -> ocp_transcribe::SolverOptions {
     ocp_transcribe::SolverOptions {
         refine: true,
         tolerance: 1e-3,
-        nlp: ocp_nlp::Options {
-            tol: ITEE_NLP_TOL,
-            acceptable_tol: ocp_nlp::Options::default().acceptable_tol.max(ITEE_NLP_TOL),
-            obj_scaling_factor: ITEE_OBJ_SCALING,
-            ..Default::default()
+        nlp: {
+            let mut o = ocp_nlp::Options {
+                obj_scaling_factor: ITEE_OBJ_SCALING,
+                ..Default::default()
+            };
+            o.set_tol(ITEE_NLP_TOL);
+            o
         },
         // The refinement re-solves from mu 1e-3 (measured at N+1 = 15 with the unscaled cost:
         // 228 iterations over 4 rounds; the transcription's default 1e-5 took 412 over 6; with

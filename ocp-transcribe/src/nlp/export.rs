@@ -21,8 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{Affine, Target, TranscribedNlp};
 use crate::error::TranscribeError;
-use crate::grid::Grid;
-use crate::solve::{costed_model, uniform_check_points, SolverOptions};
+use crate::solve::{costed_model, loose_rounds, uniform_check_points, SolverOptions};
 use crate::{CheckPoint, Transcription};
 
 /// One node of an [`NlpDag`]; operands are indices of earlier nodes.
@@ -614,9 +613,8 @@ pub fn first_round(
     opts: &SolverOptions,
 ) -> Result<(TranscribedNlp, ocp_nlp::Options), TranscribeError> {
     let mut nlp_opts = opts.nlp.clone();
-    if opts.refine && opts.round_tol > opts.nlp.tol {
-        nlp_opts.tol = opts.round_tol;
-        nlp_opts.acceptable_tol = nlp_opts.acceptable_tol.max(opts.round_tol);
+    if loose_rounds(opts) {
+        nlp_opts.set_tol(opts.round_tol);
     }
     let nlp = transcribe(model, tr, opts, None)?;
     Ok((nlp, nlp_opts))
@@ -647,11 +645,7 @@ fn transcribe(
 ) -> Result<TranscribedNlp, TranscribeError> {
     let costed = costed_model(model, opts);
     let model: &Model = &costed;
-    let grid = Grid::new(tr.method, tr.knots).ok_or(TranscribeError::TooFewKnots {
-        method: tr.method.name(),
-        min: 2,
-        got: tr.knots,
-    })?;
+    let grid = tr.grid()?;
     let cps: Vec<CheckPoint> = match check_points {
         Some(c) => c.to_vec(),
         None => uniform_check_points(model, opts.check_points),

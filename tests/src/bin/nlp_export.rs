@@ -150,8 +150,7 @@ fn run() -> Result<(), String> {
         let tol: f64 = t.parse().map_err(|_| format!("bad --tol {t:?}"))?;
         // No `round_tol` for the first round: this tolerance.
         opts.round_tol = 0.0;
-        opts.nlp.tol = tol;
-        opts.nlp.acceptable_tol = opts.nlp.acceptable_tol.max(tol);
+        opts.nlp.set_tol(tol);
     }
     if let Some(l) = flag("--print-level") {
         opts.nlp.print_level = l.parse().map_err(|_| format!("bad --print-level {l:?}"))?;
