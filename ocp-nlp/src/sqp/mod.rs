@@ -315,10 +315,7 @@ fn violation(g: &[f64], d: &Data) -> (f64, f64) {
 /// (multipliers ~1e-2), whose violation then costs 5e5 times its price: every step was cut
 /// short (94 iterations; 16 with the weights).
 fn row_weights(m: usize, jac: &[(usize, usize)], values: &[f64]) -> Vec<f64> {
-    let mut norm = vec![0.0f64; m];
-    for (&(i, _), v) in jac.iter().zip(values) {
-        norm[i] = norm[i].max(v.abs());
-    }
+    let norm = row_max_abs(m, jac.iter().zip(values).map(|(&(i, _), &v)| (i, v)));
     let smallest = norm
         .iter()
         .filter(|&&v| v > 0.0)
@@ -332,6 +329,15 @@ fn row_weights(m: usize, jac: &[(usize, usize)], values: &[f64]) -> Vec<f64> {
             }
         })
         .collect()
+}
+
+/// The largest `|value|` of each of `m` rows, from `(row, value)` entries (0 for an empty row).
+fn row_max_abs(m: usize, entries: impl Iterator<Item = (usize, f64)>) -> Vec<f64> {
+    let mut norm = vec![0.0f64; m];
+    for (i, v) in entries {
+        norm[i] = norm[i].max(v.abs());
+    }
+    norm
 }
 
 /// `max_i |lambda_i| / w_i`: the penalty that makes the weighted l1 merit exact.

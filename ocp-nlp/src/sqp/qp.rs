@@ -167,11 +167,8 @@ enum RowKind {
 /// The factor of each row of `A` (given as triplets) that gives it unit max-norm; empty
 /// rows keep 1.
 fn row_scaling(nrows: usize, a_trip: &[(usize, usize, f64)]) -> Vec<f64> {
-    let mut norm = vec![0.0f64; nrows];
-    for &(r, _, v) in a_trip {
-        norm[r] = norm[r].max(v.abs());
-    }
-    norm.iter()
+    super::row_max_abs(nrows, a_trip.iter().map(|&(r, _, v)| (r, v)))
+        .iter()
         .map(|&v| if v > 0.0 { 1.0 / v } else { 1.0 })
         .collect()
 }
