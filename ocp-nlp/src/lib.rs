@@ -17,8 +17,9 @@
 //! applied to the l1 violation with a proximity term) that also detects local infeasibility;
 //! inertia correction of the KKT matrix (`delta_w`, `delta_c`); monotone or adaptive (LOQO)
 //! barrier updates; gradient-based scaling; least-squares multiplier initialisation. KKT
-//! systems are factorised by faer's sparse LDLᵀ (inertia read from `D`) or, for tiny systems,
-//! its dense Bunch–Kaufman ([`linalg`]). From the same start points it takes the same
+//! systems are factorised by a sparse LDLᵀ on faer's ordering and symbolic analysis (faer's
+//! supernodal kernel for dense factors, a precomputed simplicial one otherwise; inertia read
+//! from `D`) or, for tiny systems, faer's dense Bunch–Kaufman ([`linalg`]). From the same start points it takes the same
 //! iterations as Ipopt 3.14 on the problems of its tests (HS71: 8, Rosenbrock: 21, ...).
 //!
 //! - Options: [`Options`] (serde; Ipopt's names and defaults where the meaning is the same).

@@ -100,8 +100,8 @@ pub struct SolverOptions {
     /// every interval of the arc: imposing the lesser peaks at once saves the rounds that
     /// would find them one by one. 1 (the default): only the peaks above the accepted level.
     /// Measured with 0.25: wafer robot case 2 50 -> 38 iterations (5 -> 4 solves), case 1
-    /// 41 -> 40; `triple_integrator_jerk.toml` refined 43 -> 34 (but then `round_tol` 1e-4
-    /// no longer saves iterations there: 35).
+    /// 41 -> 40; `triple_integrator_jerk.toml` refined 45 -> 37 (52 with `round_tol` 1e-4 as
+    /// well: which of the two helps depends on the problem).
     pub bound_peak_fraction: f64,
     /// Raise the number of knots when check points stop helping.
     pub mesh_refinement: bool,

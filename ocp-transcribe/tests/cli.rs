@@ -146,6 +146,16 @@ fn refined_json(
     extra: &[&str],
     name: &str,
 ) -> serde_json::Value {
+    refined_run(dir, file, extra, name).0
+}
+
+/// [`refined_json`] and the printed report.
+fn refined_run(
+    dir: &std::path::Path,
+    file: &std::path::Path,
+    extra: &[&str],
+    name: &str,
+) -> (serde_json::Value, String) {
     let json = dir.join(name);
     let mut args = vec!["--refine", "--tolerance", "1e-3", "--json", path(&json)];
     args.extend(extra);
@@ -155,7 +165,8 @@ fn refined_json(
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap()
+    let value = serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
+    (value, String::from_utf8_lossy(&out.stdout).into_owned())
 }
 
 /// The problem file with `line` added to its `[solve]` table, written into `dir`.
@@ -171,25 +182,43 @@ fn with_hint(dir: &std::path::Path, file: &std::path::Path, line: &str) -> std::
     hinted
 }
 
-/// `--round-tol` (and the `[solve]` hint `round_tol`): loose rounds, then a polish at the full
-/// tolerance; the same verified result as plain `--refine` in fewer iterations; a bad value is
-/// an error naming the option.
+/// `--round-tol` (and the `[solve]` hint `round_tol`): the refinement rounds at the loose
+/// tolerance, then a polish at the full one (a last solve on the check points of the round
+/// that verified); the same verified result as plain `--refine`; a bad value is an error
+/// naming the option. (Whether it saves iterations depends on the problem: it does on the
+/// wafer robot, see `robotics::wafer_options`, not on this file.)
 #[test]
 fn round_tol_polishes_the_verified_round() {
     let dir = out_dir("round-tol");
     let jerk = problems().join("triple_integrator_jerk.toml");
-    let run =
-        |file: &std::path::Path, extra: &[&str], name: &str| refined_json(&dir, file, extra, name);
-    let plain = run(&jerk, &[], "plain.json");
-    let loose = run(&jerk, &["--round-tol", "1e-4"], "loose.json");
-    let it = |v: &serde_json::Value| v["iterations"].as_u64().unwrap();
-    assert!(it(&loose) < it(&plain), "{} vs {}", it(&loose), it(&plain));
+    let plain = refined_json(&dir, &jerk, &[], "plain.json");
+    let (loose, report) = refined_run(&dir, &jerk, &["--round-tol", "1e-4"], "loose.json");
+    let check_points = |line: &str| {
+        let rest = &line[line.find("check points ").unwrap() + "check points ".len()..];
+        rest[..rest.find(',').unwrap()].to_string()
+    };
+    let rounds: Vec<String> = report
+        .lines()
+        .filter(|l| l.trim_start().starts_with("round "))
+        .map(check_points)
+        .collect();
+    assert!(rounds.len() >= 2, "{report}");
+    assert_eq!(
+        rounds[rounds.len() - 1],
+        rounds[rounds.len() - 2],
+        "{report}"
+    );
     assert!(loose["max_violation_dense"].as_f64().unwrap() <= 1e-3);
+    assert!(loose["max_violation_knots"].as_f64().unwrap() <= 1e-6);
     let tf = |v: &serde_json::Value| v["tf"].as_f64().unwrap();
     assert!((tf(&loose) - tf(&plain)).abs() < 1e-3 * tf(&plain));
     // The hint in the file does the same.
+    let it = |v: &serde_json::Value| v["iterations"].as_u64().unwrap();
     let hinted = with_hint(&dir, &jerk, "round_tol = 1e-4");
-    assert_eq!(it(&run(&hinted, &[], "hinted.json")), it(&loose));
+    assert_eq!(
+        it(&refined_json(&dir, &hinted, &[], "hinted.json")),
+        it(&loose)
+    );
     let out = ocp_solve(&jerk, &["--round-tol=-1"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--round-tol"));

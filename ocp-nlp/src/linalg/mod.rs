@@ -1,11 +1,13 @@
 //! The KKT linear solver: a symmetric indefinite factorisation that reports its inertia.
 //!
-//! All calls into faer live in this module, behind the [`SymmetricSolver`] trait: symbolic
+//! All calls into faer live in this module (with our simplicial numeric kernel beside faer's
+//! supernodal one), behind the [`SymmetricSolver`] trait: symbolic
 //! analysis once per pattern ([`SymmetricSolver::analyze`]), numeric factorisation per
 //! iteration ([`SymmetricSolver::factor`], returning the inertia read from the block-diagonal
 //! factor by Sylvester's law of inertia), and solves with the current factor.
 
 mod dense;
+mod simplicial;
 mod sparse;
 
 pub use dense::DenseBunchKaufman;
@@ -231,7 +233,8 @@ mod tests {
 
     /// The quasi-definite `[[H, Jᵀ], [J, -I]]` with `H` = `n x n` positive definite, dense
     /// when `dense` (faer then picks its supernodal kernel) and tridiagonal otherwise
-    /// (simplicial), `J` = `m x n` banded: the sparse solve against a dense one, inertia (n, m).
+    /// (our simplicial kernel), `J` = `m x n` banded: the sparse solve against a dense one,
+    /// inertia (n, m).
     fn check_kkt(n: usize, m: usize, dense: bool) {
         let mut pairs = Vec::new();
         let mut vals = Vec::new();
@@ -264,7 +267,7 @@ mod tests {
         }
         let mut probe = SparseLdlt::default();
         probe.analyze(&pat).unwrap();
-        assert_eq!(probe.is_supernodal(), dense, "faer's kernel choice");
+        assert_eq!(probe.is_supernodal(), dense, "kernel choice");
         let b: Vec<f64> = (0..dim).map(|i| (i as f64 * 0.37).sin()).collect();
         let mut solutions = Vec::new();
         for solver in [
@@ -295,8 +298,44 @@ mod tests {
     }
 
     #[test]
-    fn sparse_ldlt_solves_kkt_systems_on_both_faer_kernels() {
+    fn sparse_ldlt_solves_kkt_systems_on_both_kernels() {
         check_kkt(120, 40, false);
         check_kkt(160, 60, true);
+    }
+
+    /// An exactly zero pivot is an error naming it, and leaves the solver usable: the next
+    /// factorisation of the same pattern (here with a regularised constraint block) is right.
+    #[test]
+    fn sparse_ldlt_reports_a_zero_pivot_and_recovers() {
+        // Pattern: a 2x2 block on {0, 2} and an isolated index 1.
+        let pairs = [(0, 0), (1, 1), (2, 2), (2, 0)];
+        let (pat, slot) = LowerPattern::from_pairs(3, &pairs);
+        let mut solver = SparseLdlt::default();
+        solver.analyze(&pat).unwrap();
+        assert!(!solver.is_supernodal());
+        let scatter = |vals: [f64; 4]| {
+            let mut v = vec![0.0; pat.nnz()];
+            for (k, &s) in slot.iter().enumerate() {
+                v[s] += vals[k];
+            }
+            v
+        };
+        // The isolated index 1 has a zero diagonal: singular.
+        let err = solver.factor(&scatter([2.0, 0.0, -1.0, 1.0]), 1e-14);
+        assert!(matches!(err, Err(FactorError::Singular { .. })), "{err:?}");
+        let mut x = vec![1.0; 3];
+        assert_eq!(solver.solve(&mut x), Err(FactorError::NotFactored));
+        // [[2, 0, 1], [0, 3, 0], [1, 0, -1]]: inertia (2, 1, 0), solution checked.
+        let v = scatter([2.0, 3.0, -1.0, 1.0]);
+        let info = solver.factor(&v, 1e-14).unwrap();
+        assert_eq!((info.inertia.positive, info.inertia.negative), (2, 1));
+        let b = vec![1.0, 2.0, 3.0];
+        let mut x = b.clone();
+        solver.solve(&mut x).unwrap();
+        let mut ax = vec![0.0; 3];
+        pat.sym_matvec(&v, &x, &mut ax);
+        for i in 0..3 {
+            assert!((ax[i] - b[i]).abs() < 1e-14, "{ax:?}");
+        }
     }
 }

@@ -1,5 +1,6 @@
-//! Sparse LDLᵀ (no pivoting, fill-reducing AMD ordering) from faer, inertia read from `D`.
+//! Sparse LDLᵀ (no pivoting, fill-reducing AMD ordering), inertia read from `D`.
 
+use super::simplicial::Simplicial;
 use super::{block_inertia, FactorError, FactorInfo, LowerPattern, SymmetricSolver};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
@@ -10,7 +11,9 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side, Spec};
 
-/// faer's sparse LDLᵀ: one symbolic analysis per pattern, a numeric factorisation per call.
+/// Sparse LDLᵀ: faer's ordering and symbolic analysis; for the numeric factorisation faer's
+/// supernodal kernel where faer chooses it (dense enough factors), else our precomputed
+/// simplicial kernel ([`Simplicial`]).
 ///
 /// Without pivoting the factorisation exists for quasi-definite matrices in any order; for
 /// general KKT matrices a tiny pivot may appear, which the caller detects through the residual
@@ -18,26 +21,36 @@ use faer::{Conj, MatMut, Par, Side, Spec};
 #[derive(Default)]
 pub struct SparseLdlt {
     pattern: Option<LowerPattern>,
-    symbolic: Option<SymbolicCholesky<usize>>,
-    l_values: Vec<f64>,
-    values: Vec<f64>,
-    work: Option<MemBuffer>,
-    diag: Vec<f64>,
+    kernel: Option<Kernel>,
     factored: bool,
 }
 
+enum Kernel {
+    Supernodal(Supernodal),
+    Simplicial(Simplicial),
+}
+
+/// faer's supernodal numeric factorisation and its workspace.
+struct Supernodal {
+    symbolic: SymbolicCholesky<usize>,
+    l_values: Vec<f64>,
+    values: Vec<f64>,
+    work: MemBuffer,
+    diag: Vec<f64>,
+}
+
 impl SparseLdlt {
-    /// Whether the analysed pattern is factorised by faer's supernodal kernel (else simplicial).
+    /// Whether the analysed pattern is factorised by faer's supernodal kernel (else by the
+    /// simplicial one).
     pub fn is_supernodal(&self) -> bool {
-        matches!(
-            self.symbolic.as_ref().map(|s| s.raw()),
-            Some(SymbolicCholeskyRaw::Supernodal(_))
-        )
+        matches!(self.kernel, Some(Kernel::Supernodal(_)))
     }
 }
 
 impl SymmetricSolver for SparseLdlt {
     fn analyze(&mut self, pattern: &LowerPattern) -> Result<(), FactorError> {
+        self.factored = false;
+        self.kernel = None;
         let n = pattern.dim;
         let a =
             SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
@@ -48,26 +61,37 @@ impl SymmetricSolver for SparseLdlt {
             CholeskySymbolicParams::default(),
         )
         .map_err(|e| FactorError::Analysis(format!("{e:?}")))?;
-        let params: Spec<LdltParams, f64> = Default::default();
-        let req = StackReq::any_of(&[
-            symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, params),
-            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
-        ]);
-        self.work = Some(MemBuffer::new(req));
-        self.l_values = vec![0.0; symbolic.len_val()];
-        self.diag = vec![0.0; n];
-        self.symbolic = Some(symbolic);
+        let kernel = match symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(s) => {
+                let perm = match symbolic.perm() {
+                    Some(p) => p.arrays().0.to_vec(),
+                    None => (0..n).collect(),
+                };
+                Kernel::Simplicial(Simplicial::new(pattern, perm, s.col_ptr(), s.row_idx())?)
+            }
+            SymbolicCholeskyRaw::Supernodal(_) => {
+                let params: Spec<LdltParams, f64> = Default::default();
+                let req = StackReq::any_of(&[
+                    symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, params),
+                    symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+                ]);
+                Kernel::Supernodal(Supernodal {
+                    work: MemBuffer::new(req),
+                    l_values: vec![0.0; symbolic.len_val()],
+                    values: vec![0.0; pattern.nnz()],
+                    diag: vec![0.0; n],
+                    symbolic,
+                })
+            }
+        };
+        self.kernel = Some(kernel);
         self.pattern = Some(pattern.clone());
-        self.values = vec![0.0; pattern.nnz()];
-        self.factored = false;
         Ok(())
     }
 
     fn factor(&mut self, values: &[f64], zero_tol: f64) -> Result<FactorInfo, FactorError> {
         self.factored = false;
-        let (Some(pattern), Some(symbolic), Some(work)) =
-            (&self.pattern, &self.symbolic, &mut self.work)
-        else {
+        let (Some(pattern), Some(kernel)) = (&self.pattern, &mut self.kernel) else {
             return Err(FactorError::NotFactored);
         };
         if values.len() != pattern.nnz() {
@@ -76,20 +100,46 @@ impl SymmetricSolver for SparseLdlt {
                 got: values.len(),
             });
         }
+        let info = match kernel {
+            Kernel::Simplicial(k) => k.factor(values, zero_tol)?,
+            Kernel::Supernodal(k) => k.factor(pattern, values, zero_tol)?,
+        };
+        self.factored = true;
+        Ok(info)
+    }
+
+    fn solve(&mut self, rhs: &mut [f64]) -> Result<(), FactorError> {
+        let (true, Some(kernel)) = (self.factored, &mut self.kernel) else {
+            return Err(FactorError::NotFactored);
+        };
+        match kernel {
+            Kernel::Simplicial(k) => k.solve(rhs),
+            Kernel::Supernodal(k) => k.solve(rhs),
+        }
+        Ok(())
+    }
+}
+
+impl Supernodal {
+    fn factor(
+        &mut self,
+        pattern: &LowerPattern,
+        values: &[f64],
+        zero_tol: f64,
+    ) -> Result<FactorInfo, FactorError> {
         self.values.copy_from_slice(values);
         let n = pattern.dim;
         let sym =
             SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
         let a = SparseColMatRef::new(sym, &self.values);
-        let stack = MemStack::new(work);
-        symbolic
+        self.symbolic
             .factorize_numeric_ldlt(
                 &mut self.l_values,
                 a,
                 Side::Lower,
                 LdltRegularization::default(),
                 Par::Seq,
-                stack,
+                MemStack::new(&mut self.work),
                 Default::default(),
             )
             .map_err(|e| match e {
@@ -97,47 +147,32 @@ impl SymmetricSolver for SparseLdlt {
                     FactorError::Singular { index }
                 }
             })?;
-        // D: the first entry of each column (simplicial) or the diagonal of each supernode.
-        match symbolic.raw() {
-            SymbolicCholeskyRaw::Simplicial(s) => {
-                let cp = s.col_ptr();
-                for j in 0..n {
-                    self.diag[j] = self.l_values[cp[j]];
-                }
-            }
-            SymbolicCholeskyRaw::Supernodal(s) => {
-                let l = SupernodalLdltRef::new(s, &self.l_values);
-                for sn in 0..s.n_supernodes() {
-                    let node = l.supernode(sn);
-                    let start = node.start();
-                    let val = node.val();
-                    for j in 0..val.ncols() {
-                        self.diag[start + j] = val[(j, j)];
-                    }
+        // D: the diagonal of each supernode's diagonal block.
+        if let SymbolicCholeskyRaw::Supernodal(s) = self.symbolic.raw() {
+            let l = SupernodalLdltRef::new(s, &self.l_values);
+            for sn in 0..s.n_supernodes() {
+                let node = l.supernode(sn);
+                let start = node.start();
+                let val = node.val();
+                for j in 0..val.ncols() {
+                    self.diag[start + j] = val[(j, j)];
                 }
             }
         }
-        self.factored = true;
         Ok(FactorInfo {
             inertia: block_inertia(&self.diag, None, zero_tol),
             nnz_factor: self.l_values.len(),
         })
     }
 
-    fn solve(&mut self, rhs: &mut [f64]) -> Result<(), FactorError> {
-        let (true, Some(symbolic), Some(work)) = (self.factored, &self.symbolic, &mut self.work)
-        else {
-            return Err(FactorError::NotFactored);
-        };
+    fn solve(&mut self, rhs: &mut [f64]) {
         let n = rhs.len();
-        let ldlt = LdltRef::new(symbolic, &self.l_values);
-        let stack = MemStack::new(work);
+        let ldlt = LdltRef::new(&self.symbolic, &self.l_values);
         ldlt.solve_in_place_with_conj(
             Conj::No,
             MatMut::from_column_major_slice_mut(rhs, n, 1),
             Par::Seq,
-            stack,
+            MemStack::new(&mut self.work),
         );
-        Ok(())
     }
 }
