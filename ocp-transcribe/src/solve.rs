@@ -323,7 +323,7 @@ fn solve_from(
         timings.solve_s += t_solve.elapsed().as_secs_f64();
         iterations += res.stats.iterations;
         let mut sol = extract(model, &mut nlp, &res, tr.method)?;
-        sol.verification = verify(model, &sol, &nlp, &res.x, &sim, opts.dense_factor);
+        sol.verification = check_samples(model, &sol, &nlp, &res.x, &sim, opts.dense_factor);
         rounds.push(Round {
             knots: tr.knots,
             check_points: check_points.len(),
@@ -346,11 +346,9 @@ fn solve_from(
             || rounds.len() > opts.max_rounds
             || !res.status.is_success() && rounds.len() > 1;
         if done {
-            sol.rounds = rounds;
-            sol.iterations = iterations;
-            timings.total_s = t_total.elapsed().as_secs_f64();
-            sol.timings = timings;
-            return Ok(sol);
+            return Ok(finish(
+                model, sol, &sim, rounds, iterations, timings, t_total,
+            ));
         }
         // Refine: check points at the worst dense samples of each violated constraint; if the
         // violation stops falling, more knots (keeping the check points' times).
@@ -375,14 +373,32 @@ fn solve_from(
             stalled = 0;
             best_violation = v;
         } else if !added {
-            sol.rounds = rounds;
-            sol.iterations = iterations;
-            timings.total_s = t_total.elapsed().as_secs_f64();
-            sol.timings = timings;
-            return Ok(sol);
+            return Ok(finish(
+                model, sol, &sim, rounds, iterations, timings, t_total,
+            ));
         }
         prev_owned = Some(sol);
     }
+}
+
+/// The returned solution: its re-simulation, rounds, iterations and timings.
+fn finish(
+    model: &Model,
+    mut sol: OcpSolution,
+    sim: &Simulator,
+    rounds: Vec<Round>,
+    iterations: usize,
+    mut timings: Timings,
+    t_total: Instant,
+) -> OcpSolution {
+    let (defect, per_state) = resimulate(model, &sol, sim);
+    sol.verification.defect_resimulated = defect;
+    sol.verification.defect_per_state = per_state;
+    sol.rounds = rounds;
+    sol.iterations = iterations;
+    timings.total_s = t_total.elapsed().as_secs_f64();
+    sol.timings = timings;
+    sol
 }
 
 /// The worst ratio of a dense violation to its accepted level (see
@@ -683,6 +699,21 @@ pub fn verify(
     sim: &Simulator,
     dense_factor: usize,
 ) -> Verification {
+    let mut v = check_samples(model, sol, nlp, x, sim, dense_factor);
+    (v.defect_resimulated, v.defect_per_state) = resimulate(model, sol, sim);
+    v
+}
+
+/// The verification at the knots and on the dense samples (no re-simulation: the rounds of
+/// the refinement loop need only this).
+fn check_samples(
+    model: &Model,
+    sol: &OcpSolution,
+    nlp: &TranscribedNlp,
+    x: &[f64],
+    sim: &Simulator,
+    dense_factor: usize,
+) -> Verification {
     let grid = sol.grid();
     // At the knots: bounds of the NLP rows that are constraints in the user's sense, and
     // variable bounds.
@@ -764,8 +795,19 @@ pub fn verify(
             dense = dense.max(v);
         }
     }
+    Verification {
+        max_violation_knots: knots,
+        max_violation_dense: dense,
+        samples: n_samples,
+        worst,
+        ..Default::default()
+    }
+}
 
-    // Re-simulation under the interpolated controls.
+/// Max-norm and per-state defect at `tf` of an adaptive RK45 re-simulation under the
+/// interpolated controls.
+fn resimulate(model: &Model, sol: &OcpSolution, sim: &Simulator) -> (f64, Vec<f64>) {
+    let grid = sol.grid();
     let ns = model.states.len();
     let x0: Vec<f64> = sol.states.iter().map(|s| s.values[0]).collect();
     let xf: Vec<f64> = sol
@@ -773,7 +815,7 @@ pub fn verify(
         .iter()
         .map(|s| *s.values.last().unwrap_or(&0.0))
         .collect();
-    let (defect, per_state) = match &sim.dynamics {
+    match &sim.dynamics {
         Some(f) if ns > 0 => {
             let sim_res = rk45(
                 |t, x, dx| {
@@ -798,14 +840,6 @@ pub fn verify(
             }
         }
         _ => (0.0, Vec::new()),
-    };
-    Verification {
-        max_violation_knots: knots,
-        max_violation_dense: dense,
-        samples: n_samples,
-        worst,
-        defect_resimulated: defect,
-        defect_per_state: per_state,
     }
 }
 

@@ -44,6 +44,9 @@ pub(crate) struct Kkt {
     jac_degenerate: Degeneracy,
     /// Consecutive steps that needed `delta_c > 0` while undetermined.
     degen_iters: usize,
+    /// Whether the ordering eliminates a constraint row before all of its variables: its
+    /// pivot is then `-delta_c`, and a factorisation at `delta_c = 0` fails for certain.
+    zero_pivot_without_dc: bool,
 }
 
 /// Degeneracy status of the Jacobian, as Ipopt's perturbation handler keeps it.
@@ -93,6 +96,7 @@ impl Kkt {
         };
         let mut solver = new_solver(dense);
         solver.analyze(&pattern).map_err(KktFailure::Linalg)?;
+        let zero_pivot_without_dc = solver.bare_pivots().iter().any(|&i| i >= n);
         let nnz = pattern.nnz();
         Ok(Kkt {
             n,
@@ -115,6 +119,7 @@ impl Kkt {
             corr: vec![0.0; dim],
             jac_degenerate: Degeneracy::NotYetDetermined,
             degen_iters: 0,
+            zero_pivot_without_dc,
         })
     }
 
@@ -191,7 +196,10 @@ impl Kkt {
         let mut dw = 0.0;
         let main_step = hess.is_some();
         let mut dc = 0.0;
-        if main_step && self.m > 0 && self.jac_degenerate == Degeneracy::Degenerate {
+        // The attempt at delta_c = 0 is skipped where it would fail for certain (the same
+        // iterates as trying it: the retry uses this delta_c).
+        let degenerate = main_step && self.jac_degenerate == Degeneracy::Degenerate;
+        if self.m > 0 && (degenerate || self.zero_pivot_without_dc) {
             dc =
                 opts.jacobian_regularization_value * mu.powf(opts.jacobian_regularization_exponent);
         }

@@ -31,17 +31,34 @@ impl LowerPattern {
     /// duplicates merged). Returns the pattern and, for every input pair, its slot in the
     /// value array, so that values given in input order can be scattered (and summed).
     pub fn from_pairs(dim: usize, pairs: &[(usize, usize)]) -> (LowerPattern, Vec<usize>) {
-        let mut order: Vec<(usize, usize, usize)> = pairs
-            .iter()
-            .enumerate()
-            .map(|(k, &(r, c))| if r >= c { (c, r, k) } else { (r, c, k) })
-            .collect();
-        order.sort_unstable();
+        let lower = |&(r, c): &(usize, usize)| if r >= c { (r, c) } else { (c, r) };
+        // Sorted by (col, row) with two stable counting sorts (by row, then by column): the
+        // analysis runs once per NLP, and a comparison sort of the pairs was a tenth of it.
+        let counting_sort = |keys: &[usize], key_of: &dyn Fn(usize) -> usize| {
+            let mut start = vec![0usize; dim + 1];
+            for &k in keys {
+                start[key_of(k) + 1] += 1;
+            }
+            for j in 0..dim {
+                start[j + 1] += start[j];
+            }
+            let mut sorted = vec![0usize; keys.len()];
+            for &k in keys {
+                let b = &mut start[key_of(k)];
+                sorted[*b] = k;
+                *b += 1;
+            }
+            sorted
+        };
+        let input: Vec<usize> = (0..pairs.len()).collect();
+        let by_row = counting_sort(&input, &|k| lower(&pairs[k]).0);
+        let order = counting_sort(&by_row, &|k| lower(&pairs[k]).1);
         let mut col_ptr = vec![0usize; dim + 1];
         let mut row_idx = Vec::with_capacity(order.len());
         let mut slot = vec![0usize; pairs.len()];
         let mut last: Option<(usize, usize)> = None;
-        for &(c, r, k) in &order {
+        for &k in &order {
+            let (r, c) = lower(&pairs[k]);
             if last != Some((c, r)) {
                 row_idx.push(r);
                 col_ptr[c + 1] += 1;
@@ -138,6 +155,31 @@ pub trait SymmetricSolver {
     fn factor(&mut self, values: &[f64], zero_tol: f64) -> Result<FactorInfo, FactorError>;
     /// Overwrites `rhs` with the solution of `A x = rhs` for the last factorised matrix.
     fn solve(&mut self, rhs: &mut [f64]) -> Result<(), FactorError>;
+    /// The indices whose pivot is their bare diagonal entry, whatever the values: those the
+    /// analysed ordering eliminates before all of their neighbours (none for a pivoting
+    /// factorisation). A zero diagonal there is a zero pivot.
+    fn bare_pivots(&self) -> &[usize] {
+        &[]
+    }
+}
+
+/// The indices of `pattern` that the ordering `perm` (`perm[new] = old`) eliminates before
+/// all of their neighbours.
+fn bare_pivots(pattern: &LowerPattern, perm: &[usize]) -> Vec<usize> {
+    let mut inv = vec![0usize; perm.len()];
+    for (new, &old) in perm.iter().enumerate() {
+        inv[old] = new;
+    }
+    let mut bare = vec![true; pattern.dim];
+    for c in 0..pattern.dim {
+        for &r in &pattern.row_idx[pattern.col_ptr[c]..pattern.col_ptr[c + 1]] {
+            if r != c {
+                // The later of the two has an earlier neighbour.
+                bare[if inv[r] > inv[c] { r } else { c }] = false;
+            }
+        }
+    }
+    (0..pattern.dim).filter(|&i| bare[i]).collect()
 }
 
 /// Counts the inertia of the block-diagonal `B` of `P A P' = L B L'` given as 1x1 pivots
@@ -194,6 +236,29 @@ pub fn new_solver(dense: bool) -> Box<dyn SymmetricSolver> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The pattern holds each pair once, mirrored into the lower triangle, sorted; every
+        /// input pair's slot holds its (lower) position.
+        #[test]
+        fn from_pairs_mirrors_merges_and_sorts(
+            dim in 1usize..12,
+            raw in proptest::collection::vec((0usize..12, 0usize..12), 0..60),
+        ) {
+            let pairs: Vec<(usize, usize)> = raw.iter().map(|&(r, c)| (r % dim, c % dim)).collect();
+            let (pat, slot) = LowerPattern::from_pairs(dim, &pairs);
+            let want: std::collections::BTreeSet<(usize, usize)> =
+                pairs.iter().map(|&(r, c)| (r.min(c), r.max(c))).collect();
+            let got: Vec<(usize, usize)> = (0..dim)
+                .flat_map(|c| pat.row_idx[pat.col_ptr[c]..pat.col_ptr[c + 1]].iter().map(move |&r| (c, r)))
+                .collect();
+            prop_assert_eq!(got.clone(), want.into_iter().collect::<Vec<_>>());
+            for (k, &(r, c)) in pairs.iter().enumerate() {
+                prop_assert_eq!(got[slot[k]], (r.min(c), r.max(c)));
+            }
+        }
+    }
 
     /// A small indefinite KKT matrix [[2, 0, 1], [0, -1, 1], [1, 1, 0]] via both backends.
     fn check(solver: &mut dyn SymmetricSolver) {

@@ -1,7 +1,7 @@
 //! Sparse LDLᵀ (no pivoting, fill-reducing AMD ordering), inertia read from `D`.
 
 use super::simplicial::Simplicial;
-use super::{block_inertia, FactorError, FactorInfo, LowerPattern, SymmetricSolver};
+use super::{bare_pivots, block_inertia, FactorError, FactorInfo, LowerPattern, SymmetricSolver};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
 use faer::sparse::linalg::cholesky::{
@@ -21,6 +21,7 @@ use faer::{Conj, MatMut, Par, Side, Spec};
 #[derive(Default)]
 pub struct SparseLdlt {
     pattern: Option<LowerPattern>,
+    bare_pivots: Vec<usize>,
     kernel: Option<Kernel>,
     factored: bool,
 }
@@ -61,12 +62,13 @@ impl SymmetricSolver for SparseLdlt {
             CholeskySymbolicParams::default(),
         )
         .map_err(|e| FactorError::Analysis(format!("{e:?}")))?;
+        let perm = match symbolic.perm() {
+            Some(p) => p.arrays().0.to_vec(),
+            None => (0..n).collect(),
+        };
+        self.bare_pivots = bare_pivots(pattern, &perm);
         let kernel = match symbolic.raw() {
             SymbolicCholeskyRaw::Simplicial(s) => {
-                let perm = match symbolic.perm() {
-                    Some(p) => p.arrays().0.to_vec(),
-                    None => (0..n).collect(),
-                };
                 Kernel::Simplicial(Simplicial::new(pattern, perm, s.col_ptr(), s.row_idx())?)
             }
             SymbolicCholeskyRaw::Supernodal(_) => {
@@ -117,6 +119,10 @@ impl SymmetricSolver for SparseLdlt {
             Kernel::Supernodal(k) => k.solve(rhs),
         }
         Ok(())
+    }
+
+    fn bare_pivots(&self) -> &[usize] {
+        &self.bare_pivots
     }
 }
 
