@@ -47,6 +47,7 @@ pub mod result;
 pub mod sqp;
 pub mod symbolic;
 
+pub use ipm::KktCache;
 pub use options::{Algorithm, LinearSolverChoice, MuStrategy, Options, Output, ScalingMethod};
 pub use problem::{EvalError, EvalResult, IterationInfo, NlpProblem};
 pub use result::{Solution, Statistics, Status};
@@ -136,11 +137,7 @@ pub fn solve<P: NlpProblem + ?Sized>(
     problem: &mut P,
     opts: &Options,
 ) -> Result<Solution, NlpError> {
-    opts.validate()?;
-    match opts.algorithm {
-        Algorithm::InteriorPoint => ipm::solve(problem, opts, None),
-        Algorithm::Sqp => sqp::solve(problem, opts, None),
-    }
+    solve_reusing(problem, opts, None, &mut KktCache::default())
 }
 
 /// Solves the NLP from a given primal-dual point (e.g. the solution of a nearby problem).
@@ -155,9 +152,24 @@ pub fn solve_warm<P: NlpProblem + ?Sized>(
     opts: &Options,
     warm: &WarmStart,
 ) -> Result<Solution, NlpError> {
+    solve_reusing(problem, opts, Some(warm), &mut KktCache::default())
+}
+
+/// [`solve`] (`warm = None`) or [`solve_warm`], with the interior-point solver's KKT analysis
+/// (fill-reducing ordering, symbolic factorisation) taken from `cache` when the NLP has the
+/// structure of the last one solved with it (the same dimensions and derivative patterns once
+/// fixed variables are removed and slacks added), and left there for the next call. The iterates are those of a solve without the
+/// cache. For sequences of solves of one NLP structure, e.g. a re-solve at a tighter
+/// tolerance; the SQP solver does not use it.
+pub fn solve_reusing<P: NlpProblem + ?Sized>(
+    problem: &mut P,
+    opts: &Options,
+    warm: Option<&WarmStart>,
+    cache: &mut KktCache,
+) -> Result<Solution, NlpError> {
     opts.validate()?;
     match opts.algorithm {
-        Algorithm::InteriorPoint => ipm::solve(problem, opts, Some(warm)),
-        Algorithm::Sqp => sqp::solve(problem, opts, Some(warm)),
+        Algorithm::InteriorPoint => ipm::solve(problem, opts, warm, cache),
+        Algorithm::Sqp => sqp::solve(problem, opts, warm),
     }
 }

@@ -129,3 +129,42 @@ fn zero_curvature_states_with_sparse_and_dense_factorisations() {
         }
     }
 }
+
+/// `solve_reusing`: a KKT analysis carried from one solve to the next changes nothing in the
+/// result, whether it fits (the same NLP again, at another tolerance) or not (another size);
+/// a warm start from the solution takes the cached path too.
+#[test]
+fn a_reused_kkt_analysis_gives_the_iterates_of_a_fresh_one() {
+    let opts = Options {
+        linear_solver: LinearSolverChoice::SparseLdlt,
+        ..Options::default()
+    };
+    let mut tight = opts.clone();
+    tight.set_tol(1e-10);
+    let fresh =
+        |n_stages, o: &Options| ocp_nlp::solve(&mut DoubleIntegrator { n_stages }, o).unwrap();
+    let mut cache = ocp_nlp::KktCache::default();
+    for (n_stages, o) in [(200, &opts), (200, &tight), (100, &opts), (200, &opts)] {
+        let p = &mut DoubleIntegrator { n_stages };
+        let cached = ocp_nlp::solve_reusing(p, o, None, &mut cache).unwrap();
+        let alone = fresh(n_stages, o);
+        assert_eq!(cached.status, Status::Solved);
+        assert_eq!(
+            cached.stats.iterations, alone.stats.iterations,
+            "N = {n_stages}"
+        );
+        assert_eq!(cached.x, alone.x, "N = {n_stages}");
+        assert_eq!(cached.lambda, alone.lambda, "N = {n_stages}");
+    }
+    let first = fresh(200, &opts);
+    let warm = ocp_nlp::WarmStart {
+        x: first.x.clone(),
+        lambda: first.lambda.clone(),
+        z_l: first.z_l.clone(),
+        z_u: first.z_u.clone(),
+    };
+    let p = &mut DoubleIntegrator { n_stages: 200 };
+    let cached = ocp_nlp::solve_reusing(p, &tight, Some(&warm), &mut cache).unwrap();
+    let alone = ocp_nlp::solve_warm(&mut DoubleIntegrator { n_stages: 200 }, &tight, &warm);
+    assert_eq!(cached.x, alone.unwrap().x);
+}

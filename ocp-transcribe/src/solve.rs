@@ -296,6 +296,9 @@ fn solve_from(
     // Knot functions and their derivatives are compiled once for all rounds (those of the
     // checked path constraints when a round first checks them).
     let mut kf = KnotFunctions::new(model)?;
+    // The KKT analysis of a round, reused by the next one if its NLP has the same structure
+    // (the polish after a loose round).
+    let mut kkt_cache = ocp_nlp::KktCache::default();
     timings.build_s += kf.build_s;
     timings.derivatives_s += kf.derivatives_s;
     loop {
@@ -315,11 +318,8 @@ fn solve_from(
         if !tight {
             nlp_opts.to_mut().set_tol(opts.round_tol);
         }
-        let res = match &warm {
-            Some(w) => ocp_nlp::solve_warm(&mut nlp, &nlp_opts, w),
-            None => ocp_nlp::solve(&mut nlp, &nlp_opts),
-        }
-        .map_err(|e| TranscribeError::Nlp(e.to_string()))?;
+        let res = ocp_nlp::solve_reusing(&mut nlp, &nlp_opts, warm.as_ref(), &mut kkt_cache)
+            .map_err(|e| TranscribeError::Nlp(e.to_string()))?;
         timings.solve_s += t_solve.elapsed().as_secs_f64();
         iterations += res.stats.iterations;
         let mut sol = extract(model, &mut nlp, &res, tr.method)?;

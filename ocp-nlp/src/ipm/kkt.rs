@@ -47,6 +47,10 @@ pub(crate) struct Kkt {
     /// Whether the ordering eliminates a constraint row before all of its variables: its
     /// pivot is then `-delta_c`, and a factorisation at `delta_c = 0` fails for certain.
     zero_pivot_without_dc: bool,
+    /// What the analysis was made for (see [`Kkt::fits`]).
+    hess_pattern: Vec<(usize, usize)>,
+    jac_pattern: Vec<(usize, usize)>,
+    dense: bool,
 }
 
 /// Degeneracy status of the Jacobian, as Ipopt's perturbation handler keeps it.
@@ -70,6 +74,15 @@ pub(crate) enum KktFailure {
     Linalg(FactorError),
 }
 
+/// Whether a KKT matrix of dimension `dim` is factorised dense.
+fn use_dense(dim: usize, opts: &Options) -> bool {
+    match opts.linear_solver {
+        LinearSolverChoice::Auto => dim <= opts.dense_max_dim,
+        LinearSolverChoice::SparseLdlt => false,
+        LinearSolverChoice::DenseBunchKaufman => true,
+    }
+}
+
 impl Kkt {
     /// Analyses the pattern of the KKT matrix of an NLP with `n` variables, `m` constraints.
     pub fn new(
@@ -89,11 +102,7 @@ impl Kkt {
         let diag_slot = slot[..dim].to_vec();
         let hess_slot = slot[dim..dim + hess.len()].to_vec();
         let jac_slot = slot[dim + hess.len()..].to_vec();
-        let dense = match opts.linear_solver {
-            LinearSolverChoice::Auto => dim <= opts.dense_max_dim,
-            LinearSolverChoice::SparseLdlt => false,
-            LinearSolverChoice::DenseBunchKaufman => true,
-        };
+        let dense = use_dense(dim, opts);
         let mut solver = new_solver(dense);
         solver.analyze(&pattern).map_err(KktFailure::Linalg)?;
         let zero_pivot_without_dc = solver.bare_pivots().iter().any(|&i| i >= n);
@@ -120,7 +129,39 @@ impl Kkt {
             jac_degenerate: Degeneracy::NotYetDetermined,
             degen_iters: 0,
             zero_pivot_without_dc,
+            hess_pattern: hess.to_vec(),
+            jac_pattern: jac.to_vec(),
+            dense,
         })
+    }
+
+    /// Whether this analysis is the one [`Kkt::new`] would make for these arguments.
+    pub fn fits(
+        &self,
+        n: usize,
+        m: usize,
+        hess: &[(usize, usize)],
+        jac: &[(usize, usize)],
+        opts: &Options,
+    ) -> bool {
+        (self.n, self.m) == (n, m)
+            && self.dense == use_dense(n + m, opts)
+            && self.hess_pattern == hess
+            && self.jac_pattern == jac
+    }
+
+    /// The analysis kept, the state of a previous solve forgotten: as [`Kkt::new`] returns it.
+    pub fn reset(&mut self) {
+        self.max_entry = 0.0;
+        self.deriv_scale = 1.0;
+        self.delta_w_last = 0.0;
+        self.delta_w = 0.0;
+        self.delta_c = 0.0;
+        self.time = 0.0;
+        self.n_factor = 0;
+        self.last_residual = 0.0;
+        self.jac_degenerate = Degeneracy::NotYetDetermined;
+        self.degen_iters = 0;
     }
 
     fn assemble(&mut self, hess: Option<&[f64]>, jac: &[f64], sigma: &[f64], dw: f64, dc: f64) {

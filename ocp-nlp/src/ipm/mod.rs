@@ -133,7 +133,8 @@ pub(crate) struct Ipm<'a> {
 
 impl<'a> Ipm<'a> {
     /// Sets up a run from a primal-dual point; evaluates the functions there. `Err` means the
-    /// evaluation failed at the start or the KKT pattern could not be analysed.
+    /// evaluation failed at the start or the KKT pattern could not be analysed. `reuse`: the
+    /// KKT analysis of an earlier run, taken if it fits this problem.
     #[allow(clippy::too_many_arguments)]
     fn new(
         prob: &'a mut dyn Inner,
@@ -144,11 +145,18 @@ impl<'a> Ipm<'a> {
         resto: bool,
         iter: usize,
         start: Instant,
+        reuse: Option<Kkt>,
     ) -> Result<Ipm<'a>, Outcome> {
         let n = prob.n();
         let m = prob.m();
-        let kkt = Kkt::new(n, m, prob.hess_pattern(), prob.jac_pattern(), opts)
-            .map_err(|_| Outcome::Failed)?;
+        let (hp, jp) = (prob.hess_pattern(), prob.jac_pattern());
+        let kkt = match reuse.filter(|k| k.fits(n, m, hp, jp, opts)) {
+            Some(mut k) => {
+                k.reset();
+                k
+            }
+            None => Kkt::new(n, m, hp, jp, opts).map_err(|_| Outcome::Failed)?,
+        };
         let nh = prob.hess_pattern().len();
         let nj = prob.jac_pattern().len();
         let mut ipm = Ipm {
@@ -382,6 +390,7 @@ pub(crate) fn solve<P: NlpProblem + ?Sized>(
     problem: &mut P,
     opts: &Options,
     warm: Option<&WarmStart>,
+    cache: &mut KktCache,
 ) -> Result<Solution, NlpError> {
     let start = Instant::now();
     let n = problem.n();
@@ -538,7 +547,18 @@ pub(crate) fn solve<P: NlpProblem + ?Sized>(
 
     let (outcome, it_final, iters, kkt_time, dual_unscaled) = {
         let inner: &mut dyn Inner = &mut nlp;
-        match Ipm::new(inner, opts, b, it.clone(), opts.mu_init, false, 0, start) {
+        let reuse = cache.0.take();
+        match Ipm::new(
+            inner,
+            opts,
+            b,
+            it.clone(),
+            opts.mu_init,
+            false,
+            0,
+            start,
+            reuse,
+        ) {
             Ok(mut ipm) => {
                 if warm.is_none() {
                     ipm.least_squares_multipliers();
@@ -552,7 +572,9 @@ pub(crate) fn solve<P: NlpProblem + ?Sized>(
                 let o = ipm.run(None);
                 let e = ipm.errors(0.0);
                 ipm.log.footer(o, ipm.iter);
-                (o, ipm.it.clone(), ipm.iter, ipm.kkt.time, e.unscaled_du)
+                let r = (o, ipm.it.clone(), ipm.iter, ipm.kkt.time, e.unscaled_du);
+                cache.0 = Some(ipm.kkt);
+                r
             }
             Err(o) => (o, it, 0, 0.0, f64::NAN),
         }
@@ -567,6 +589,11 @@ pub(crate) fn solve<P: NlpProblem + ?Sized>(
         start,
     ))
 }
+
+/// The KKT analysis (ordering, symbolic factorisation) of the last interior-point solve,
+/// for the next solve of an NLP with the same structure: see [`crate::solve_reusing`].
+#[derive(Default)]
+pub struct KktCache(Option<Kkt>);
 
 /// Unscales the final iterate into a [`Solution`].
 fn assemble_solution<P: NlpProblem + ?Sized>(

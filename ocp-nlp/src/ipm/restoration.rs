@@ -240,7 +240,9 @@ impl Ipm<'_> {
             let mut rp = RestoInner::new(&mut *self.prob, &b_orig, &self.it.w, rho, zeta);
             let b_r = Bounds::new(rp.lower(), rp.upper());
             let mut exit = exit;
-            match Ipm::new(&mut rp, opts, b_r, it, mu_r, true, self.iter, self.start) {
+            match Ipm::new(
+                &mut rp, opts, b_r, it, mu_r, true, self.iter, self.start, None,
+            ) {
                 Ok(mut sub) => {
                     let out = sub.run(Some(&mut exit));
                     (out, Some(sub.it.clone()), sub.iter, sub.kkt.time)
