@@ -296,18 +296,30 @@ fn solve_from(
     // Knot functions and their derivatives are compiled once for all rounds (those of the
     // checked path constraints when a round first checks them).
     let mut kf = KnotFunctions::new(model)?;
-    // The KKT analysis of a round, reused by the next one if its NLP has the same structure
-    // (the polish after a loose round).
-    let mut kkt_cache = ocp_nlp::KktCache::default();
     timings.build_s += kf.build_s;
     timings.derivatives_s += kf.derivatives_s;
+    // The polish after a loose round solves that round's NLP again (warm-started from its
+    // solution), with its KKT analysis: the cache keeps that of the last round.
+    let mut polish_nlp: Option<TranscribedNlp> = None;
+    let mut kkt_cache = ocp_nlp::KktCache::default();
     loop {
-        let grid = tr.grid()?;
-        let start = prev_owned.as_ref().map(|p| start_from(model, &grid, p));
-        let mut nlp =
-            TranscribedNlp::with_functions(model, &mut kf, grid, &check_points, start.as_deref())?;
-        timings.build_s += nlp.times.build_s;
-        timings.derivatives_s += nlp.times.derivatives_s;
+        let mut nlp = match polish_nlp.take() {
+            Some(nlp) => nlp,
+            None => {
+                let grid = tr.grid()?;
+                let start = prev_owned.as_ref().map(|p| start_from(model, &grid, p));
+                let nlp = TranscribedNlp::with_functions(
+                    model,
+                    &mut kf,
+                    grid,
+                    &check_points,
+                    start.as_deref(),
+                )?;
+                timings.build_s += nlp.times.build_s;
+                timings.derivatives_s += nlp.times.derivatives_s;
+                nlp
+            }
+        };
         let t_solve = Instant::now();
         let warm = prev_owned.as_ref().and_then(|p| warm_start(&nlp, p));
         let mut nlp_opts = std::borrow::Cow::Borrowed(&opts.nlp);
@@ -338,6 +350,7 @@ fn solve_from(
             // Verified at the round tolerance: polish at the full one, same grid and points.
             polishing = true;
             prev_owned = Some(sol);
+            polish_nlp = Some(nlp);
             continue;
         }
         polishing = false;

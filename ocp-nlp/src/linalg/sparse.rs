@@ -12,8 +12,8 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side, Spec};
 
 /// Sparse LDLᵀ: faer's ordering and symbolic analysis; for the numeric factorisation faer's
-/// supernodal kernel where faer chooses it (dense enough factors), else our precomputed
-/// simplicial kernel (row patterns of `L` and the permuted matrix precomputed per pattern).
+/// supernodal kernel where faer chooses it (dense enough factors), else our simplicial one
+/// (the row patterns of `L` and the permuted matrix precomputed per pattern).
 ///
 /// Without pivoting the factorisation exists for quasi-definite matrices in any order; for
 /// general KKT matrices a tiny pivot may appear, which the caller detects through the residual
