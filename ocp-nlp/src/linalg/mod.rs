@@ -368,6 +368,78 @@ mod tests {
         check_kkt(160, 60, true);
     }
 
+    /// A long sparse chain (tridiagonal, indefinite) attached to a dense block of 48 indices
+    /// (with negative pivots among them): the block is factorised densely, and the solution and
+    /// inertia agree with the dense Bunch–Kaufman factorisation's.
+    #[test]
+    fn sparse_ldlt_factorises_a_trailing_dense_block() {
+        let (chain, block) = (300usize, 48usize);
+        let dim = chain + block;
+        let mut pairs = Vec::new();
+        let mut vals = Vec::new();
+        for i in 0..chain {
+            pairs.push((i, i));
+            vals.push(if i % 3 == 0 { -4.0 } else { 4.0 });
+            if i + 1 < chain {
+                pairs.push((i + 1, i));
+                vals.push(1.0);
+            }
+            // Every chain index touches the block: the block is eliminated last.
+            pairs.push((chain + i % block, i));
+            vals.push(0.5);
+        }
+        for j in chain..dim {
+            for i in j..dim {
+                pairs.push((i, j));
+                let sign = if (j - chain) % 4 == 1 { -1.0 } else { 1.0 };
+                vals.push(if i == j {
+                    sign * 3.0 * block as f64
+                } else {
+                    ((i * 5 + j * 3) % 7) as f64 / 7.0 - 0.5
+                });
+            }
+        }
+        let (pat, slot) = LowerPattern::from_pairs(dim, &pairs);
+        let mut v = vec![0.0; pat.nnz()];
+        for (k, &s) in slot.iter().enumerate() {
+            v[s] += vals[k];
+        }
+        let mut sparse = SparseLdlt::default();
+        sparse.analyze(&pat).unwrap();
+        assert!(!sparse.is_supernodal());
+        assert!(
+            sparse.dense_block_dim() >= block,
+            "{}",
+            sparse.dense_block_dim()
+        );
+        let mut dense = DenseBunchKaufman::default();
+        dense.analyze(&pat).unwrap();
+        let (si, di) = (
+            sparse.factor(&v, 1e-14).unwrap(),
+            dense.factor(&v, 1e-14).unwrap(),
+        );
+        assert_eq!(si.inertia, di.inertia);
+        assert_eq!(si.inertia.negative, chain / 3 + block / 4);
+        let b: Vec<f64> = (0..dim).map(|i| (i as f64 * 0.61).cos()).collect();
+        let (mut xs, mut xd) = (b.clone(), b.clone());
+        sparse.solve(&mut xs).unwrap();
+        dense.solve(&mut xd).unwrap();
+        let mut ax = vec![0.0; dim];
+        pat.sym_matvec(&v, &xs, &mut ax);
+        let res = ax
+            .iter()
+            .zip(&b)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(res < 1e-12, "residual {res}");
+        let diff = xs
+            .iter()
+            .zip(&xd)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(diff < 1e-12, "sparse and dense differ by {diff}");
+    }
+
     /// An exactly zero pivot is an error naming it, and leaves the solver usable: the next
     /// factorisation of the same pattern (here with a regularised constraint block) is right.
     #[test]

@@ -7,8 +7,20 @@
 //! factorisation is then a fixed sequence of sparse scatter-updates: no elimination-tree
 //! reach, no permutation of the matrix, no allocation. On the KKT matrices of the robot
 //! problems this takes about a third of the instructions of faer's general simplicial kernel.
+//!
+//! A trailing dense block is factorised densely: the largest set of consecutive columns whose
+//! rows in `L` are exactly the later columns of the set (a root supernode of the elimination
+//! tree, e.g. the columns the pseudospectral differentiation matrix couples all together).
+//! The scatter-updates assemble its Schur complement, faer's blocked dense LDLᵀ factorises
+//! it. On the wafer robot's KKT matrices it holds 80-85 % of the updates.
 
 use super::{block_inertia, FactorError, FactorInfo, LowerPattern};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::ldlt::factor::{self as dense_ldlt, LdltError, LdltParams};
+use faer::{MatMut, Par, Spec};
+
+/// The smallest dense block worth its detour through faer's dense kernel.
+const MIN_DENSE_BLOCK: usize = 32;
 
 /// The factor `P A Pᵀ = L D Lᵀ` (unit lower `L` stored without its diagonal, by columns).
 pub(super) struct Simplicial {
@@ -29,6 +41,13 @@ pub(super) struct Simplicial {
     d: Vec<f64>,
     /// Dense work vector, all zero between calls.
     y: Vec<f64>,
+    /// The dense block: its first column, and `L` and `D` of its Schur complement (`t x t`,
+    /// column-major: unit `L` below the diagonal, `D` on it). Its columns' entries are not
+    /// in the sparse storage.
+    block_start: usize,
+    block_dim: usize,
+    block: Vec<f64>,
+    block_work: MemBuffer,
 }
 
 impl Simplicial {
@@ -99,6 +118,19 @@ impl Simplicial {
             l_row[first..].sort_unstable();
             l_ptr[j + 1] = l_row.len();
         }
+        let (block_start, block_dim) = dense_block(&l_ptr, &l_row);
+        if block_dim > 0 {
+            // Its columns leave the sparse storage.
+            let (p, e) = (block_start, block_start + block_dim);
+            let removed = l_ptr[e] - l_ptr[p];
+            l_row.drain(l_ptr[p]..l_ptr[e]);
+            for j in p..e {
+                l_ptr[j + 1] = l_ptr[p];
+            }
+            for ptr in &mut l_ptr[e + 1..] {
+                *ptr -= removed;
+            }
+        }
         // Rows of L, columns ascending (a transpose by counting sort).
         let mut r_ptr = vec![0usize; n + 1];
         for &r in &l_row {
@@ -125,9 +157,10 @@ impl Simplicial {
             for q in r_ptr[k]..r_ptr[k + 1] {
                 mark[r_col[q]] = k;
             }
+            let in_block = |i: usize| (block_start..block_start + block_dim).contains(&i);
             for p in a_ptr[k]..a_ptr[k + 1] {
                 let i = a_row[p];
-                if i < k && mark[i] != k {
+                if i < k && mark[i] != k && !(in_block(i) && in_block(k)) {
                     return Err(bad("the pattern of L misses an entry of the matrix"));
                 }
             }
@@ -146,6 +179,15 @@ impl Simplicial {
             r_slot,
             d: vec![0.0; n],
             y: vec![0.0; n],
+            block_start,
+            block_dim,
+            block: vec![0.0; block_dim * block_dim],
+            block_work: MemBuffer::try_new(dense_ldlt::cholesky_in_place_scratch::<f64>(
+                block_dim,
+                Par::Seq,
+                Spec::<LdltParams, f64>::default(),
+            ))
+            .map_err(|_| FactorError::Analysis("out of memory".into()))?,
         })
     }
 
@@ -185,6 +227,17 @@ impl Simplicial {
                 dk -= lki * zi;
                 self.l_val[slot] = lki;
             }
+            let (p, t) = (self.block_start, self.block_dim);
+            if (p..p + t).contains(&k) {
+                // Row k - p of the Schur complement of the dense block.
+                let kk = k - p;
+                for (rr, yr) in y[p..k].iter_mut().enumerate() {
+                    self.block[rr * t + kk] = *yr;
+                    *yr = 0.0;
+                }
+                self.block[kk * t + kk] = dk;
+                continue;
+            }
             if dk == 0.0 || !dk.is_finite() {
                 // Leave the work vector clean for the next call.
                 y.iter_mut().for_each(|v| *v = 0.0);
@@ -192,10 +245,41 @@ impl Simplicial {
             }
             self.d[k] = dk;
         }
+        // No row after the block depends on it: it is factorised last.
+        if self.block_dim > 0 {
+            self.factor_block()?;
+        }
         Ok(FactorInfo {
             inertia: block_inertia(&self.d, None, zero_tol),
             nnz_factor: n + self.l_row.len(),
         })
+    }
+
+    /// Columns factorised densely (0: none).
+    pub(super) fn dense_block_dim(&self) -> usize {
+        self.block_dim
+    }
+
+    /// faer's dense LDLᵀ (unpivoted) of the assembled Schur complement of the block.
+    fn factor_block(&mut self) -> Result<(), FactorError> {
+        let (p, t) = (self.block_start, self.block_dim);
+        let c = MatMut::from_column_major_slice_mut(&mut self.block, t, t);
+        dense_ldlt::cholesky_in_place(
+            c,
+            Default::default(),
+            Par::Seq,
+            MemStack::new(&mut self.block_work),
+            Default::default(),
+        )
+        .map_err(|LdltError::ZeroPivot { index }| FactorError::Singular { index: p + index })?;
+        for kk in 0..t {
+            let d = self.block[kk * t + kk];
+            if d == 0.0 || !d.is_finite() {
+                return Err(FactorError::Singular { index: p + kk });
+            }
+            self.d[p + kk] = d;
+        }
+        Ok(())
     }
 
     /// Overwrites `rhs` with `A⁻¹ rhs` for the last factorised matrix.
@@ -204,17 +288,30 @@ impl Simplicial {
         for (xi, &old) in x.iter_mut().zip(&self.perm) {
             *xi = rhs[old];
         }
-        for j in 0..x.len() {
+        let n = x.len();
+        let (p, t) = (self.block_start, self.block_dim);
+        let forward = |x: &mut [f64], j: usize| {
             let xj = x[j];
             let (s, e) = (self.l_ptr[j], self.l_ptr[j + 1]);
             for (&r, &l) in self.l_row[s..e].iter().zip(&self.l_val[s..e]) {
                 x[r] -= l * xj;
             }
+        };
+        (0..p).for_each(|j| forward(x, j));
+        // The block's columns update only its own rows.
+        let xb = &mut x[p..p + t];
+        for j in 0..t {
+            let xj = xb[j];
+            let col = &self.block[j * t + j + 1..(j + 1) * t];
+            for (xi, &l) in xb[j + 1..].iter_mut().zip(col) {
+                *xi -= l * xj;
+            }
         }
+        (p + t..n).for_each(|j| forward(x, j));
         for (xi, d) in x.iter_mut().zip(&self.d) {
             *xi /= d;
         }
-        for j in (0..x.len()).rev() {
+        let backward = |x: &mut [f64], j: usize| {
             let (s, e) = (self.l_ptr[j], self.l_ptr[j + 1]);
             let dot: f64 = self.l_row[s..e]
                 .iter()
@@ -222,10 +319,54 @@ impl Simplicial {
                 .map(|(&r, &l)| l * x[r])
                 .sum();
             x[j] -= dot;
+        };
+        (p + t..n).rev().for_each(|j| backward(x, j));
+        let xb = &mut x[p..p + t];
+        for j in (0..t).rev() {
+            let col = &self.block[j * t + j + 1..(j + 1) * t];
+            let dot: f64 = col.iter().zip(&xb[j + 1..]).map(|(l, x)| l * x).sum();
+            xb[j] -= dot;
         }
+        (0..p).rev().for_each(|j| backward(x, j));
         for (xi, &old) in x.iter_mut().zip(&self.perm) {
             rhs[old] = *xi;
             *xi = 0.0;
         }
+    }
+}
+
+/// The largest run of consecutive columns `p..p + t` whose rows in `L` (strictly lower, by
+/// columns) are exactly the later columns of the run, if it has at least
+/// [`MIN_DENSE_BLOCK`] columns; else `(n, 0)`.
+fn dense_block(l_ptr: &[usize], l_row: &[usize]) -> (usize, usize) {
+    let n = l_ptr.len() - 1;
+    // The end of the run that column j can belong to: its rows are j + 1 ..= last, contiguous.
+    let closes = |j: usize| {
+        let rows = &l_row[l_ptr[j]..l_ptr[j + 1]];
+        match (rows.first(), rows.last()) {
+            (Some(&a), Some(&b)) => (a == j + 1 && b - a + 1 == rows.len()).then_some(b + 1),
+            _ => Some(j + 1),
+        }
+    };
+    let mut best = (n, 0);
+    let mut j = 0;
+    while j < n {
+        let Some(e) = closes(j) else {
+            j += 1;
+            continue;
+        };
+        let mut k = j;
+        while k < e && closes(k) == Some(e) {
+            k += 1;
+        }
+        if k == e && e - j > best.1 {
+            best = (j, e - j);
+        }
+        j = k.max(j + 1);
+    }
+    if best.1 >= MIN_DENSE_BLOCK {
+        best
+    } else {
+        (n, 0)
     }
 }

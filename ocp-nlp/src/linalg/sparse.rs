@@ -46,6 +46,14 @@ impl SparseLdlt {
     pub fn is_supernodal(&self) -> bool {
         matches!(self.kernel, Some(Kernel::Supernodal(_)))
     }
+
+    /// How many trailing columns the simplicial kernel factorises as one dense block.
+    pub fn dense_block_dim(&self) -> usize {
+        match &self.kernel {
+            Some(Kernel::Simplicial(k)) => k.dense_block_dim(),
+            _ => 0,
+        }
+    }
 }
 
 impl SymmetricSolver for SparseLdlt {
