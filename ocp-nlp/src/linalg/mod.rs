@@ -34,25 +34,8 @@ impl LowerPattern {
         let lower = |&(r, c): &(usize, usize)| if r >= c { (r, c) } else { (c, r) };
         // Sorted by (col, row) with two stable counting sorts (by row, then by column): the
         // analysis runs once per NLP, and a comparison sort of the pairs was a tenth of it.
-        let counting_sort = |keys: &[usize], key_of: &dyn Fn(usize) -> usize| {
-            let mut start = vec![0usize; dim + 1];
-            for &k in keys {
-                start[key_of(k) + 1] += 1;
-            }
-            for j in 0..dim {
-                start[j + 1] += start[j];
-            }
-            let mut sorted = vec![0usize; keys.len()];
-            for &k in keys {
-                let b = &mut start[key_of(k)];
-                sorted[*b] = k;
-                *b += 1;
-            }
-            sorted
-        };
-        let input: Vec<usize> = (0..pairs.len()).collect();
-        let by_row = counting_sort(&input, &|k| lower(&pairs[k]).0);
-        let order = counting_sort(&by_row, &|k| lower(&pairs[k]).1);
+        let (_, by_row) = counting_sort(dim, (0..pairs.len()).map(|k| (lower(&pairs[k]).0, k)));
+        let (_, order) = counting_sort(dim, by_row.iter().map(|&k| (lower(&pairs[k]).1, k)));
         let mut col_ptr = vec![0usize; dim + 1];
         let mut row_idx = Vec::with_capacity(order.len());
         let mut slot = vec![0usize; pairs.len()];
@@ -98,6 +81,28 @@ impl LowerPattern {
             }
         }
     }
+}
+
+/// Stable counting sort of `(key, item)` pairs with keys below `n_keys`: where each key's run
+/// starts (`n_keys + 1` pointers, as compressed columns) and the items in key order.
+fn counting_sort<T: Copy + Default>(
+    n_keys: usize,
+    pairs: impl Iterator<Item = (usize, T)> + Clone,
+) -> (Vec<usize>, Vec<T>) {
+    let mut start = vec![0usize; n_keys + 1];
+    for (key, _) in pairs.clone() {
+        start[key + 1] += 1;
+    }
+    for k in 0..n_keys {
+        start[k + 1] += start[k];
+    }
+    let mut next = start.clone();
+    let mut sorted = vec![T::default(); start[n_keys]];
+    for (key, item) in pairs {
+        sorted[next[key]] = item;
+        next[key] += 1;
+    }
+    (start, sorted)
 }
 
 /// Inertia of a symmetric matrix: the numbers of positive, negative and zero eigenvalues.

@@ -14,7 +14,7 @@
 //! The scatter-updates assemble its Schur complement, faer's blocked dense LDLᵀ factorises
 //! it. On the wafer robot's KKT matrices it holds 80-85 % of the updates.
 
-use super::{block_inertia, FactorError, FactorInfo, LowerPattern};
+use super::{block_inertia, counting_sort, FactorError, FactorInfo, LowerPattern};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::{self as dense_ldlt, LdltError, LdltParams};
 use faer::{MatMut, Par, Spec};
@@ -73,31 +73,16 @@ impl Simplicial {
             }
             inv[old] = new;
         }
-        // Upper triangle of P A Pᵀ by columns (counting sort on the permuted column).
-        let mut a_ptr = vec![0usize; n + 1];
+        // Upper triangle of P A Pᵀ by columns.
         let inv = &inv;
-        let entries = || {
-            (0..n).flat_map(move |c| {
-                (pattern.col_ptr[c]..pattern.col_ptr[c + 1]).map(move |s| {
-                    let (i, j) = (inv[pattern.row_idx[s]], inv[c]);
-                    (i.min(j), i.max(j), s)
-                })
+        let entries = (0..n).flat_map(|c| {
+            (pattern.col_ptr[c]..pattern.col_ptr[c + 1]).map(move |s| {
+                let (i, j) = (inv[pattern.row_idx[s]], inv[c]);
+                (i.max(j), (i.min(j), s))
             })
-        };
-        for (_, col, _) in entries() {
-            a_ptr[col + 1] += 1;
-        }
-        for k in 0..n {
-            a_ptr[k + 1] += a_ptr[k];
-        }
-        let mut next = a_ptr.clone();
-        let mut a_row = vec![0usize; pattern.nnz()];
-        let mut a_slot = vec![0usize; pattern.nnz()];
-        for (row, col, s) in entries() {
-            a_row[next[col]] = row;
-            a_slot[next[col]] = s;
-            next[col] += 1;
-        }
+        });
+        let (a_ptr, upper) = counting_sort(n, entries);
+        let (a_row, a_slot): (Vec<usize>, Vec<usize>) = upper.into_iter().unzip();
         // Strictly lower L by columns, rows ascending.
         let mut l_ptr = vec![0usize; n + 1];
         let mut l_row = Vec::with_capacity(l_row_idx.len());
@@ -131,25 +116,11 @@ impl Simplicial {
                 *ptr -= removed;
             }
         }
-        // Rows of L, columns ascending (a transpose by counting sort).
-        let mut r_ptr = vec![0usize; n + 1];
-        for &r in &l_row {
-            r_ptr[r + 1] += 1;
-        }
-        for k in 0..n {
-            r_ptr[k + 1] += r_ptr[k];
-        }
-        let mut next = r_ptr.clone();
-        let mut r_col = vec![0usize; l_row.len()];
-        let mut r_slot = vec![0usize; l_row.len()];
-        for j in 0..n {
-            for p in l_ptr[j]..l_ptr[j + 1] {
-                let r = l_row[p];
-                r_col[next[r]] = j;
-                r_slot[next[r]] = p;
-                next[r] += 1;
-            }
-        }
+        // Rows of L, columns ascending (the transpose).
+        let (lp, lr) = (&l_ptr, &l_row);
+        let by_row = (0..n).flat_map(|j| (lp[j]..lp[j + 1]).map(move |p| (lr[p], (j, p))));
+        let (r_ptr, rows) = counting_sort(n, by_row);
+        let (r_col, r_slot): (Vec<usize>, Vec<usize>) = rows.into_iter().unzip();
         // The up-looking recurrence needs the pattern of each row of L to contain the
         // pattern of the matrix's row (it is its reach in the elimination tree).
         let mut mark = vec![usize::MAX; n];
