@@ -56,10 +56,16 @@ impl SymmetricSolver for DenseBunchKaufman {
     }
 
     fn solve(&mut self, rhs: &mut [f64]) -> Result<(), FactorError> {
-        let Some(lblt) = &self.lblt else {
+        let (Some(lblt), Some(pattern)) = (&self.lblt, &self.pattern) else {
             return Err(FactorError::NotFactored);
         };
         let n = rhs.len();
+        if n != pattern.dim {
+            return Err(FactorError::WrongLength {
+                expected: pattern.dim,
+                got: n,
+            });
+        }
         lblt.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(rhs, n, 1));
         Ok(())
     }

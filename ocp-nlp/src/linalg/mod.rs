@@ -445,8 +445,8 @@ mod tests {
         assert!(diff < 1e-12, "sparse and dense differ by {diff}");
     }
 
-    /// An exactly zero pivot is an error naming it, and leaves the solver usable: the next
-    /// factorisation of the same pattern (here with a regularised constraint block) is right.
+    /// An exactly zero pivot is an error naming it, values or a right-hand side of the wrong
+    /// length are errors, and the solver stays usable: the next factorisation is right.
     #[test]
     fn sparse_ldlt_reports_a_zero_pivot_and_recovers() {
         // Pattern: a 2x2 block on {0, 2} and an isolated index 1.
@@ -467,10 +467,24 @@ mod tests {
         assert!(matches!(err, Err(FactorError::Singular { .. })), "{err:?}");
         let mut x = vec![1.0; 3];
         assert_eq!(solver.solve(&mut x), Err(FactorError::NotFactored));
+        assert!(matches!(
+            solver.factor(&[1.0; 3], 1e-14),
+            Err(FactorError::WrongLength {
+                expected: 4,
+                got: 3
+            })
+        ));
         // [[2, 0, 1], [0, 3, 0], [1, 0, -1]]: inertia (2, 1, 0), solution checked.
         let v = scatter([2.0, 3.0, -1.0, 1.0]);
         let info = solver.factor(&v, 1e-14).unwrap();
         assert_eq!((info.inertia.positive, info.inertia.negative), (2, 1));
+        assert_eq!(
+            solver.solve(&mut [0.0; 2]),
+            Err(FactorError::WrongLength {
+                expected: 3,
+                got: 2
+            })
+        );
         let b = vec![1.0, 2.0, 3.0];
         let mut x = b.clone();
         solver.solve(&mut x).unwrap();

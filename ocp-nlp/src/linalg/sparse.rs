@@ -119,9 +119,16 @@ impl SymmetricSolver for SparseLdlt {
     }
 
     fn solve(&mut self, rhs: &mut [f64]) -> Result<(), FactorError> {
-        let (true, Some(kernel)) = (self.factored, &mut self.kernel) else {
+        let (true, Some(kernel), Some(pattern)) = (self.factored, &mut self.kernel, &self.pattern)
+        else {
             return Err(FactorError::NotFactored);
         };
+        if rhs.len() != pattern.dim {
+            return Err(FactorError::WrongLength {
+                expected: pattern.dim,
+                got: rhs.len(),
+            });
+        }
         match kernel {
             Kernel::Simplicial(k) => k.solve(rhs),
             Kernel::Supernodal(k) => k.solve(rhs),
