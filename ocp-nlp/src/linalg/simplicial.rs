@@ -8,18 +8,19 @@
 //! reach, no permutation of the matrix, no allocation. On the KKT matrices of the robot
 //! problems this takes about a third of the instructions of faer's general simplicial kernel.
 //!
-//! A trailing dense block is factorised densely: the largest set of consecutive columns whose
-//! rows in `L` are exactly the later columns of the set (a root supernode of the elimination
-//! tree, e.g. the columns the pseudospectral differentiation matrix couples all together).
-//! The scatter-updates assemble its Schur complement, faer's blocked dense LDLᵀ factorises
-//! it. On the wafer robot's KKT matrices it holds 80-85 % of the updates.
+//! A trailing block of columns is stored dense: the largest run of consecutive columns whose
+//! rows in `L` are exactly the later columns of the run (a root supernode of the elimination
+//! tree, e.g. the columns the pseudospectral differentiation matrix couples all together),
+//! grown by the half-dense columns before it whose rows stay inside it. Its part of each
+//! row's solve runs the same operations in the same order as the sparse loop (so the results
+//! are those of the sparse kernel), on contiguous columns that the compiler vectorises, with
+//! no row indices to load. On the wafer robot's KKT matrices it holds 80-85 % of the updates.
+//! (faer's blocked dense LDLᵀ on the block's Schur complement was as fast, but less accurate
+//! on the nearly singular matrices of wafer case 1: residuals 3.5x larger on average.)
 
 use super::{block_inertia, counting_sort, FactorError, FactorInfo, LowerPattern};
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::cholesky::ldlt::factor::{self as dense_ldlt, LdltError, LdltParams};
-use faer::{MatMut, Par, Spec};
 
-/// The smallest dense block worth its detour through faer's dense kernel.
+/// The smallest block worth dense storage.
 const MIN_DENSE_BLOCK: usize = 32;
 
 /// The factor `P A Pᵀ = L D Lᵀ` (unit lower `L` stored without its diagonal, by columns).
@@ -41,13 +42,11 @@ pub(super) struct Simplicial {
     d: Vec<f64>,
     /// Dense work vector, all zero between calls.
     y: Vec<f64>,
-    /// The dense block: its first column, and `L` and `D` of its Schur complement (`t x t`,
-    /// column-major: unit `L` below the diagonal, `D` on it). Its columns' entries are not
-    /// in the sparse storage.
+    /// The dense block: its first column, its size `t`, and its columns of `L` (`t x t`,
+    /// column-major, below the diagonal); their entries are not in the sparse storage.
     block_start: usize,
     block_dim: usize,
     block: Vec<f64>,
-    block_work: MemBuffer,
 }
 
 impl Simplicial {
@@ -153,12 +152,6 @@ impl Simplicial {
             block_start,
             block_dim,
             block: vec![0.0; block_dim * block_dim],
-            block_work: MemBuffer::try_new(dense_ldlt::cholesky_in_place_scratch::<f64>(
-                block_dim,
-                Par::Seq,
-                Spec::<LdltParams, f64>::default(),
-            ))
-            .map_err(|_| FactorError::Analysis("out of memory".into()))?,
         })
     }
 
@@ -200,14 +193,25 @@ impl Simplicial {
             }
             let (p, t) = (self.block_start, self.block_dim);
             if (p..p + t).contains(&k) {
-                // Row k - p of the Schur complement of the dense block.
+                // The block's part of the same solve, its columns dense: y[p..k] holds row k
+                // of the Schur complement. The same operations in the same order as the
+                // sparse loop above, on contiguous columns.
                 let kk = k - p;
-                for (rr, yr) in y[p..k].iter_mut().enumerate() {
-                    self.block[rr * t + kk] = *yr;
-                    *yr = 0.0;
+                let z = &mut y[p..k];
+                for ii in 0..kk {
+                    let (head, tail) = z.split_at_mut(ii + 1);
+                    let zi = head[ii];
+                    head[ii] = 0.0;
+                    if zi != 0.0 {
+                        let col = &self.block[ii * t + ii + 1..ii * t + kk];
+                        for (yr, &l) in tail.iter_mut().zip(col) {
+                            *yr -= l * zi;
+                        }
+                    }
+                    let lki = zi / self.d[p + ii];
+                    dk -= lki * zi;
+                    self.block[ii * t + kk] = lki;
                 }
-                self.block[kk * t + kk] = dk;
-                continue;
             }
             if dk == 0.0 || !dk.is_finite() {
                 // Leave the work vector clean for the next call.
@@ -215,10 +219,6 @@ impl Simplicial {
                 return Err(FactorError::Singular { index: k });
             }
             self.d[k] = dk;
-        }
-        // No row after the block depends on it: it is factorised last.
-        if self.block_dim > 0 {
-            self.factor_block()?;
         }
         Ok(FactorInfo {
             inertia: block_inertia(&self.d, None, zero_tol),
@@ -229,28 +229,6 @@ impl Simplicial {
     /// Columns factorised densely (0: none).
     pub(super) fn dense_block_dim(&self) -> usize {
         self.block_dim
-    }
-
-    /// faer's dense LDLᵀ (unpivoted) of the assembled Schur complement of the block.
-    fn factor_block(&mut self) -> Result<(), FactorError> {
-        let (p, t) = (self.block_start, self.block_dim);
-        let c = MatMut::from_column_major_slice_mut(&mut self.block, t, t);
-        dense_ldlt::cholesky_in_place(
-            c,
-            Default::default(),
-            Par::Seq,
-            MemStack::new(&mut self.block_work),
-            Default::default(),
-        )
-        .map_err(|LdltError::ZeroPivot { index }| FactorError::Singular { index: p + index })?;
-        for kk in 0..t {
-            let d = self.block[kk * t + kk];
-            if d == 0.0 || !d.is_finite() {
-                return Err(FactorError::Singular { index: p + kk });
-            }
-            self.d[p + kk] = d;
-        }
-        Ok(())
     }
 
     /// Overwrites `rhs` with `A⁻¹ rhs` for the last factorised matrix.
@@ -308,7 +286,8 @@ impl Simplicial {
 
 /// The largest run of consecutive columns `p..p + t` whose rows in `L` (strictly lower, by
 /// columns) are exactly the later columns of the run, if it has at least
-/// [`MIN_DENSE_BLOCK`] columns; else `(n, 0)`.
+/// [`MIN_DENSE_BLOCK`] columns, grown by the half-dense columns before it that it closes;
+/// else `(n, 0)`.
 fn dense_block(l_ptr: &[usize], l_row: &[usize]) -> (usize, usize) {
     let n = l_ptr.len() - 1;
     // The end of the run that column j can belong to: its rows are j + 1 ..= last, contiguous.
@@ -335,9 +314,20 @@ fn dense_block(l_ptr: &[usize], l_row: &[usize]) -> (usize, usize) {
         }
         j = k.max(j + 1);
     }
-    if best.1 >= MIN_DENSE_BLOCK {
-        best
-    } else {
-        (n, 0)
+    if best.1 < MIN_DENSE_BLOCK {
+        return (n, 0);
     }
+    // Grown downwards by the columns before it whose rows stay inside it and fill at least
+    // half of their part of it (zeros are cheap in the dense kernel; a sparse column is not).
+    let (mut p, e) = (best.0, best.0 + best.1);
+    while p > 0 {
+        let j = p - 1;
+        let rows = &l_row[l_ptr[j]..l_ptr[j + 1]];
+        let inside = rows.last().is_none_or(|&r| r < e);
+        if !(inside && 2 * rows.len() >= e - 1 - j) {
+            break;
+        }
+        p = j;
+    }
+    (p, e - p)
 }
