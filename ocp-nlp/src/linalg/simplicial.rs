@@ -23,6 +23,9 @@ use super::{block_inertia, counting_sort, FactorError, FactorInfo, LowerPattern}
 /// The smallest block worth dense storage.
 const MIN_DENSE_BLOCK: usize = 32;
 
+/// Rows of the dense block solved together.
+const BLOCK_ROWS: usize = 4;
+
 /// The factor `P A Pᵀ = L D Lᵀ` (unit lower `L` stored without its diagonal, by columns).
 pub(super) struct Simplicial {
     /// `perm[new] = old`.
@@ -47,6 +50,9 @@ pub(super) struct Simplicial {
     block_start: usize,
     block_dim: usize,
     block: Vec<f64>,
+    /// Rows of the block waiting for `block_rows`: their Schur complement rows and pivots.
+    zbuf: Vec<f64>,
+    dk_buf: [f64; BLOCK_ROWS],
 }
 
 impl Simplicial {
@@ -152,6 +158,8 @@ impl Simplicial {
             block_start,
             block_dim,
             block: vec![0.0; block_dim * block_dim],
+            zbuf: vec![0.0; BLOCK_ROWS * block_dim],
+            dk_buf: [0.0; BLOCK_ROWS],
         })
     }
 
@@ -162,8 +170,21 @@ impl Simplicial {
         values: &[f64],
         zero_tol: f64,
     ) -> Result<FactorInfo, FactorError> {
+        // The work vector apart, so that the rows of the dense block can borrow `self`.
+        let mut y = std::mem::take(&mut self.y);
+        let rows = self.factor_rows(values, &mut y);
+        self.y = y;
+        rows?;
+        Ok(FactorInfo {
+            inertia: block_inertia(&self.d, None, zero_tol),
+            nnz_factor: self.d.len() + self.l_row.len(),
+        })
+    }
+
+    /// The rows of the factorisation, into `l_val`, `block` and `d` (`y`: the zero work
+    /// vector, left zero).
+    fn factor_rows(&mut self, values: &[f64], y: &mut [f64]) -> Result<(), FactorError> {
         let n = self.d.len();
-        let y = &mut self.y;
         for k in 0..n {
             for p in self.a_ptr[k]..self.a_ptr[k + 1] {
                 y[self.a_row[p]] += values[self.a_slot[p]];
@@ -193,25 +214,17 @@ impl Simplicial {
             }
             let (p, t) = (self.block_start, self.block_dim);
             if (p..p + t).contains(&k) {
-                // The block's part of the same solve, its columns dense: y[p..k] holds row k
-                // of the Schur complement. The same operations in the same order as the
-                // sparse loop above, on contiguous columns.
+                // The block's part of the solve: y[p..k] holds row k of the Schur complement.
+                // The rows are buffered and solved BLOCK_ROWS at a time (`block_rows`).
                 let kk = k - p;
-                let z = &mut y[p..k];
-                for ii in 0..kk {
-                    let (head, tail) = z.split_at_mut(ii + 1);
-                    let zi = head[ii];
-                    head[ii] = 0.0;
-                    if zi != 0.0 {
-                        let col = &self.block[ii * t + ii + 1..ii * t + kk];
-                        for (yr, &l) in tail.iter_mut().zip(col) {
-                            *yr -= l * zi;
-                        }
-                    }
-                    let lki = zi / self.d[p + ii];
-                    dk -= lki * zi;
-                    self.block[ii * t + kk] = lki;
+                let j = kk % BLOCK_ROWS;
+                self.zbuf[j * t..j * t + kk].copy_from_slice(&y[p..k]);
+                y[p..k].fill(0.0);
+                self.dk_buf[j] = dk;
+                if j == BLOCK_ROWS - 1 || kk == t - 1 {
+                    self.block_rows(kk - j, j + 1)?;
                 }
+                continue;
             }
             if dk == 0.0 || !dk.is_finite() {
                 // Leave the work vector clean for the next call.
@@ -220,10 +233,84 @@ impl Simplicial {
             }
             self.d[k] = dk;
         }
-        Ok(FactorInfo {
-            inertia: block_inertia(&self.d, None, zero_tol),
-            nnz_factor: n + self.l_row.len(),
-        })
+        Ok(())
+    }
+
+    /// Rows `first..first + m` of the block (`m <= BLOCK_ROWS`), their Schur complement
+    /// rows in `zbuf` and pivots so far in `dk_buf`: the rest of their solve, in lockstep
+    /// over the block's columns, each column segment loaded once for all the rows. Every
+    /// entry sees the same operations in the same order as in the sparse loop (ascending
+    /// columns; a row's entry in an earlier row's column after that row's multiplier is
+    /// known), so the results are the sparse kernel's.
+    fn block_rows(&mut self, first: usize, m: usize) -> Result<(), FactorError> {
+        let (p, t) = (self.block_start, self.block_dim);
+        let Simplicial {
+            zbuf,
+            dk_buf,
+            block,
+            d,
+            ..
+        } = self;
+        let mut dk = *dk_buf;
+        let (z0, rest) = zbuf.split_at_mut(t);
+        let (z1, rest) = rest.split_at_mut(t);
+        let (z2, z3) = rest.split_at_mut(t);
+        let mut z: [&mut [f64]; BLOCK_ROWS] = [z0, z1, z2, z3];
+        let finish = |j: usize, d: &mut [f64], dk: f64| {
+            if dk == 0.0 || !dk.is_finite() {
+                return Err(FactorError::Singular {
+                    index: p + first + j,
+                });
+            }
+            d[p + first + j] = dk;
+            Ok(())
+        };
+        let last = first + m - 1;
+        for ii in 0..last {
+            if ii >= first {
+                // Row ii is complete: its pivot is needed from here on.
+                finish(ii - first, d, dk[ii - first])?;
+            }
+            let mut zi = [0.0; BLOCK_ROWS];
+            for j in 0..m {
+                if ii < first + j {
+                    zi[j] = z[j][ii];
+                    z[j][ii] = 0.0;
+                }
+            }
+            let col = &block[ii * t..(ii + 1) * t];
+            if ii + 1 < first {
+                let [a, b, c, e] = &mut z;
+                let r = ii + 1..first;
+                for ((((ya, yb), yc), ye), &l) in a[r.clone()]
+                    .iter_mut()
+                    .zip(&mut b[r.clone()])
+                    .zip(&mut c[r.clone()])
+                    .zip(&mut e[r.clone()])
+                    .zip(&col[r])
+                {
+                    *ya -= l * zi[0];
+                    *yb -= l * zi[1];
+                    *yc -= l * zi[2];
+                    *ye -= l * zi[3];
+                }
+            }
+            let piv = d[p + ii];
+            for j in 0..m {
+                if ii < first + j {
+                    let lki = zi[j] / piv;
+                    dk[j] -= lki * zi[j];
+                    block[ii * t + first + j] = lki;
+                }
+            }
+            // The rows' entries in the columns of the rows before them, now known.
+            for j in 1..m {
+                for r in (ii + 1).max(first)..first + j {
+                    z[j][r] -= block[ii * t + r] * zi[j];
+                }
+            }
+        }
+        finish(m - 1, d, dk[m - 1])
     }
 
     /// Columns factorised densely (0: none).
