@@ -373,12 +373,18 @@ mod tests {
         check_kkt(160, 60, true);
     }
 
-    /// A long sparse chain (tridiagonal, indefinite) attached to a dense block of 48 indices
-    /// (with negative pivots among them): the block is factorised densely, and the solution and
-    /// inertia agree with the dense Bunch–Kaufman factorisation's.
+    /// A long sparse chain (tridiagonal, indefinite) attached to a dense block of 48 or 45
+    /// indices (with negative pivots among them; 45 leaves a partial group of block rows): the
+    /// block is factorised densely, and the solution and inertia agree with the dense
+    /// Bunch–Kaufman factorisation's.
     #[test]
     fn sparse_ldlt_factorises_a_trailing_dense_block() {
-        let (chain, block) = (300usize, 48usize);
+        for block in [48usize, 45] {
+            trailing_dense_block(300, block);
+        }
+    }
+
+    fn trailing_dense_block(chain: usize, block: usize) {
         let dim = chain + block;
         let mut pairs = Vec::new();
         let mut vals = Vec::new();
@@ -424,7 +430,7 @@ mod tests {
             dense.factor(&v, 1e-14).unwrap(),
         );
         assert_eq!(si.inertia, di.inertia);
-        assert_eq!(si.inertia.negative, chain / 3 + block / 4);
+        assert_eq!(si.inertia.negative, chain / 3 + (block + 2) / 4);
         let b: Vec<f64> = (0..dim).map(|i| (i as f64 * 0.61).cos()).collect();
         let (mut xs, mut xd) = (b.clone(), b.clone());
         sparse.solve(&mut xs).unwrap();
