@@ -243,6 +243,30 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// `max |a - b|`.
+    fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// `max |A x - b|` for the symmetric matrix of `pat` and `v`.
+    fn residual(pat: &LowerPattern, v: &[f64], x: &[f64], b: &[f64]) -> f64 {
+        let mut ax = vec![0.0; b.len()];
+        pat.sym_matvec(v, x, &mut ax);
+        max_diff(&ax, b)
+    }
+
+    /// The values given per input pair, in the pattern's slots (duplicates summed).
+    fn scatter(pat: &LowerPattern, slot: &[usize], vals: &[f64]) -> Vec<f64> {
+        let mut v = vec![0.0; pat.nnz()];
+        for (k, &s) in slot.iter().enumerate() {
+            v[s] += vals[k];
+        }
+        v
+    }
+
     proptest! {
         /// The pattern holds each pair once, mirrored into the lower triangle, sorted; every
         /// input pair's slot holds its (lower) position.
@@ -270,20 +294,13 @@ mod tests {
         let pairs = [(0, 0), (1, 1), (2, 0), (2, 1), (2, 2)];
         let vals = [2.0, -1.0, 1.0, 1.0, 0.0];
         let (pat, slot) = LowerPattern::from_pairs(3, &pairs);
-        let mut v = vec![0.0; pat.nnz()];
-        for (k, &s) in slot.iter().enumerate() {
-            v[s] += vals[k];
-        }
+        let v = scatter(&pat, &slot, &vals);
         solver.analyze(&pat).unwrap();
         let info = solver.factor(&v, 1e-14).unwrap();
         let mut x = vec![1.0, 2.0, 3.0];
         let b = x.clone();
         solver.solve(&mut x).unwrap();
-        let mut ax = vec![0.0; 3];
-        pat.sym_matvec(&v, &x, &mut ax);
-        for i in 0..3 {
-            assert!((ax[i] - b[i]).abs() < 1e-12);
-        }
+        assert!(residual(&pat, &v, &x, &b) < 1e-12);
         // H = diag(2, -1) is positive on the null space (1, -1) of J = [1 1]: inertia (2, 1, 0).
         assert_eq!(
             info.inertia,
@@ -331,10 +348,7 @@ mod tests {
         }
         let dim = n + m;
         let (pat, slot) = LowerPattern::from_pairs(dim, &pairs);
-        let mut v = vec![0.0; pat.nnz()];
-        for (k, &s) in slot.iter().enumerate() {
-            v[s] += vals[k];
-        }
+        let v = scatter(&pat, &slot, &vals);
         let mut probe = SparseLdlt::default();
         probe.analyze(&pat).unwrap();
         assert_eq!(probe.is_supernodal(), dense, "kernel choice");
@@ -349,21 +363,11 @@ mod tests {
             assert_eq!((info.inertia.positive, info.inertia.negative), (n, m));
             let mut x = b.clone();
             solver.solve(&mut x).unwrap();
-            let mut ax = vec![0.0; dim];
-            pat.sym_matvec(&v, &x, &mut ax);
-            let res = ax
-                .iter()
-                .zip(&b)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
+            let res = residual(&pat, &v, &x, &b);
             assert!(res < 1e-10, "residual {res}");
             solutions.push(x);
         }
-        let diff = solutions[0]
-            .iter()
-            .zip(&solutions[1])
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+        let diff = max_diff(&solutions[0], &solutions[1]);
         assert!(diff < 1e-10, "sparse and dense solutions differ by {diff}");
     }
 
@@ -411,10 +415,7 @@ mod tests {
             }
         }
         let (pat, slot) = LowerPattern::from_pairs(dim, &pairs);
-        let mut v = vec![0.0; pat.nnz()];
-        for (k, &s) in slot.iter().enumerate() {
-            v[s] += vals[k];
-        }
+        let v = scatter(&pat, &slot, &vals);
         let mut sparse = SparseLdlt::default();
         sparse.analyze(&pat).unwrap();
         assert!(!sparse.is_supernodal());
@@ -435,19 +436,9 @@ mod tests {
         let (mut xs, mut xd) = (b.clone(), b.clone());
         sparse.solve(&mut xs).unwrap();
         dense.solve(&mut xd).unwrap();
-        let mut ax = vec![0.0; dim];
-        pat.sym_matvec(&v, &xs, &mut ax);
-        let res = ax
-            .iter()
-            .zip(&b)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+        let res = residual(&pat, &v, &xs, &b);
         assert!(res < 1e-12, "residual {res}");
-        let diff = xs
-            .iter()
-            .zip(&xd)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+        let diff = max_diff(&xs, &xd);
         assert!(diff < 1e-12, "sparse and dense differ by {diff}");
     }
 
@@ -461,15 +452,9 @@ mod tests {
         let mut solver = SparseLdlt::default();
         solver.analyze(&pat).unwrap();
         assert!(!solver.is_supernodal());
-        let scatter = |vals: [f64; 4]| {
-            let mut v = vec![0.0; pat.nnz()];
-            for (k, &s) in slot.iter().enumerate() {
-                v[s] += vals[k];
-            }
-            v
-        };
+        let values = |vals: [f64; 4]| scatter(&pat, &slot, &vals);
         // The isolated index 1 has a zero diagonal: singular.
-        let err = solver.factor(&scatter([2.0, 0.0, -1.0, 1.0]), 1e-14);
+        let err = solver.factor(&values([2.0, 0.0, -1.0, 1.0]), 1e-14);
         assert!(matches!(err, Err(FactorError::Singular { .. })), "{err:?}");
         let mut x = vec![1.0; 3];
         assert_eq!(solver.solve(&mut x), Err(FactorError::NotFactored));
@@ -481,7 +466,7 @@ mod tests {
             })
         ));
         // [[2, 0, 1], [0, 3, 0], [1, 0, -1]]: inertia (2, 1, 0), solution checked.
-        let v = scatter([2.0, 3.0, -1.0, 1.0]);
+        let v = values([2.0, 3.0, -1.0, 1.0]);
         let info = solver.factor(&v, 1e-14).unwrap();
         assert_eq!((info.inertia.positive, info.inertia.negative), (2, 1));
         assert_eq!(
@@ -494,10 +479,6 @@ mod tests {
         let b = vec![1.0, 2.0, 3.0];
         let mut x = b.clone();
         solver.solve(&mut x).unwrap();
-        let mut ax = vec![0.0; 3];
-        pat.sym_matvec(&v, &x, &mut ax);
-        for i in 0..3 {
-            assert!((ax[i] - b[i]).abs() < 1e-14, "{ax:?}");
-        }
+        assert!(residual(&pat, &v, &x, &b) < 1e-14);
     }
 }
