@@ -13,8 +13,9 @@
 //! tree, e.g. the columns the pseudospectral differentiation matrix couples all together),
 //! grown by the half-dense columns before it whose rows stay inside it. Its part of each
 //! row's solve runs the same operations in the same order as the sparse loop (so the results
-//! are those of the sparse kernel), on contiguous columns that the compiler vectorises, with
-//! no row indices to load. On the wafer robot's KKT matrices it holds 80-85 % of the updates.
+//! are those of the sparse kernel), on contiguous columns, with no row indices to load, four
+//! rows at a time (each column segment loaded once for the four). On the wafer robot's KKT
+//! matrices it holds 80-85 % of the updates.
 //! (faer's blocked dense LDLᵀ on the block's Schur complement was as fast, but less accurate
 //! on the nearly singular matrices of wafer case 1: residuals 3.5x larger on average.)
 
