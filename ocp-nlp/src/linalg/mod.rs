@@ -168,13 +168,26 @@ pub trait SymmetricSolver {
     }
 }
 
-/// The indices of `pattern` that the ordering `perm` (`perm[new] = old`) eliminates before
-/// all of their neighbours.
-fn bare_pivots(pattern: &LowerPattern, perm: &[usize]) -> Vec<usize> {
-    let mut inv = vec![0usize; perm.len()];
+/// The inverse of the ordering `perm` (`perm[new] = old`): `inv[old] = new`; an error if
+/// `perm` is not a permutation of `0..n`.
+fn inverse_permutation(perm: &[usize], n: usize) -> Result<Vec<usize>, FactorError> {
+    let bad = || FactorError::Analysis("the ordering is not a permutation".into());
+    if perm.len() != n {
+        return Err(bad());
+    }
+    let mut inv = vec![usize::MAX; n];
     for (new, &old) in perm.iter().enumerate() {
+        if old >= n || inv[old] != usize::MAX {
+            return Err(bad());
+        }
         inv[old] = new;
     }
+    Ok(inv)
+}
+
+/// The indices of `pattern` that the ordering with inverse `inv` ([`inverse_permutation`])
+/// eliminates before all of their neighbours.
+fn bare_pivots(pattern: &LowerPattern, inv: &[usize]) -> Vec<usize> {
     let mut bare = vec![true; pattern.dim];
     for c in 0..pattern.dim {
         for &r in &pattern.row_idx[pattern.col_ptr[c]..pattern.col_ptr[c + 1]] {
@@ -440,6 +453,26 @@ mod tests {
         assert!(res < 1e-12, "residual {res}");
         let diff = max_diff(&xs, &xd);
         assert!(diff < 1e-12, "sparse and dense differ by {diff}");
+    }
+
+    /// An ordering that is not a permutation is an analysis error; one that is has its inverse,
+    /// and the pivots eliminated before all their neighbours are the bare ones.
+    #[test]
+    fn orderings_are_checked_and_bare_pivots_found() {
+        assert_eq!(inverse_permutation(&[2, 0, 1], 3), Ok(vec![1, 2, 0]));
+        for bad in [&[0, 0, 1][..], &[0, 3, 1], &[0, 1]] {
+            assert!(matches!(
+                inverse_permutation(bad, 3),
+                Err(FactorError::Analysis(_))
+            ));
+        }
+        // Pairs (1, 0) and (2, 1): eliminating 1 first leaves 0 and 2 with a neighbour before
+        // them; eliminating 0 first makes 0 bare, then 1 and 2 have earlier neighbours.
+        let (pat, _) = LowerPattern::from_pairs(3, &[(0, 0), (1, 1), (2, 2), (1, 0), (2, 1)]);
+        let inv = inverse_permutation(&[1, 0, 2], 3).unwrap();
+        assert_eq!(bare_pivots(&pat, &inv), vec![1]);
+        let inv = inverse_permutation(&[0, 1, 2], 3).unwrap();
+        assert_eq!(bare_pivots(&pat, &inv), vec![0]);
     }
 
     /// An exactly zero pivot is an error naming it, values or a right-hand side of the wrong

@@ -58,29 +58,23 @@ pub(super) struct Simplicial {
 
 impl Simplicial {
     /// Builds the kernel from the lower-triangle `pattern`, the permutation `perm[new] = old`
-    /// and the pattern of `L` by columns (`l_col_ptr`, `l_row_idx`, in the permuted order,
+    /// with its inverse `inv` (checked by [`super::inverse_permutation`]) and the pattern of
+    /// `L` by columns (`l_col_ptr`, `l_row_idx`, in the permuted order,
     /// the diagonal included or not).
     pub(super) fn new(
         pattern: &LowerPattern,
         perm: Vec<usize>,
+        inv: &[usize],
         l_col_ptr: &[usize],
         l_row_idx: &[usize],
     ) -> Result<Simplicial, FactorError> {
         let n = pattern.dim;
         let bad =
             |what: &str| FactorError::Analysis(format!("inconsistent symbolic factor: {what}"));
-        if perm.len() != n || l_col_ptr.len() != n + 1 {
+        if perm.len() != n || inv.len() != n || l_col_ptr.len() != n + 1 {
             return Err(bad("dimensions"));
         }
-        let mut inv = vec![usize::MAX; n];
-        for (new, &old) in perm.iter().enumerate() {
-            if old >= n || inv[old] != usize::MAX {
-                return Err(bad("permutation"));
-            }
-            inv[old] = new;
-        }
         // Upper triangle of P A Pᵀ by columns.
-        let inv = &inv;
         let entries = (0..n).flat_map(|c| {
             (pattern.col_ptr[c]..pattern.col_ptr[c + 1]).map(move |s| {
                 let (i, j) = (inv[pattern.row_idx[s]], inv[c]);

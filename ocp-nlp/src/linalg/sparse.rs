@@ -1,7 +1,10 @@
 //! Sparse LDLᵀ (no pivoting, fill-reducing AMD ordering), inertia read from `D`.
 
 use super::simplicial::Simplicial;
-use super::{bare_pivots, block_inertia, FactorError, FactorInfo, LowerPattern, SymmetricSolver};
+use super::{
+    bare_pivots, block_inertia, inverse_permutation, FactorError, FactorInfo, LowerPattern,
+    SymmetricSolver,
+};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
 use faer::sparse::linalg::cholesky::{
@@ -74,11 +77,16 @@ impl SymmetricSolver for SparseLdlt {
             Some(p) => p.arrays().0.to_vec(),
             None => (0..n).collect(),
         };
-        self.bare_pivots = bare_pivots(pattern, &perm);
+        let inv = inverse_permutation(&perm, n)?;
+        self.bare_pivots = bare_pivots(pattern, &inv);
         let kernel = match symbolic.raw() {
-            SymbolicCholeskyRaw::Simplicial(s) => {
-                Kernel::Simplicial(Simplicial::new(pattern, perm, s.col_ptr(), s.row_idx())?)
-            }
+            SymbolicCholeskyRaw::Simplicial(s) => Kernel::Simplicial(Simplicial::new(
+                pattern,
+                perm,
+                &inv,
+                s.col_ptr(),
+                s.row_idx(),
+            )?),
             SymbolicCholeskyRaw::Supernodal(_) => {
                 let params: Spec<LdltParams, f64> = Default::default();
                 let req = StackReq::any_of(&[
