@@ -14,6 +14,7 @@ pub mod error;
 pub mod file;
 pub mod guess;
 pub mod model;
+pub mod ode;
 pub mod parse;
 
 pub use bounds::{Bounds, IntoBounds};

@@ -4,6 +4,7 @@ use std::borrow::Cow;
 use std::time::Instant;
 
 use ocp_ad::{Expr, Function};
+use ocp_core::ode::rk45;
 use ocp_core::{At, Model, Ocp};
 use ocp_nlp::{NlpProblem, WarmStart};
 use serde::{Deserialize, Serialize};
@@ -12,7 +13,7 @@ use crate::error::TranscribeError;
 use crate::grid::{Grid, Method};
 use crate::nlp::{point_symbols, CheckPoint, KnotFunctions, RowKind, TranscribedNlp};
 use crate::solution::{
-    rk45, Multipliers, NlpData, OcpSolution, Round, Timings, Trajectory, Verification, Worst,
+    Multipliers, NlpData, OcpSolution, Round, Timings, Trajectory, Verification, Worst,
 };
 
 /// A transcription: method and number of knots.

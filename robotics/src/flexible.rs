@@ -9,7 +9,7 @@
 //! robot follows the joint reference exactly (the payload does not load the robot's servo).
 
 use crate::spatial::Vec3;
-use ocp_transcribe::solution::rk45;
+use ocp_core::ode::rk45;
 use serde::{Deserialize, Serialize};
 
 use crate::dynamics::solve_spd;

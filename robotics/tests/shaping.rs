@@ -115,7 +115,7 @@ fn oscillator_residual(u: &robotics::shaping::ShapedPath, f: f64, zeta: f64) -> 
         if t >= u.motion_time {
             worst = worst.max((x[0] - 1.0).abs());
         }
-        x = ocp_transcribe::solution::rk45(rhs, t, t + dt, &x, 1e-10, 1e-12)
+        x = ocp_core::ode::rk45(rhs, t, t + dt, &x, 1e-10, 1e-12)
             .unwrap()
             .0;
     }
