@@ -68,7 +68,7 @@ impl Bounds {
 }
 
 /// Anything that can be read as bounds: `a..=b`, `..=b`, `a..`, `..`, a single value (equality),
-/// a pair `(a, b)`, or [`Bounds`].
+/// a pair `(a, b)`, or [`Bounds`]; with `f64` or `i32` ends.
 pub trait IntoBounds {
     /// The bounds.
     fn into_bounds(self) -> Bounds;
@@ -102,6 +102,27 @@ impl IntoBounds for RangeFull {
 impl IntoBounds for f64 {
     fn into_bounds(self) -> Bounds {
         Bounds::fixed(self)
+    }
+}
+/// Integer bounds, for readability: `-1..=1`, `..=2`, `0..`, `3`.
+impl IntoBounds for RangeInclusive<i32> {
+    fn into_bounds(self) -> Bounds {
+        Bounds::new(f64::from(*self.start()), f64::from(*self.end()))
+    }
+}
+impl IntoBounds for RangeToInclusive<i32> {
+    fn into_bounds(self) -> Bounds {
+        Bounds::new(f64::NEG_INFINITY, f64::from(self.end))
+    }
+}
+impl IntoBounds for RangeFrom<i32> {
+    fn into_bounds(self) -> Bounds {
+        Bounds::new(f64::from(self.start), f64::INFINITY)
+    }
+}
+impl IntoBounds for i32 {
+    fn into_bounds(self) -> Bounds {
+        Bounds::fixed(f64::from(self))
     }
 }
 impl IntoBounds for (f64, f64) {

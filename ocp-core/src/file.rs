@@ -13,7 +13,8 @@ use toml::Spanned;
 use crate::bounds::Bounds;
 use crate::error::ModelError;
 use crate::guess::Guess;
-use crate::model::{At, Ocp};
+use crate::model::At;
+use crate::ocp::Ocp;
 use crate::parse::{parse, Scope};
 
 /// An error in a problem file, with its place.
@@ -149,6 +150,14 @@ struct RawDefine {
     expr: Spanned<String>,
 }
 
+/// Where a constraint holds: a word, or the fraction of the horizon.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum RawAt {
+    Word(String),
+    Fraction(f64),
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawConstraint {
@@ -157,7 +166,7 @@ struct RawConstraint {
     lower: Option<f64>,
     upper: Option<f64>,
     equal: Option<f64>,
-    at: Option<Spanned<String>>,
+    at: Option<Spanned<RawAt>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -448,18 +457,31 @@ pub fn load_str(text: &str, file: &str) -> Result<ProblemFile, FileError> {
     };
 
     for c in &raw.constraints {
-        let at = match c
-            .at
-            .as_ref()
-            .map(|s| (s.get_ref().as_str(), s.span().start))
-        {
-            None | Some(("path", _)) => At::Path,
-            Some(("start", _)) => At::Start,
-            Some(("end", _)) => At::End,
-            Some((other, pos)) => {
+        let at = match c.at.as_ref().map(|s| (s.get_ref(), s.span().start)) {
+            None => At::Path,
+            Some((RawAt::Word(w), pos)) => match w.as_str() {
+                "path" => At::Path,
+                "initial" | "start" => At::Initial,
+                "final" | "end" => At::Final,
+                other => {
+                    return Err(l.err_at(
+                        pos,
+                        format!(
+                            "`at` must be \"path\", \"initial\", \"final\" or a fraction of \
+                             the horizon in [0, 1], not \"{other}\""
+                        ),
+                    ))
+                }
+            },
+            Some((RawAt::Fraction(s), _)) if (0.0..=1.0).contains(s) => match *s {
+                0.0 => At::Initial,
+                1.0 => At::Final,
+                s => At::Point(s),
+            },
+            Some((RawAt::Fraction(s), pos)) => {
                 return Err(l.err_at(
                     pos,
-                    format!("`at` must be \"path\", \"start\" or \"end\", not \"{other}\""),
+                    format!("`at = {s}`: a fraction of the horizon must lie in [0, 1]"),
                 ))
             }
         };
@@ -472,9 +494,9 @@ pub fn load_str(text: &str, file: &str) -> Result<ProblemFile, FileError> {
             };
             l.expr(&c.expr, &mut scope)?
         };
-        ocp.path_constraint(&e, b, at);
+        let constraint = ocp.path_constraint(&e, b, at);
         if let Some(n) = &c.name {
-            ocp.name_last_path(n);
+            constraint.named(n);
         }
     }
     for c in &raw.boundary {

@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::GuessError;
+
 /// The initial guess of one variable.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -24,25 +26,26 @@ pub enum Guess {
 
 impl Guess {
     /// Checks the data: finite numbers, increasing abscissae, matching lengths.
-    pub fn validate(&self) -> Result<(), String> {
-        let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
+    pub fn validate(&self) -> Result<(), GuessError> {
         match self {
-            Guess::Constant(v) if !v.is_finite() => Err("not a finite number".into()),
-            Guess::Linear(a, b) if !(a.is_finite() && b.is_finite()) => {
-                Err("not a finite number".into())
-            }
+            Guess::Constant(v) if !v.is_finite() => Err(GuessError::NotFinite),
+            Guess::Linear(a, b) if !(a.is_finite() && b.is_finite()) => Err(GuessError::NotFinite),
             Guess::Via(p) => {
                 let s: Vec<f64> = p.iter().map(|p| p.0).collect();
                 let v: Vec<f64> = p.iter().map(|p| p.1).collect();
                 check_samples(&s, &v)
             }
-            Guess::Samples { t, v } => {
-                if !finite(t) {
-                    return Err("not a finite number".into());
-                }
-                check_samples(t, v)
-            }
+            Guess::Samples { t, v } => check_samples(t, v),
             _ => Ok(()),
+        }
+    }
+
+    /// Piecewise linear through `values` at the absolute `times` (increasing), e.g. a column of
+    /// an array of samples.
+    pub fn samples(times: &[f64], values: &[f64]) -> Guess {
+        Guess::Samples {
+            t: times.to_vec(),
+            v: values.to_vec(),
         }
     }
 
@@ -61,15 +64,22 @@ impl Guess {
     }
 }
 
-fn check_samples(x: &[f64], v: &[f64]) -> Result<(), String> {
+fn check_samples(x: &[f64], v: &[f64]) -> Result<(), GuessError> {
     if x.is_empty() || x.len() != v.len() {
-        return Err("needs as many values as abscissae, at least one".into());
+        return Err(GuessError::Lengths {
+            abscissae: x.len(),
+            values: v.len(),
+        });
     }
     if !v.iter().chain(x).all(|a| a.is_finite()) {
-        return Err("not a finite number".into());
+        return Err(GuessError::NotFinite);
     }
-    if x.windows(2).any(|w| w[1] < w[0]) {
-        return Err("abscissae must be non-decreasing".into());
+    if let Some(i) = x.windows(2).position(|w| w[1] < w[0]) {
+        return Err(GuessError::Decreasing {
+            index: i + 1,
+            value: x[i + 1],
+            previous: x[i],
+        });
     }
     Ok(())
 }

@@ -14,12 +14,14 @@ pub mod error;
 pub mod file;
 pub mod guess;
 pub mod model;
+pub mod ocp;
 pub mod ode;
 pub mod parse;
 
 pub use bounds::{Bounds, IntoBounds};
-pub use error::ModelError;
+pub use error::{GuessError, ModelError};
 pub use file::{load, load_str, FileError};
 pub use guess::Guess;
-pub use model::{At, Kind, Model, Ocp, Time, Variable};
+pub use model::{At, FixedParameter, Kind, Model, Time, Variable};
+pub use ocp::{Constraint, Ocp};
 pub use parse::{parse, ParseError, Scope};

@@ -37,10 +37,38 @@ fn unknown_symbol_is_named() {
         }
         other => panic!("{other:?}"),
     }
-    // A path symbol in the Mayer cost (needs final_value).
+}
+
+#[test]
+fn a_state_in_the_mayer_cost_is_rejected_with_the_fix() {
     let (mut ocp, [x, ..]) = double_integrator();
     ocp.minimize(x.clone());
-    assert!(matches!(ocp.build(), Err(ModelError::UnknownSymbol { .. })));
+    let e = ocp.build().unwrap_err();
+    assert_eq!(
+        e,
+        ModelError::TrajectoryInEndpointExpr {
+            context: "the Mayer cost".into(),
+            variable: "x".into()
+        }
+    );
+    let msg = e.to_string();
+    assert!(
+        msg.contains("final_value(&x)") && msg.contains("initial_value(&x)"),
+        "{msg}"
+    );
+    // The same slip in a boundary constraint, and `t` where `tf` is meant.
+    let (mut ocp, [_, v, _]) = double_integrator();
+    ocp.boundary(&v, 0.0).named("rest");
+    let msg = ocp.build().unwrap_err().to_string();
+    assert!(
+        msg.contains("boundary constraint rest") && msg.contains("final_value(&v)"),
+        "{msg}"
+    );
+    let (mut ocp, _) = double_integrator();
+    let t = ocp.time();
+    ocp.minimize(t);
+    let msg = ocp.build().unwrap_err().to_string();
+    assert!(msg.contains("final_time()"), "{msg}");
 }
 
 #[test]

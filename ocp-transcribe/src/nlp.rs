@@ -330,10 +330,10 @@ impl KnotFunctions {
         let mut path_out: Vec<Expr> = path_c.iter().map(|&c| model.path[c].expr.clone()).collect();
         path_out.extend(model.derivatives.iter().map(|d| &d.value - &d.of));
         let start_c: Vec<usize> = (0..model.path.len())
-            .filter(|&c| model.path[c].at == At::Start)
+            .filter(|&c| model.path[c].at == At::Initial)
             .collect();
         let end_c: Vec<usize> = (0..model.path.len())
-            .filter(|&c| model.path[c].at == At::End)
+            .filter(|&c| model.path[c].at == At::Final)
             .collect();
         let lagr = model.lagrange.as_constant() != Some(0.0);
         let mayer = model.mayer.as_constant() != Some(0.0);

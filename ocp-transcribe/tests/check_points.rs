@@ -22,7 +22,7 @@ fn model() -> Model {
     let j = ocp.der(&(&u * &x));
     let jj = ocp.der(&(j.square() + &v));
     ocp.path(&(&jj + &u * &v), -10.0..=10.0);
-    ocp.path_at_start(&j, 0.0);
+    ocp.point(0.0, &j, 0.0);
     ocp.path(
         &((&x * &u).sin() * &p + &t * &v.square() + &jj * &x),
         -5.0..=5.0,
@@ -73,7 +73,7 @@ fn interpolated_inputs(m: &Model, nlp: &TranscribedNlp, x: &[f64], s: f64) -> Ve
 #[test]
 fn check_rows_match_the_model_and_their_derivatives_match_finite_differences() {
     let m = model();
-    assert_eq!(m.path[2].at, At::Start);
+    assert_eq!(m.path[2].at, At::Initial);
     let cps = [
         check_point(0.37, 3),
         check_point(0.37, 1),

@@ -19,7 +19,7 @@ fn model() -> ocp_core::Model {
     ocp.bounds(&j, -2.0..=2.0);
     let jj = ocp.der(&(j.square() + &v));
     ocp.path(&(&jj + &u), -10.0..=10.0);
-    ocp.path_at_start(&j, 0.0);
+    ocp.point(0.0, &j, 0.0);
     ocp.bounds(&x, -1.0..=2.0);
     ocp.bounds(&p, 0.1..=1.0);
     ocp.scale(&v, 2.0);

@@ -177,8 +177,8 @@ fn parametric_free_time_export_is_the_same_nlp() {
     let du = ocp.der(&u);
     ocp.bounds(&du, -5.0..=5.0);
     ocp.path(&(&x * &x + &v * &v), ..=4.0);
-    ocp.path_at_start(&(&v - &u), -0.5..=0.5);
-    ocp.path_at_end(&u, -0.2..=0.2);
+    ocp.initial([(&v - &u, -0.5..=0.5)]);
+    ocp.point(1.0, &u, -0.2..=0.2);
     ocp.initial([(&x, 0.0), (&v, 0.0)]);
     ocp.final_([(&x, 1.0), (&v, 0.0)]);
     ocp.minimize(&tf - &t0 + 0.1 * &k * &k);
