@@ -63,6 +63,7 @@ pub fn parse(text: &str, scope: &mut dyn Scope) -> Result<Expr, ParseError> {
     let mut p = Parser {
         tokens,
         pos: 0,
+        depth: 0,
         scope,
     };
     let e = p.expr()?;
@@ -184,9 +185,16 @@ fn describe(t: &Tok) -> String {
     }
 }
 
+/// The deepest nesting of parentheses, calls, unary signs and exponents an expression may have:
+/// far beyond any written by hand, and well inside the stack of a test thread (2 MiB) for this
+/// recursive-descent parser.
+pub const MAX_NESTING: usize = 500;
+
 struct Parser<'a> {
     tokens: Vec<Token>,
     pos: usize,
+    /// Current nesting (see [`MAX_NESTING`]).
+    depth: usize,
     scope: &'a mut dyn Scope,
 }
 
@@ -223,6 +231,22 @@ impl Parser<'_> {
         } else {
             Err(self.error_here(&format!("expected `{c}`")))
         }
+    }
+
+    /// `parse` one level deeper, refusing to nest beyond [`MAX_NESTING`].
+    fn nested<T>(
+        &mut self,
+        parse: impl FnOnce(&mut Self) -> Result<T, ParseError>,
+    ) -> Result<T, ParseError> {
+        if self.depth >= MAX_NESTING {
+            return Err(self.error_here(&format!(
+                "the expression nests deeper than {MAX_NESTING} levels; split it with `[[define]]` entries"
+            )));
+        }
+        self.depth += 1;
+        let result = parse(self);
+        self.depth -= 1;
+        result
     }
 
     fn expr(&mut self) -> Result<Expr, ParseError> {
@@ -263,11 +287,11 @@ impl Parser<'_> {
         match self.peek() {
             Tok::Op('-') => {
                 self.next();
-                Ok(-&self.unary()?)
+                Ok(-&self.nested(Self::unary)?)
             }
             Tok::Op('+') => {
                 self.next();
-                self.unary()
+                self.nested(Self::unary)
             }
             _ => self.power(),
         }
@@ -277,7 +301,7 @@ impl Parser<'_> {
         let base = self.primary()?;
         if *self.peek() == Tok::Op('^') {
             self.next();
-            let exponent = self.unary()?;
+            let exponent = self.nested(Self::unary)?;
             // Integer and constant exponents get the cheaper, better-conditioned forms.
             return Ok(match exponent.as_constant() {
                 Some(p) if p.fract() == 0.0 && p.abs() <= 64.0 => base.powi(p as i32),
@@ -293,17 +317,17 @@ impl Parser<'_> {
         match &t.tok {
             Tok::Num(v) => Ok(Expr::constant(*v)),
             Tok::Op('(') => {
-                let e = self.expr()?;
+                let e = self.nested(Self::expr)?;
                 self.expect(')')?;
                 Ok(e)
             }
             Tok::Name(name) => {
                 if *self.peek() == Tok::Op('(') {
                     self.next();
-                    let mut args = vec![self.expr()?];
+                    let mut args = vec![self.nested(Self::expr)?];
                     while *self.peek() == Tok::Op(',') {
                         self.next();
-                        args.push(self.expr()?);
+                        args.push(self.nested(Self::expr)?);
                     }
                     self.expect(')')?;
                     self.call(&t, name, &args)
@@ -466,6 +490,28 @@ mod tests {
             let e = parse(text, &mut s).unwrap();
             let got = eval(&e, &syms, &at);
             assert!((got - want).abs() < 1e-12, "{text}: {got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn deep_nesting_is_an_error_not_a_stack_overflow() {
+        let (mut s, _) = scope();
+        // At the limit, in every form that recurses, an expression parses.
+        let ok = format!(
+            "{}x{}",
+            "(".repeat(MAX_NESTING - 1),
+            ")".repeat(MAX_NESTING - 1)
+        );
+        parse(&ok, &mut s).unwrap();
+        for deep in [
+            format!("{}x{}", "(".repeat(20_000), ")".repeat(20_000)),
+            format!("{}x{}", "sin(".repeat(20_000), ")".repeat(20_000)),
+            format!("{}x", "-".repeat(100_000)),
+            format!("x{}", "^-x".repeat(20_000)),
+        ] {
+            let e = parse(&deep, &mut s).unwrap_err();
+            assert!(e.message.contains("nests deeper than 500"), "{e}");
+            assert_eq!(e.line, 1);
         }
     }
 

@@ -17,7 +17,7 @@ fn double_integrator() -> (Ocp, [Expr; 3]) {
 }
 
 #[test]
-fn the_issue_snippet_builds() {
+fn the_double_integrator_builds() {
     let (ocp, _) = double_integrator();
     let m = ocp.build().unwrap();
     assert_eq!((m.states.len(), m.controls.len()), (2, 1));
