@@ -153,6 +153,12 @@ pub enum GuessError {
         /// Number of values.
         values: usize,
     },
+    /// A via point outside the horizon.
+    #[error("the via point at s = {s} is outside the horizon: s is its fraction, in [0, 1]")]
+    FractionOutside {
+        /// The fraction given.
+        s: f64,
+    },
     /// Abscissae that go back.
     #[error("abscissae must be non-decreasing: entry {index} is {value} after {previous}")]
     Decreasing {

@@ -33,7 +33,11 @@ impl Guess {
             Guess::Via(p) => {
                 let s: Vec<f64> = p.iter().map(|p| p.0).collect();
                 let v: Vec<f64> = p.iter().map(|p| p.1).collect();
-                check_samples(&s, &v)
+                check_samples(&s, &v)?;
+                match s.iter().find(|s| !(0.0..=1.0).contains(*s)) {
+                    Some(&s) => Err(GuessError::FractionOutside { s }),
+                    None => Ok(()),
+                }
             }
             Guess::Samples { t, v } => check_samples(t, v),
             _ => Ok(()),

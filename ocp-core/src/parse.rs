@@ -126,11 +126,26 @@ fn lex(text: &str) -> Result<Vec<Token>, ParseError> {
                 }
             }
             let s: String = chars[start..i].iter().collect();
-            let v: f64 = s.parse().map_err(|_| ParseError {
-                line: l0,
-                column: c0,
-                message: format!("invalid number `{s}`"),
-            })?;
+            let v: f64 = match s.parse::<f64>() {
+                Ok(v) if v.is_finite() => v,
+                Ok(_) => {
+                    return Err(ParseError {
+                        line: l0,
+                        column: c0,
+                        message: format!(
+                            "the number `{s}` is out of range (|x| < 1.8e308); write `inf` for an \
+                             infinite value"
+                        ),
+                    })
+                }
+                Err(_) => {
+                    return Err(ParseError {
+                        line: l0,
+                        column: c0,
+                        message: format!("invalid number `{s}`"),
+                    })
+                }
+            };
             col += i - start;
             out.push(Token {
                 tok: Tok::Num(v),
@@ -491,6 +506,15 @@ mod tests {
             let got = eval(&e, &syms, &at);
             assert!((got - want).abs() < 1e-12, "{text}: {got} vs {want}");
         }
+    }
+
+    #[test]
+    fn numbers_out_of_range_are_parse_errors() {
+        let (mut s, _) = scope();
+        let e = parse("x + 1e400", &mut s).unwrap_err();
+        assert_eq!((e.line, e.column), (1, 5), "{e}");
+        assert!(e.message.contains("out of range"), "{e}");
+        assert!(parse("x + inf", &mut s).is_ok());
     }
 
     #[test]

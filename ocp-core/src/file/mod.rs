@@ -13,9 +13,11 @@ use toml::Spanned;
 use crate::bounds::Bounds;
 use crate::error::ModelError;
 use crate::guess::Guess;
-use crate::model::At;
+use crate::model::{At, Time};
 use crate::ocp::Ocp;
 use crate::parse::{parse, Scope};
+
+mod values;
 
 /// An error in a problem file, with its place.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -91,19 +93,8 @@ struct Raw {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawTime {
-    t0: Option<Spanned<RawT>>,
-    tf: Spanned<RawT>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(untagged)]
-enum RawT {
-    Fixed(f64),
-    Free {
-        lower: f64,
-        upper: f64,
-        guess: Option<f64>,
-    },
+    t0: Option<Spanned<toml::Value>>,
+    tf: Spanned<toml::Value>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -112,35 +103,11 @@ struct RawVar {
     name: Spanned<String>,
     lower: Option<f64>,
     upper: Option<f64>,
-    initial: Option<RawEnd>,
+    initial: Option<Spanned<toml::Value>>,
     #[serde(rename = "final")]
-    final_: Option<RawEnd>,
-    guess: Option<RawGuess>,
+    final_: Option<Spanned<toml::Value>>,
+    guess: Option<Spanned<toml::Value>>,
     scale: Option<f64>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(untagged)]
-enum RawEnd {
-    Value(f64),
-    Range([f64; 2]),
-}
-
-impl RawEnd {
-    fn bounds(&self) -> Bounds {
-        match *self {
-            RawEnd::Value(v) => Bounds::fixed(v),
-            RawEnd::Range([a, b]) => Bounds::new(a, b),
-        }
-    }
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(untagged)]
-enum RawGuess {
-    Constant(f64),
-    Linear([f64; 2]),
-    Via { via: Vec<[f64; 2]> },
 }
 
 #[derive(Debug, Deserialize)]
@@ -148,14 +115,6 @@ enum RawGuess {
 struct RawDefine {
     name: Spanned<String>,
     expr: Spanned<String>,
-}
-
-/// Where a constraint holds: a word, or the fraction of the horizon.
-#[derive(Debug, Deserialize)]
-#[serde(untagged)]
-enum RawAt {
-    Word(String),
-    Fraction(f64),
 }
 
 #[derive(Debug, Deserialize)]
@@ -166,7 +125,7 @@ struct RawConstraint {
     lower: Option<f64>,
     upper: Option<f64>,
     equal: Option<f64>,
-    at: Option<Spanned<RawAt>>,
+    at: Option<Spanned<toml::Value>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -266,7 +225,7 @@ impl Scope for FileScope<'_> {
             "der" => Some(if args.len() != 1 {
                 Err("`der` takes 1 argument".into())
             } else if self.endpoints {
-                Err("`der` is a path expression; at an endpoint use a constraint with at = \"start\" or \"end\"".into())
+                Err("`der` is a path expression; at an endpoint use a constraint with at = \"initial\" or \"final\"".into())
             } else {
                 Ok(self.ocp.der(&args[0]))
             }),
@@ -301,36 +260,18 @@ pub fn load_str(text: &str, file: &str) -> Result<ProblemFile, FileError> {
         ("tf".into(), ocp.final_time()),
     ];
 
-    let time = |t: &Spanned<RawT>, which: &str| -> Result<crate::model::Time, FileError> {
-        Ok(match *t.get_ref() {
-            RawT::Fixed(v) => crate::model::Time::Fixed(v),
-            RawT::Free {
-                lower,
-                upper,
-                guess,
-            } => {
-                if lower > upper {
-                    return Err(l.err_at(
-                        t.span().start,
-                        format!("{which}: lower = {lower} > upper = {upper}"),
-                    ));
-                }
-                crate::model::Time::Free {
-                    bounds: Bounds::new(lower, upper),
-                    guess: guess.unwrap_or(0.5 * (lower + upper)),
-                }
-            }
-        })
+    let time = |t: &Spanned<toml::Value>, which: &str| -> Result<Time, FileError> {
+        values::time(t.get_ref(), which).map_err(|m| l.err_at(t.span().start, m))
     };
     if let Some(t0) = &raw.time.t0 {
         match time(t0, "t0")? {
-            crate::model::Time::Fixed(v) => ocp.fixed_initial_time(v),
-            crate::model::Time::Free { bounds, guess } => ocp.free_initial_time(bounds, guess),
+            Time::Fixed(v) => ocp.fixed_initial_time(v),
+            Time::Free { bounds, guess } => ocp.free_initial_time(bounds, guess),
         };
     }
     match time(&raw.time.tf, "tf")? {
-        crate::model::Time::Fixed(v) => ocp.fixed_final_time(v),
-        crate::model::Time::Free { bounds, guess } => ocp.free_final_time(bounds, guess),
+        Time::Fixed(v) => ocp.fixed_final_time(v),
+        Time::Free { bounds, guess } => ocp.free_final_time(bounds, guess),
     };
 
     let mut declared = Vec::new();
@@ -361,20 +302,22 @@ pub fn load_str(text: &str, file: &str) -> Result<ProblemFile, FileError> {
                     format!("`{name}`: lower = {lo} > upper = {hi}"),
                 ));
             }
-            ocp.bounds(&s, Bounds::new(lo, hi));
+            let bounds = Bounds::new(lo, hi);
+            ocp.bounds(&s, bounds);
+            let end = |key: &str, e: &Spanned<toml::Value>| {
+                values::end(e.get_ref(), key, name).map_err(|m| l.err_at(e.span().start, m))
+            };
             if let Some(e) = &v.initial {
-                ocp.initial([(&s, e.bounds())]);
+                ocp.initial([(&s, end("initial", e)?)]);
             }
             if let Some(e) = &v.final_ {
-                ocp.final_([(&s, e.bounds())]);
+                ocp.final_([(&s, end("final", e)?)]);
             }
             if let Some(g) = &v.guess {
-                let g = match g {
-                    RawGuess::Constant(c) => Guess::Constant(*c),
-                    RawGuess::Linear([a, b]) => Guess::Linear(*a, *b),
-                    RawGuess::Via { via } => Guess::Via(via.iter().map(|p| (p[0], p[1])).collect()),
-                };
-                ocp.guess(&s, g);
+                let guess = values::guess(g.get_ref(), name)
+                    .and_then(|guess| guess_within(guess, name, &bounds))
+                    .map_err(|m| l.err_at(g.span().start, m))?;
+                ocp.guess(&s, guess);
             }
             if let Some(sc) = v.scale {
                 ocp.scale(&s, sc);
@@ -457,33 +400,9 @@ pub fn load_str(text: &str, file: &str) -> Result<ProblemFile, FileError> {
     };
 
     for c in &raw.constraints {
-        let at = match c.at.as_ref().map(|s| (s.get_ref(), s.span().start)) {
+        let at = match &c.at {
             None => At::Path,
-            Some((RawAt::Word(w), pos)) => match w.as_str() {
-                "path" => At::Path,
-                "initial" | "start" => At::Initial,
-                "final" | "end" => At::Final,
-                other => {
-                    return Err(l.err_at(
-                        pos,
-                        format!(
-                            "`at` must be \"path\", \"initial\", \"final\" or a fraction of \
-                             the horizon in [0, 1], not \"{other}\""
-                        ),
-                    ))
-                }
-            },
-            Some((RawAt::Fraction(s), _)) if (0.0..=1.0).contains(s) => match *s {
-                0.0 => At::Initial,
-                1.0 => At::Final,
-                s => At::Point(s),
-            },
-            Some((RawAt::Fraction(s), pos)) => {
-                return Err(l.err_at(
-                    pos,
-                    format!("`at = {s}`: a fraction of the horizon must lie in [0, 1]"),
-                ))
-            }
+            Some(at) => values::at(at.get_ref()).map_err(|m| l.err_at(at.span().start, m))?,
         };
         let b = bounds_of(c)?;
         let e = {
@@ -512,7 +431,10 @@ pub fn load_str(text: &str, file: &str) -> Result<ProblemFile, FileError> {
             };
             l.expr(&c.expr, &mut scope)?
         };
-        ocp.boundary(&e, b);
+        let constraint = ocp.boundary(&e, b);
+        if let Some(n) = &c.name {
+            constraint.named(n);
+        }
     }
     if let Some(m) = &raw.objective.mayer {
         let mut scope = FileScope {
@@ -532,12 +454,15 @@ pub fn load_str(text: &str, file: &str) -> Result<ProblemFile, FileError> {
         let e = l.expr(m, &mut scope)?;
         ocp.minimize_integral(e);
     }
-    // Validate now so that model errors are reported against the file.
+    // Validate now so that model errors are reported against the file, at the key they come
+    // from where the error names one.
     if let Err(e) = ocp.build() {
+        let places = Places::of(&raw);
+        let (line, column) = places.of_error(&e).map_or((0, 0), |at| line_col(text, at));
         return Err(FileError {
             file: file.to_string(),
-            line: 0,
-            column: 0,
+            line,
+            column,
             message: e.to_string(),
             model: Some(e),
         });
@@ -546,6 +471,85 @@ pub fn load_str(text: &str, file: &str) -> Result<ProblemFile, FileError> {
         ocp,
         solve: raw.solve,
     })
+}
+
+/// A guess whose values (not its interpolation) lie inside the variable's bounds.
+fn guess_within(guess: Guess, name: &str, b: &Bounds) -> Result<Guess, String> {
+    let values: Vec<f64> = match &guess {
+        Guess::Constant(c) => vec![*c],
+        Guess::Linear(a, z) => vec![*a, *z],
+        Guess::Via(p) => p.iter().map(|p| p.1).collect(),
+        Guess::Samples { v, .. } => v.clone(),
+    };
+    match values.iter().find(|&&x| x < b.lo || x > b.hi) {
+        Some(x) => Err(format!(
+            "the guess {x} of `{name}` is outside its bounds [{}, {}]",
+            b.lo, b.hi
+        )),
+        None => Ok(guess),
+    }
+}
+
+/// Where the things a model error can name stand in the file: variables, named constraints,
+/// the costs and the times (byte offsets).
+struct Places(Vec<(String, usize)>);
+
+impl Places {
+    fn of(raw: &Raw) -> Places {
+        let mut p = Vec::new();
+        for v in raw
+            .states
+            .iter()
+            .chain(&raw.controls)
+            .chain(&raw.parameters)
+        {
+            p.push((v.name.get_ref().clone(), v.name.span().start));
+        }
+        for (list, kind, prefix) in [
+            (&raw.constraints, "path constraint", "c"),
+            (&raw.boundary, "boundary constraint", "b"),
+        ] {
+            for (k, c) in list.iter().enumerate() {
+                let name = c.name.clone().unwrap_or_else(|| format!("{prefix}{k}"));
+                p.push((format!("{kind} {name}"), c.expr.span().start));
+            }
+        }
+        for (name, at) in [
+            ("Mayer cost", &raw.objective.mayer),
+            ("Lagrange cost", &raw.objective.lagrange),
+        ] {
+            if let Some(at) = at {
+                p.push((name.to_string(), at.span().start));
+            }
+        }
+        p.push(("tf".to_string(), raw.time.tf.span().start));
+        if let Some(t0) = &raw.time.t0 {
+            p.push(("t0".to_string(), t0.span().start));
+        }
+        Places(p)
+    }
+
+    /// The place of what `e` is about: its subject ends with a known name (`initial value of
+    /// x`, `the Mayer cost`, `guess of tf`), a parenthetical remark aside.
+    fn of_error(&self, e: &ModelError) -> Option<usize> {
+        let subject = match e {
+            ModelError::InvalidGuess { variable, .. } => variable,
+            ModelError::EmptyBounds { what, .. } | ModelError::NotFinite { what } => what,
+            ModelError::UnknownSymbol { context, .. }
+            | ModelError::TrajectoryInEndpointExpr { context, .. }
+            | ModelError::TimeInEndpointExpr { context } => context,
+            ModelError::FreeTimeUnbounded { which } => which,
+            ModelError::TimeOrder { .. } => "tf",
+            ModelError::DuplicateName(name) => name,
+            _ => return None,
+        };
+        let subject = subject.split(" (").next().unwrap_or(subject);
+        self.0
+            .iter()
+            .filter(|(name, _)| subject == name || subject.ends_with(&format!(" {name}")))
+            .max_by_key(|(name, _)| name.len())
+            .map(|&(_, at)| at)
+    }
 }
 
 /// Byte offset of the value of `key = ...` at or after `from` (for error positions).
@@ -673,6 +677,68 @@ mayer = "tf"
             Some(Guess::Via(vec![(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)]))
         );
         assert_eq!(m.variable("u").unwrap().guess, Some(Guess::Constant(0.25)));
+    }
+
+    #[test]
+    fn loosely_typed_values_say_what_is_expected_at_their_line() {
+        let e = err(&DI.replace(
+            "tf = { lower = 0.1, upper = 10.0, guess = 2.0 }",
+            "tf = { guess = 1.5 }",
+        ));
+        assert_eq!(e.line, 4, "{e}");
+        assert!(
+            e.message.contains("needs finite `lower` and `upper`"),
+            "{e}"
+        );
+        let e = err(&DI.replace(
+            "tf = { lower = 0.1, upper = 10.0, guess = 2.0 }",
+            "tf = \"2\"",
+        ));
+        assert!(e.message.contains("not the string \"2\""), "{e}");
+        let e = err(&DI.replace("final = 1.0", "final = [1.0, 2.0, 3.0]"));
+        assert_eq!(e.line, 9, "{e}");
+        assert!(e.message.contains("not an array of 3 values"), "{e}");
+        let e = err(&DI.replace(
+            "name = \"v\"\ninitial = 0.0",
+            "name = \"v\"\ninitial = \"zero\"",
+        ));
+        assert_eq!(e.line, 13, "{e}");
+        assert!(e.message.contains("`initial` of `v`"), "{e}");
+        assert!(!e.message.contains("untagged"), "{e}");
+    }
+
+    #[test]
+    fn guesses_outside_their_bounds_or_the_horizon_are_errors() {
+        let e = err(&DI.replace("upper = 1.0\n", "upper = 1.0\nguess = 2.0\n"));
+        assert_eq!(e.line, 20, "{e}");
+        assert!(
+            e.message
+                .contains("guess 2 of `u` is outside its bounds [-1, 1]"),
+            "{e}"
+        );
+        let e = err(&DI.replace(
+            "upper = 1.0\n",
+            "upper = 1.0\nguess = { via = [[0.0, 0.0], [1.5, 0.0]] }\n",
+        ));
+        assert!(e.message.contains("s = 1.5 is outside the horizon"), "{e}");
+        // A model-level error: at the variable it names.
+        assert_eq!(e.line, 17, "{e}");
+    }
+
+    #[test]
+    fn model_errors_point_at_the_key_they_come_from() {
+        let e = err(&DI.replace("mayer = \"tf\"", "mayer = \"x\""));
+        assert_eq!(e.line, 26, "{e}");
+        assert!(e.message.contains("final_value(&x)"), "{e}");
+        let e = err(&DI.replace(
+            "mayer = \"tf\"",
+            "mayer = \"tf\"\n\n[[boundary]]\nname = \"rest\"\nexpr = \"t\"\nequal = 1.0",
+        ));
+        assert_eq!(e.line, 30, "{e}");
+        assert!(e.message.contains("boundary constraint rest"), "{e}");
+        let e = err(&DI.replace("mayer = \"tf\"", "mayer = \"tf + 1e400\""));
+        assert!(e.message.contains("out of range"), "{e}");
+        assert_eq!((e.line, e.column), (26, 15), "{e}");
     }
 
     #[test]
