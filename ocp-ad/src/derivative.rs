@@ -10,8 +10,8 @@
 use crate::fx::FxMap as HashMap;
 
 use crate::expr::{BinOp, Kind, Signed, Topo, UnOp};
-use crate::function::Sparsity;
 use crate::Expr;
+use crate::Sparsity;
 
 /// A sparse matrix of expressions as triplets `(row, col, value)` in column-major order; only
 /// structural nonzeros are stored.

@@ -60,10 +60,12 @@ mod function;
 mod fx;
 pub mod linalg;
 mod scalar;
+mod sparsity;
 
 pub use derivative::{gradient, hessian, jacobian, jvp, substitute, vjp, SparseExpr};
 pub use dual::{Dual, HyperDual};
 pub use error::AdError;
 pub use expr::Expr;
-pub use function::{Function, SparseFunction, Sparsity, Workspace};
+pub use function::{Function, SparseFunction, Workspace};
 pub use scalar::Scalar;
+pub use sparsity::Sparsity;
