@@ -239,18 +239,39 @@ fn reverse_sweep(t: &Topo<'_>, seeds: &[(Expr, Expr)], active: &[bool]) -> Vec<O
             }
         }
     }
-    for (k, e) in t.order.iter().enumerate().rev() {
-        let Some(a) = adj[k].take() else {
-            continue;
-        };
-        if !a.is_zero() {
-            for (i, p) in partials(e, t.flat[k].args, |c| active[c]) {
-                accumulate(&mut adj[i], a.clone().mul(p));
-            }
-        }
-        adj[k] = Some(a);
+    for k in (0..t.order.len()).rev() {
+        propagate_adjoint(t, k, &mut adj, |c| active[c]);
     }
     adj
+}
+
+/// `adj[c] += adj[k] ∂k/∂c` for the operands `c` of node `k` where `active(c)`.
+fn propagate_adjoint(
+    t: &Topo<'_>,
+    k: usize,
+    adj: &mut [Option<Signed>],
+    active: impl Fn(usize) -> bool,
+) {
+    let Some(a) = adj[k].take() else {
+        return;
+    };
+    if !a.is_zero() {
+        for (c, p) in partials(t.order[k], t.flat[k].args, active) {
+            accumulate(&mut adj[c], a.clone().mul(p));
+        }
+    }
+    adj[k] = Some(a);
+}
+
+/// `Σ_c ∂k/∂c tan[c]` over the operands `c` of node `k` that have a tangent.
+fn tangent(t: &Topo<'_>, k: usize, tan: &[Option<Signed>]) -> Signed {
+    let mut d = Signed::from(Expr::constant(0.0));
+    for (c, p) in partials(t.order[k], t.flat[k].args, |c| tan[c].is_some()) {
+        if let Some(tc) = &tan[c] {
+            d = d.add(p.mul(tc.clone()));
+        }
+    }
+    d
 }
 
 /// `slot += v` (an absent slot is zero).
@@ -292,17 +313,10 @@ pub fn jvp(outputs: &[Expr], wrt: &[Expr], v: &[Expr]) -> Vec<Expr> {
             });
         }
     }
-    for (k, e) in t.order.iter().enumerate() {
-        if !active[k] || tan[k].is_some() {
-            continue;
+    for k in 0..t.order.len() {
+        if active[k] && tan[k].is_none() {
+            tan[k] = Some(tangent(&t, k, &tan));
         }
-        let mut d = Signed::from(Expr::constant(0.0));
-        for (i, p) in partials(e, t.flat[k].args, |c| tan[c].is_some()) {
-            if let Some(tc) = &tan[i] {
-                d = d.add(p.mul(tc.clone()));
-            }
-        }
-        tan[k] = Some(d);
     }
     outputs
         .iter()
@@ -331,75 +345,34 @@ fn jacobian_rows(outputs: &[Expr], wrt: &[Expr], lower: bool) -> SparseExpr {
     let mut entries = Vec::new();
     let t = Expr::flatten(outputs);
     let n = t.order.len();
-    let mut first = vec![usize::MAX; n];
-    // The columns of each variable's position (a variable may be given twice).
-    let mut cols_of: HashMap<usize, Vec<usize>> = HashMap::default();
-    let mut is_col = vec![false; n];
-    for (j, x) in wrt.iter().enumerate() {
-        if let Some(k) = x.pos(t.stamp) {
-            first[k] = first[k].min(j);
-            cols_of.entry(k).or_default().push(j);
-            is_col[k] = true;
-        }
-    }
-    for (k, f) in t.flat.iter().enumerate() {
-        for c in f.children() {
-            first[k] = first[k].min(first[c]);
-        }
-    }
+    let cols = Columns::of(&t, wrt);
     // Buffers reused across rows (positions in `order`).
     let mut adj: Vec<Option<Signed>> = vec![None; n];
-    let mut seen: Vec<usize> = vec![usize::MAX; n];
+    let mut sub_dag = PostOrder::new(n);
     let mut row_order: Vec<usize> = Vec::new();
-    let mut stack: Vec<(usize, bool)> = Vec::new();
     for (i, y) in outputs.iter().enumerate() {
         let limit = if lower { i } else { usize::MAX - 1 };
-        let active = |k: usize| first[k] <= limit;
+        let active = |k: usize| cols.first[k] <= limit;
         let ky = y.ix(t.stamp);
         if !active(ky) {
             continue;
         }
         // The row's sub-DAG in post-order (as `Expr::topo_order` of `y`), inactive parts pruned.
-        row_order.clear();
-        stack.push((ky, false));
-        while let Some((k, expanded)) = stack.pop() {
-            if expanded {
-                row_order.push(k);
-                continue;
-            }
-            if seen[k] == i {
-                continue;
-            }
-            seen[k] = i;
-            stack.push((k, true));
-            for c in t.flat[k].children().rev() {
-                if active(c) && seen[c] != i {
-                    stack.push((c, false));
-                }
-            }
-        }
+        sub_dag.below(&t, ky, active, &mut row_order);
         adj[ky] = Some(Signed::from(Expr::constant(1.0)));
         for &k in row_order.iter().rev() {
-            let Some(a) = adj[k].take() else {
-                continue;
-            };
-            if !a.is_zero() {
-                for (m, p) in partials(t.order[k], t.flat[k].args, active) {
-                    accumulate(&mut adj[m], a.clone().mul(p));
-                }
-            }
-            adj[k] = Some(a);
+            propagate_adjoint(&t, k, &mut adj, active);
         }
         for &k in &row_order {
             let Some(d) = adj[k].take() else {
                 continue;
             };
-            if d.is_zero() || !is_col[k] {
+            if d.is_zero() || !cols.is_col[k] {
                 continue;
             }
-            if let Some(cols) = cols_of.get(&k) {
+            if let Some(js) = cols.of_node.get(&k) {
                 let d = d.into_expr();
-                for &j in cols.iter().filter(|&&j| j <= limit) {
+                for &j in js.iter().filter(|&&j| j <= limit) {
                     entries.push((i, j, d.clone()));
                 }
             }
@@ -410,6 +383,91 @@ fn jacobian_rows(outputs: &[Expr], wrt: &[Expr], lower: bool) -> SparseExpr {
         nrows: outputs.len(),
         ncols: wrt.len(),
         entries,
+    }
+}
+
+/// Where the differentiation variables are in a traversal.
+struct Columns {
+    /// The smallest column each node depends on (`usize::MAX` for none), by position.
+    first: Vec<usize>,
+    /// The columns of each variable's position (a variable may be given twice).
+    of_node: HashMap<usize, Vec<usize>>,
+    /// Whether the node at a position is a variable.
+    is_col: Vec<bool>,
+}
+
+impl Columns {
+    fn of(t: &Topo<'_>, wrt: &[Expr]) -> Columns {
+        let n = t.order.len();
+        let mut first = vec![usize::MAX; n];
+        let mut of_node: HashMap<usize, Vec<usize>> = HashMap::default();
+        let mut is_col = vec![false; n];
+        for (j, x) in wrt.iter().enumerate() {
+            if let Some(k) = x.pos(t.stamp) {
+                first[k] = first[k].min(j);
+                of_node.entry(k).or_default().push(j);
+                is_col[k] = true;
+            }
+        }
+        for (k, f) in t.flat.iter().enumerate() {
+            for c in f.children() {
+                first[k] = first[k].min(first[c]);
+            }
+        }
+        Columns {
+            first,
+            of_node,
+            is_col,
+        }
+    }
+}
+
+/// Depth-first post-orders of sub-DAGs of one traversal, with buffers reused across calls.
+struct PostOrder {
+    /// The call that last visited each position.
+    seen: Vec<usize>,
+    stack: Vec<(usize, bool)>,
+    calls: usize,
+}
+
+impl PostOrder {
+    fn new(n: usize) -> PostOrder {
+        PostOrder {
+            seen: vec![usize::MAX; n],
+            stack: Vec::new(),
+            calls: 0,
+        }
+    }
+
+    /// Fills `out` with `root` and the nodes below it along paths where `keep` holds,
+    /// children before parents.
+    fn below(
+        &mut self,
+        t: &Topo<'_>,
+        root: usize,
+        keep: impl Fn(usize) -> bool,
+        out: &mut Vec<usize>,
+    ) {
+        let call = self.calls;
+        self.calls += 1;
+        out.clear();
+        self.stack.push((root, false));
+        while let Some((k, expanded)) = self.stack.pop() {
+            if expanded {
+                out.push(k);
+                continue;
+            }
+            if self.seen[k] == call {
+                continue;
+            }
+            self.seen[k] = call;
+            self.stack.push((k, true));
+            for c in t.flat[k].children().rev() {
+                if keep(c) && self.seen[c] != call {
+                    self.stack.push((c, false));
+                }
+            }
+        }
     }
 }
 
@@ -466,12 +524,7 @@ fn jacobian_forward(outputs: &[Expr], wrt: &[Expr]) -> SparseExpr {
         for &k in &cone {
             in_cone[k] = false;
             if k != start {
-                let mut d = Signed::from(Expr::constant(0.0));
-                for (i, p) in partials(order[k], t.flat[k].args, |c| tan[c].is_some()) {
-                    if let Some(tc) = &tan[i] {
-                        d = d.add(p.mul(tc.clone()));
-                    }
-                }
+                let d = tangent(&t, k, &tan);
                 if !d.is_zero() {
                     tan[k] = Some(d);
                 }
