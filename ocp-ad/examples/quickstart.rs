@@ -1,4 +1,4 @@
-//! The ocp-ad snippet of the project's issue 2: build an expression, compile it, evaluate it,
+//! The ocp-ad quick start: build an expression, compile it, evaluate it,
 //! and get its sparse Jacobian and the Hessian of a weighted sum of its outputs.
 //!
 //! Run with `cargo run -p ocp-ad --example quickstart`.

@@ -92,7 +92,7 @@ impl IntoIterator for Partials {
 /// Local partial derivatives `∂e/∂child` of one node, for the children where `need` holds
 /// (children may repeat, e.g. `a * a`). Skipping the others avoids building expressions that
 /// would be thrown away. `args` are the positions of the operands in the traversal (the
-/// node's [`Flat::args`]); `need` and the result speak of positions. Negated partials are
+/// node's [`Flat::args`](crate::expr::Flat::args)); `need` and the result speak of positions. Negated partials are
 /// left pending ([`Signed`]), for the sweep's products and sums to absorb.
 fn partials(e: &Expr, args: [u32; 3], need: impl Fn(usize) -> bool) -> Partials {
     let [pa, pb, pc] = args.map(|a| a as usize);

@@ -6,7 +6,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum AdError {
     /// The number of inputs passed to a function does not match its signature.
-    #[error("function `{function}`: expected {expected} inputs, got {got}")]
+    #[error("function `{function}`: expected {expected} inputs, got {got} (pass one value per input symbol, in the order given to `Function::new`)")]
     InputLength {
         /// Function name.
         function: String,
@@ -27,7 +27,7 @@ pub enum AdError {
     },
     /// An output depends on a symbol that is not among the inputs.
     #[error(
-        "function `{function}`: output {output} depends on symbol `{name}`, which is not an input"
+        "function `{function}`: output {output} depends on symbol `{name}`, which is not an input; add it to the inputs, or `substitute` a value for it"
     )]
     UnknownSymbol {
         /// Function name.
@@ -38,7 +38,7 @@ pub enum AdError {
         output: usize,
     },
     /// An input of a function is not a symbol.
-    #[error("function `{function}`: input {index} is not a symbol but `{expr}`")]
+    #[error("function `{function}`: input {index} is not a symbol but `{expr}`; inputs are symbols made by `Expr::symbol` (compile the expression as an output instead)")]
     NotASymbol {
         /// Function name.
         function: String,
@@ -48,7 +48,7 @@ pub enum AdError {
         expr: String,
     },
     /// The same symbol appears twice among the inputs.
-    #[error("function `{function}`: symbol `{name}` appears twice among the inputs (at {first} and {second})")]
+    #[error("function `{function}`: symbol `{name}` appears twice among the inputs (at {first} and {second}); give each input once")]
     DuplicateInput {
         /// Function name.
         function: String,
@@ -60,7 +60,7 @@ pub enum AdError {
         second: usize,
     },
     /// A workspace created by another function was passed to `eval_into`.
-    #[error("function `{function}`: the workspace was created for another function")]
+    #[error("function `{function}`: the workspace was created for another function; make one with this function's `workspace()`")]
     WorkspaceMismatch {
         /// Function name.
         function: String,
@@ -84,7 +84,7 @@ pub enum AdError {
         shape: (usize, usize),
     },
     /// A function is too large for the 32-bit register indices of the tape.
-    #[error("function `{function}` is too large for a tape ({nodes} nodes)")]
+    #[error("function `{function}` is too large for a tape ({nodes} nodes, register indices are 32-bit); split it into several functions")]
     TooLarge {
         /// Function name.
         function: String,

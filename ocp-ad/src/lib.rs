@@ -31,8 +31,35 @@
 //! * **Linear algebra.** [`linalg`] has `Vec3`, `Mat3` with rotations, and dynamic
 //!   `Vector`/`Matrix`, all generic over `Scalar`.
 //!
-//! Evaluation cost: the tape interpreter runs a 6-joint forward kinematics about 1.6 times
-//! slower than the same code compiled natively (`benches/kinematics.rs`).
+//! ## Place in the workspace
+//!
+//! ```text
+//!    robotics     ocp-transcribe
+//!       |    \       |       \
+//!       |    ocp-core       ocp-nlp
+//!        \      |          /
+//!         '---- ocp-ad ---'        <- this crate
+//! ```
+//!
+//! The bottom layer: it depends on no other crate of the workspace, and all of them build on
+//! it. ocp-core writes models as [`Expr`]; ocp-nlp's symbolic front end takes [`gradient`],
+//! [`jacobian`] and [`hessian`]; ocp-transcribe compiles knot functions once as [`Function`]s
+//! with their sparse Jacobians and Lagrangian Hessians; robotics writes kinematics and dynamics
+//! once over [`Scalar`] (values, duals or graphs).
+//!
+//! Inside: `expr` (the hash-consed [`Expr`]: interning, construction-time folding, traversals,
+//! elementary functions, operators, printing), `derivative` (symbolic sweeps), `function`
+//! (compilation to a tape and its interpreter), [`Sparsity`], [`Dual`] / [`HyperDual`],
+//! [`Scalar`] and [`linalg`].
+//!
+//! Evaluation cost: the tape interpreter runs a 6-joint forward kinematics in less than twice
+//! the time of the same code compiled natively (`cargo bench -p ocp-ad --bench kinematics`
+//! prints the ratio).
+//!
+//! ## Example
+//!
+//! Build `F(x, y) = (exp(sin(x) y + 2x) / (1 + y²), x y)`, compile it, evaluate it, and get its
+//! sparse Jacobian and the Hessian of `w₀ F₀ + w₁ F₁`:
 //!
 //! ```
 //! use ocp_ad::{Expr, Function};
@@ -43,10 +70,18 @@
 //! let fun = Function::new("f", &[&x, &y], &[&f, &(&x * &y)])?;
 //! let out = fun.eval(&[0.3, 1.2])?;
 //! assert!((out[1] - 0.36).abs() < 1e-15);
-//! let jac = fun.jacobian()?; // 2 x 2, all four entries structurally nonzero
+//!
+//! // 2 x 2, all four entries structurally nonzero; values in pattern (column-major) order.
+//! let jac = fun.jacobian()?;
 //! assert_eq!(jac.pattern.nnz(), 4);
-//! let hess = fun.hessian_of_weighted_sum()?; // inputs x, y, w0, w1; lower triangle
+//! let d = jac.eval_dense(&[0.3, 1.2])?;
+//! assert_eq!(d[1], vec![1.2, 0.3]); // ∂(x y)/∂x = y, ∂(x y)/∂y = x
+//!
+//! // Inputs x, y, w0, w1; the lower triangle of ∇²(w0 F0 + w1 F1).
+//! let hess = fun.hessian_of_weighted_sum()?;
 //! assert_eq!(hess.function.n_in(), 4);
+//! let h = hess.eval_dense(&[0.3, 1.2, 0.0, 1.0])?; // w = (0, 1): the Hessian of x y
+//! assert_eq!(h, vec![vec![0.0, 0.0], vec![1.0, 0.0]]);
 //! # Ok(())
 //! # }
 //! ```
