@@ -4,7 +4,9 @@
 use crate::expr::{BinOp, UnOp};
 use crate::Scalar;
 
-/// Operation codes of the tape.
+/// Operation codes of the tape: the node operations (`UnOp`, `BinOp`, powi, select) and the
+/// fused ones, in one flat enum, so that the interpreter dispatches once per instruction
+/// (wrapping `UnOp` and `BinOp` would make it dispatch twice).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u8)]
 pub(super) enum Code {
