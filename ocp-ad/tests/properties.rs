@@ -10,7 +10,9 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the matrix notation
 
-use ocp_ad::{gradient, hessian, jacobian, Dual, Expr, Function, HyperDual, Scalar};
+use ocp_ad::{
+    gradient, hessian, jacobian, jvp, substitute, vjp, Dual, Expr, Function, HyperDual, Scalar,
+};
 use proptest::prelude::*;
 
 #[derive(Clone, Debug)]
@@ -300,6 +302,86 @@ proptest! {
         for (p, q) in h.entries.iter().zip(&lower) {
             prop_assert_eq!((p.0, p.1), (q.0, q.1));
             prop_assert_eq!(&p.2, &q.2);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+    #[test]
+    fn nested_jvp_and_weighted_vjp_agree_with_hyper_duals(
+        (r, x) in recipe(),
+        dirs in prop::collection::vec(-1.0f64..1.0, 6),
+    ) {
+        // Random directions u, v and weights w: jvp gives ∇y·u, jvp of that gives uᵀ∇²y v
+        // (forward over forward, as the torque-rate models use it), vjp gives wᵀJ; the
+        // hyper-dual x + u ε₁ + v ε₂ carries ∇y·u, ∇y·v and uᵀ∇²y v.
+        let (squash, margin) = prepare(&r, &x);
+        prop_assume!(margin >= 0.0);
+        let n = r.n_in;
+        let (u, v) = (&dirs[..n], &dirs[3..3 + n]);
+        let syms = Expr::symbols("x", n);
+        let y = outputs_of(&r, &syms, &squash);
+        let m = y.len();
+        let w: Vec<f64> = (0..m).map(|k| 0.3 + 0.4 * k as f64).collect();
+        let consts = |a: &[f64]| a.iter().map(|&c| Expr::constant(c)).collect::<Vec<_>>();
+        let du = jvp(&y, &syms, &consts(u));
+        let duv = jvp(&du, &syms, &consts(v));
+        let wj = vjp(&y, &syms, &consts(&w));
+        let xh: Vec<HyperDual> = (0..n).map(|i| HyperDual::new(x[i], u[i], v[i], 0.0)).collect();
+        let yh = outputs_of(&r, &xh, &squash);
+        for k in 0..m {
+            let d1 = du[k].eval_tree(&syms, &x).unwrap();
+            prop_assert!(close(d1, yh[k].e1, 1e-10), "jvp {k}: {} vs {}", d1, yh[k].e1);
+            let d2 = duv[k].eval_tree(&syms, &x).unwrap();
+            prop_assert!(close(d2, yh[k].e12, 1e-9), "jvp of jvp {k}: {} vs {}", d2, yh[k].e12);
+        }
+        let wjv: f64 = wj.iter().zip(v).map(|(g, vi)| g.eval_tree(&syms, &x).unwrap() * vi).sum();
+        let reference: f64 = yh.iter().zip(&w).map(|(yk, wk)| yk.e2 * wk).sum();
+        prop_assert!(close(wjv, reference, 1e-10), "wᵀJv {} vs {}", wjv, reference);
+    }
+
+    #[test]
+    fn substitute_is_evaluation_at_the_substituted_point(
+        (r, x) in recipe(),
+        shift in -0.5f64..0.5,
+    ) {
+        // x_0 -> x_0 / 2 + shift: the substituted graph at x is the original at that point.
+        let mut xs = x.clone();
+        xs[0] = x[0] * 0.5 + shift;
+        let (squash, margin) = prepare(&r, &xs);
+        prop_assume!(margin >= 0.0);
+        let syms = Expr::symbols("x", r.n_in);
+        let y = outputs_of(&r, &syms, &squash);
+        let to = [&syms[0] * 0.5 + shift];
+        let ys = substitute(&y, &syms[..1], &to).unwrap();
+        let reference = outputs_of(&r, &xs, &squash);
+        for k in 0..y.len() {
+            let v = ys[k].eval_tree(&syms, &x).unwrap();
+            prop_assert!(close(v, reference[k], 1e-12), "output {k}: {} vs {}", v, reference[k]);
+        }
+        // Substituting the symbols by themselves rebuilds nothing.
+        prop_assert_eq!(substitute(&y, &syms, &syms).unwrap(), y);
+    }
+
+    #[test]
+    fn symbolic_call_is_the_tape_on_expressions((r, x) in recipe()) {
+        // `Function::call` runs the tape on expressions (fused instructions included): its
+        // graph, walked or compiled again, computes what the tape computes.
+        let (squash, margin) = prepare(&r, &x);
+        prop_assume!(margin >= 0.0);
+        let syms = Expr::symbols("x", r.n_in);
+        let y = outputs_of(&r, &syms, &squash);
+        let f = Function::new("f", &syms, &y).unwrap();
+        let z = Expr::symbols("z", r.n_in);
+        let called = f.call(&z).unwrap();
+        let again = Function::new("g", &z, &called).unwrap();
+        let (direct, recompiled) = (f.eval(&x).unwrap(), again.eval(&x).unwrap());
+        for k in 0..y.len() {
+            let walked = called[k].eval_tree(&z, &x).unwrap();
+            prop_assert!(close(walked, direct[k], 1e-13), "output {k}: {} vs {}", walked, direct[k]);
+            prop_assert!(close(recompiled[k], direct[k], 1e-13));
         }
     }
 }
