@@ -99,30 +99,12 @@ fn partials(e: &Expr, args: [u32; 3], need: impl Fn(usize) -> bool) -> Partials 
     let one = || Expr::constant(1.0);
     let zero = || Expr::constant(0.0);
     match e.kind() {
-        Kind::Const(_) | Kind::Symbol(_) | Kind::Dead => Partials::default(),
-        Kind::Unary(op, a) => {
-            if !need(pa) {
-                return Partials::default();
-            }
-            let d = match op {
-                UnOp::Neg => Expr::constant(-1.0),
-                UnOp::Sin => a.cos(),
-                UnOp::Cos => return Partials::of(pa, Signed::from(a.sin()).negate()),
-                UnOp::Tan => 1.0 + e.square(),
-                UnOp::Asin => 1.0 / (1.0 - a.square()).sqrt(),
-                UnOp::Acos => -1.0 / (1.0 - a.square()).sqrt(),
-                UnOp::Atan => 1.0 / (1.0 + a.square()),
-                UnOp::Sinh => a.cosh(),
-                UnOp::Cosh => a.sinh(),
-                UnOp::Tanh => 1.0 - e.square(),
-                UnOp::Exp => e.clone(),
-                UnOp::Ln => 1.0 / a,
-                UnOp::Sqrt => 0.5 / e,
-                UnOp::Abs => a.sign(),
-                UnOp::Sign => return Partials::default(),
-            };
-            Partials::of(pa, d)
-        }
+        Kind::Unary(op, a) if need(pa) => match unary_partial(*op, a, e) {
+            Some(d) => Partials::of(pa, d),
+            None => Partials::default(),
+        },
+        // Constants and symbols have no operands; a unary node's operand may be unneeded.
+        Kind::Const(_) | Kind::Symbol(_) | Kind::Dead | Kind::Unary(..) => Partials::default(),
         Kind::Powi(a, n) => {
             if !need(pa) {
                 return Partials::default();
@@ -210,6 +192,29 @@ fn partials(e: &Expr, args: [u32; 3], need: impl Fn(usize) -> bool) -> Partials 
             v
         }
     }
+}
+
+/// `d op(a) / da` for `e = op(a)` (`None` where it is zero: `sign`), written with `e` where
+/// that shares work (`tan`, `tanh`, `exp`, `sqrt`).
+fn unary_partial(op: UnOp, a: &Expr, e: &Expr) -> Option<Signed> {
+    let d = match op {
+        UnOp::Neg => Expr::constant(-1.0),
+        UnOp::Sin => a.cos(),
+        UnOp::Cos => return Some(Signed::from(a.sin()).negate()),
+        UnOp::Tan => 1.0 + e.square(),
+        UnOp::Asin => 1.0 / (1.0 - a.square()).sqrt(),
+        UnOp::Acos => -1.0 / (1.0 - a.square()).sqrt(),
+        UnOp::Atan => 1.0 / (1.0 + a.square()),
+        UnOp::Sinh => a.cosh(),
+        UnOp::Cosh => a.sinh(),
+        UnOp::Tanh => 1.0 - e.square(),
+        UnOp::Exp => e.clone(),
+        UnOp::Ln => 1.0 / a,
+        UnOp::Sqrt => 0.5 / e,
+        UnOp::Abs => a.sign(),
+        UnOp::Sign => return None,
+    };
+    Some(Signed::from(d))
 }
 
 /// Which nodes of the traversal `t` depend on some node of `wrt`, indexed by position.
