@@ -2,17 +2,24 @@
 
 use thiserror::Error;
 
+use crate::nlp::CheckPoint;
+use crate::options::OptionsError;
+use crate::solution::SolutionError;
+
 /// Why a problem could not be transcribed or solved.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Error)]
 pub enum TranscribeError {
     /// The model is invalid.
     #[error(transparent)]
     Model(#[from] ocp_core::ModelError),
-    /// Compiling a knot function or its derivatives failed.
-    #[error("compiling knot functions: {0}")]
-    Ad(String),
+    /// The solver options are invalid.
+    #[error(transparent)]
+    Options(#[from] OptionsError),
+    /// Compiling or evaluating a knot function or its derivatives failed.
+    #[error("knot functions: {0}")]
+    Ad(#[from] ocp_ad::AdError),
     /// Too few knots for the method.
-    #[error("{method} needs at least {min} knots, got {got}")]
+    #[error("{method} needs at least {min} knots, got {got}: give `Transcription` more knots")]
     TooFewKnots {
         /// Method name.
         method: &'static str,
@@ -21,9 +28,26 @@ pub enum TranscribeError {
         /// Given.
         got: usize,
     },
-    /// A check point that refers to nothing.
-    #[error("invalid check point: {0}")]
-    InvalidCheckPoint(String),
+    /// A check point on a variable bound names no grid variable.
+    #[error(
+        "check point at s = {} names grid variable {}, but the model has {grid_variables} \
+         (states, controls, derivatives)", .point.s, .point.c
+    )]
+    NoSuchCheckVariable {
+        /// The check point.
+        point: CheckPoint,
+        /// Number of grid variables of the model.
+        grid_variables: usize,
+    },
+    /// A check point names a path constraint that is not imposed on the whole interval.
+    #[error(
+        "check point at s = {} names path constraint {}, which is not a whole-interval path \
+         constraint (`At::Path`): check points impose only those", .point.s, .point.c
+    )]
+    NotAPathConstraint {
+        /// The check point.
+        point: CheckPoint,
+    },
     /// A starting point of the wrong length.
     #[error("starting point has {got} values, the NLP has {expected} variables")]
     InvalidStart {
@@ -34,14 +58,19 @@ pub enum TranscribeError {
     },
     /// A previous solution that cannot seed a warm start.
     #[error("invalid warm start: {0}")]
-    InvalidWarmStart(String),
-    /// The transcribed problem is infeasible by construction.
-    #[error("infeasible: {0}")]
-    Infeasible(String),
+    InvalidWarmStart(#[from] SolutionError),
+    /// The bounds of a variable and its initial or final condition do not intersect.
+    #[error(
+        "infeasible: the bounds of `{variable}` and its {end} condition do not intersect; widen \
+         one of them"
+    )]
+    EmptyEndpointBounds {
+        /// Variable name.
+        variable: String,
+        /// "initial" or "final".
+        end: &'static str,
+    },
     /// The NLP solver rejected the problem.
     #[error("NLP solver: {0}")]
-    Nlp(String),
-    /// Reading or writing a file.
-    #[error("{0}")]
-    Io(String),
+    Nlp(#[from] ocp_nlp::NlpError),
 }

@@ -37,15 +37,22 @@
 
 pub mod chebyshev;
 pub mod error;
+mod extract;
 pub mod grid;
 pub mod nlp;
+pub mod options;
+mod refine;
 pub mod report;
+mod sample;
 pub mod solution;
 pub mod solve;
+mod verify;
+mod warm;
 
 pub use error::TranscribeError;
 pub use grid::{Grid, Method};
-pub use nlp::export::{cold_round, first_round, symbolic_nlp_for, DagNode, NlpDag};
+pub use nlp::export::{cold_round, first_round, symbolic_nlp_for, DagError, DagNode, NlpDag};
 pub use nlp::{CheckPoint, TranscribedNlp};
-pub use solution::{OcpSolution, Timings, Verification};
-pub use solve::{solve, solve_warm, RunningCost, Solve, SolverOptions, Transcription};
+pub use options::{OptionsError, RunningCost, SolverOptions, Transcription};
+pub use solution::{OcpSolution, SolutionError, Timings, Verification};
+pub use solve::{solve, solve_warm, Solve};

@@ -1,12 +1,16 @@
 //! The solution of a transcribed problem: knot values, interpolation, multipliers, statistics,
 //! verification; serialisable and usable as a warm start.
 
-use serde::{Deserialize, Serialize};
-
+use ocp_ad::{Expr, Function};
+use ocp_core::Model;
 use ocp_nlp::{Statistics, Status};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
 
+use crate::error::TranscribeError;
 use crate::grid::{Grid, Method};
-use crate::nlp::{CheckPoint, RowKind};
+use crate::nlp::{point_symbols, CheckPoint, RowKind};
+use crate::sample::PointInputs;
 
 /// Values of one variable at the grid points.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -240,19 +244,20 @@ impl OcpSolution {
 
     /// Reads a solution written by [`OcpSolution::to_json`] and checks that its grid and
     /// trajectories are consistent (so that interpolating it cannot fail).
-    pub fn from_json(text: &str) -> Result<OcpSolution, String> {
-        let sol: OcpSolution = serde_json::from_str(text).map_err(|e| e.to_string())?;
+    pub fn from_json(text: &str) -> Result<OcpSolution, SolutionError> {
+        let sol: OcpSolution = serde_json::from_str(text)?;
         sol.check()?;
         Ok(sol)
     }
 
-    /// Consistency of grid, mesh and trajectory lengths.
-    pub fn check(&self) -> Result<(), String> {
+    /// Consistency of grid, mesh and trajectory lengths and of the time interval.
+    pub fn check(&self) -> Result<(), SolutionError> {
         let n = self.s.len();
         if n < 2 || self.times.len() != n {
-            return Err(format!(
-                "a solution needs at least 2 grid points and their times, got {n}"
-            ));
+            return Err(SolutionError::TooFewPoints {
+                points: n,
+                times: self.times.len(),
+            });
         }
         let mesh_ok = match self.method {
             Method::ChebyshevLobatto => true,
@@ -260,10 +265,11 @@ impl OcpSolution {
             Method::HermiteSimpson => self.mesh.len() >= 2 && 2 * self.mesh.len() - 1 == n,
         };
         if !mesh_ok {
-            return Err(format!(
-                "mesh of {} points does not fit {n} grid points",
-                self.mesh.len()
-            ));
+            return Err(SolutionError::MeshMismatch {
+                method: self.method,
+                mesh: self.mesh.len(),
+                points: n,
+            });
         }
         for t in self
             .states
@@ -272,18 +278,90 @@ impl OcpSolution {
             .chain(&self.derivatives)
         {
             if t.values.len() != n || !(t.rates.is_empty() || t.rates.len() == n) {
-                return Err(format!(
-                    "trajectory {} has {} values for {n} grid points",
-                    t.name,
-                    t.values.len()
-                ));
+                return Err(SolutionError::TrajectoryLength {
+                    name: t.name.clone(),
+                    values: t.values.len(),
+                    rates: t.rates.len(),
+                    points: n,
+                });
             }
         }
         if !(self.t0.is_finite() && self.tf.is_finite() && self.tf > self.t0) {
-            return Err(format!("invalid time interval [{}, {}]", self.t0, self.tf));
+            return Err(SolutionError::TimeInterval {
+                t0: self.t0,
+                tf: self.tf,
+            });
         }
         Ok(())
     }
+
+    /// Values of a state, control or derivative at the knots.
+    pub fn values(&self, name: &str) -> Option<&[f64]> {
+        self.find(name).map(|(t, _)| t.values.as_slice())
+    }
+
+    /// Evaluates path expressions of `model` (e.g. torques, sphere distances) along the solution
+    /// at the given times, through the interpolants: `out[k][i]` is `exprs[i]` at `times[k]`.
+    pub fn evaluate(
+        &self,
+        model: &Model,
+        exprs: &[Expr],
+        times: &[f64],
+    ) -> Result<Vec<Vec<f64>>, TranscribeError> {
+        let f = Function::new("evaluate", &point_symbols(model), exprs)?;
+        let grid = self.grid();
+        let inputs = PointInputs::new(model, self, &grid);
+        times
+            .iter()
+            .map(|&t| Ok(f.eval(&inputs.at(t, None))?))
+            .collect()
+    }
+}
+
+/// Why a solution cannot be read or used (e.g. as a warm start).
+#[derive(Debug, Error)]
+pub enum SolutionError {
+    /// The text is not a solution's JSON.
+    #[error("reading the solution JSON: {0}")]
+    Json(#[from] serde_json::Error),
+    /// Fewer than two grid points, or not one time per point.
+    #[error("a solution needs at least 2 grid points and one time per point, got {points} points and {times} times")]
+    TooFewPoints {
+        /// Grid points.
+        points: usize,
+        /// Times.
+        times: usize,
+    },
+    /// A mesh that does not fit the grid points of the method.
+    #[error("mesh of {mesh} points does not fit {points} grid points of {method:?}")]
+    MeshMismatch {
+        /// The method.
+        method: Method,
+        /// Mesh points.
+        mesh: usize,
+        /// Grid points.
+        points: usize,
+    },
+    /// A trajectory with another number of values (or rates) than grid points.
+    #[error("trajectory {name} has {values} values and {rates} rates for {points} grid points (rates: none or one per point)")]
+    TrajectoryLength {
+        /// Variable name.
+        name: String,
+        /// Its values.
+        values: usize,
+        /// Its rates.
+        rates: usize,
+        /// Grid points.
+        points: usize,
+    },
+    /// Not a finite interval with `t0 < tf`.
+    #[error("invalid time interval [{t0}, {tf}]: a solution needs finite t0 < tf")]
+    TimeInterval {
+        /// Initial time.
+        t0: f64,
+        /// Final time.
+        tf: f64,
+    },
 }
 
 /// The barycentric interpolant through the Chebyshev–Lobatto points `s` (ascending, on

@@ -1,7 +1,9 @@
 //! Verification, check points and the refinement loop; solutions as JSON and warm starts.
 
 use ocp_core::{load, Model};
-use ocp_transcribe::{solve, solve_warm, Method, OcpSolution, SolverOptions, Transcription};
+use ocp_transcribe::{
+    solve, solve_warm, Method, OcpSolution, SolutionError, SolverOptions, Transcription,
+};
 
 fn model(file: &str) -> Model {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -306,9 +308,11 @@ fn inconsistent_solution_files_are_rejected_not_panicked_on() {
     .unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&sol.to_json().unwrap()).unwrap();
     v["states"][0]["values"] = serde_json::json!([0.0, 1.0]);
-    assert!(OcpSolution::from_json(&v.to_string())
-        .unwrap_err()
-        .contains("trajectory x"));
+    let err = OcpSolution::from_json(&v.to_string()).unwrap_err();
+    assert!(
+        matches!(&err, SolutionError::TrajectoryLength { name, values: 2, .. } if name == "x"),
+        "{err}"
+    );
     assert!(OcpSolution::from_json("{").is_err());
     let mut bad = sol.clone();
     bad.mesh.clear();

@@ -10,12 +10,15 @@
 //! Exit status: 0 solved (or solved to the acceptable level), 1 the solver did not succeed,
 //! 2 bad input (problem file, options, files).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use ocp_transcribe::report::{csv, summary_json, svg_plot};
-use ocp_transcribe::{solve, Method, SolverOptions, Transcription};
+use ocp_transcribe::{
+    solve, Method, OptionsError, RunningCost, SolverOptions, TranscribeError, Transcription,
+};
+use thiserror::Error;
 
 #[derive(Parser)]
 #[command(
@@ -76,18 +79,61 @@ enum Command {
     },
 }
 
+/// Why the command could not solve and report: all exit with status 2.
+#[derive(Debug, Error)]
+enum CliError {
+    /// The problem file (its message locates the error).
+    #[error(transparent)]
+    File(#[from] ocp_core::FileError),
+    /// The model in it.
+    #[error(transparent)]
+    Model(#[from] ocp_core::ModelError),
+    /// A method name that is none of the three.
+    #[error("unknown method `{0}` (chebyshev-lobatto, trapezoidal, hermite-simpson)")]
+    Method(String),
+    /// An option value, by its flag.
+    #[error("--{}: {source}", .source.option().replace('_', "-"))]
+    Options {
+        /// What is wrong.
+        #[from]
+        source: OptionsError,
+    },
+    /// Transcription or solve.
+    #[error(transparent)]
+    Transcribe(#[from] TranscribeError),
+    /// Writing an output.
+    #[error("{}: {source}", .path.display())]
+    Io {
+        /// The file or directory.
+        path: PathBuf,
+        /// What went wrong.
+        source: std::io::Error,
+    },
+    /// Encoding the JSON summary.
+    #[error("writing the JSON summary: {0}")]
+    Json(#[from] serde_json::Error),
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
         Ok(code) => code,
-        Err(msg) => {
-            eprintln!("error: {msg}");
+        Err(e) => {
+            eprintln!("error: {e}");
             ExitCode::from(2)
         }
     }
 }
 
-fn run(cli: Cli) -> Result<ExitCode, String> {
+/// `std::fs::write` with the path in the error.
+fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<(), CliError> {
+    std::fs::write(path, contents).map_err(|source| CliError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn run(cli: Cli) -> Result<ExitCode, CliError> {
     let Command::Solve {
         file,
         knots,
@@ -103,15 +149,13 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
         cost_state,
         verbose,
     } = cli.command;
-    let problem = ocp_core::load(&file).map_err(|e| e.to_string())?;
-    let model = problem.ocp.build().map_err(|e| e.to_string())?;
+    let problem = ocp_core::load(&file)?;
+    let model = problem.ocp.build()?;
     let hints = &problem.solve;
     let method_name = method
         .or(hints.method.clone())
         .unwrap_or_else(|| "chebyshev-lobatto".into());
-    let method = Method::from_name(&method_name).ok_or_else(|| {
-        format!("unknown method `{method_name}` (chebyshev-lobatto, trapezoidal, hermite-simpson)")
-    })?;
+    let method = Method::from_name(&method_name).ok_or(CliError::Method(method_name))?;
     let knots = knots.or(hints.knots).unwrap_or(match method {
         Method::ChebyshevLobatto => 20,
         _ => 41,
@@ -123,30 +167,22 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
         ..SolverOptions::default()
     };
     if let Some(t) = tolerance.or(hints.tolerance) {
-        if !(t.is_finite() && t > 0.0) {
-            return Err(format!("--tolerance must be positive, got {t}"));
-        }
         opts.tolerance = t;
     }
     if let Some(t) = round_tol.or(hints.round_tol) {
-        if !(t.is_finite() && t > 0.0) {
-            return Err(format!("--round-tol must be positive, got {t}"));
-        }
         opts.round_tol = t;
     }
     if let Some(f) = bound_peak_fraction.or(hints.bound_peak_fraction) {
-        if !(0.0..=1.0).contains(&f) {
-            return Err(format!("--bound-peak-fraction must be in [0, 1], got {f}"));
-        }
         opts.bound_peak_fraction = f;
     }
     if verbose {
         opts.nlp.print_level = 5;
     }
     if cost_state {
-        opts.running_cost = ocp_transcribe::RunningCost::State;
+        opts.running_cost = RunningCost::State;
     }
-    let sol = solve(&model, &tr, &opts).map_err(|e| e.to_string())?;
+    opts.validate()?;
+    let sol = solve(&model, &tr, &opts)?;
 
     let v = &sol.verification;
     println!("problem            {}", sol.problem);
@@ -194,18 +230,19 @@ fn run(cli: Cli) -> Result<ExitCode, String> {
     }
 
     if let Some(path) = json {
-        let text = serde_json::to_string_pretty(&summary_json(&sol)).map_err(|e| e.to_string())?;
-        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        write(&path, serde_json::to_string_pretty(&summary_json(&sol))?)?;
     }
     if let Some(path) = csv_out {
-        std::fs::write(&path, csv(&sol)).map_err(|e| format!("{}: {e}", path.display()))?;
+        write(&path, csv(&sol))?;
     }
     if let Some(dir) = plot {
-        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        std::fs::create_dir_all(&dir).map_err(|source| CliError::Io {
+            path: dir.clone(),
+            source,
+        })?;
         for t in sol.states.iter().chain(&sol.controls) {
             if let Some(svg) = svg_plot(&sol, &t.name, 400) {
-                let p = dir.join(format!("{}.svg", t.name));
-                std::fs::write(&p, svg).map_err(|e| format!("{}: {e}", p.display()))?;
+                write(&dir.join(format!("{}.svg", t.name)), svg)?;
             }
         }
     }

@@ -18,11 +18,15 @@ use std::rc::Rc;
 use ocp_ad::{Expr, Scalar};
 use ocp_core::Model;
 use serde::{Deserialize, Serialize};
+use thiserror::Error;
 
-use super::{Affine, Target, TranscribedNlp};
+use super::assemble::Target;
+use super::layout::Affine;
+use super::TranscribedNlp;
 use crate::error::TranscribeError;
-use crate::solve::{costed_model, loose_rounds, uniform_check_points, SolverOptions};
-use crate::{CheckPoint, Transcription};
+use crate::options::{SolverOptions, Transcription};
+use crate::refine::uniform_check_points;
+use crate::CheckPoint;
 
 /// One node of an [`NlpDag`]; operands are indices of earlier nodes.
 ///
@@ -146,9 +150,8 @@ mod inf_vec {
 impl NlpDag {
     /// Reads the JSON written by `serde_json::to_string` of an [`NlpDag`], restoring the
     /// infinite bounds, and checks the node references.
-    pub fn from_json(text: &str) -> Result<NlpDag, TranscribeError> {
-        let mut d: NlpDag = serde_json::from_str(text)
-            .map_err(|e| TranscribeError::Io(format!("reading the NLP DAG: {e}")))?;
+    pub fn from_json(text: &str) -> Result<NlpDag, DagError> {
+        let mut d: NlpDag = serde_json::from_str(text)?;
         for v in d.x_l.iter_mut().chain(d.g_l.iter_mut()) {
             if v.is_nan() {
                 *v = f64::NEG_INFINITY;
@@ -164,9 +167,8 @@ impl NlpDag {
     }
 
     /// Checks lengths and that every operand is an earlier node.
-    pub fn check(&self) -> Result<(), TranscribeError> {
-        let bad = |what: String| Err(TranscribeError::Io(format!("invalid NLP DAG: {what}")));
-        for (name, len, want) in [
+    pub fn check(&self) -> Result<(), DagError> {
+        for (field, len, expected) in [
             ("x_l", self.x_l.len(), self.n),
             ("x_u", self.x_u.len(), self.n),
             ("x0", self.x0.len(), self.n),
@@ -174,31 +176,33 @@ impl NlpDag {
             ("g_u", self.g_u.len(), self.m),
             ("g", self.g.len(), self.m),
         ] {
-            if len != want {
-                return bad(format!("{name} has {len} entries, expected {want}"));
+            if len != expected {
+                return Err(DagError::Length {
+                    field,
+                    len,
+                    expected,
+                });
             }
         }
-        for (i, node) in self.nodes.iter().enumerate() {
+        for (index, node) in self.nodes.iter().enumerate() {
             let ok = match *node {
                 DagNode::Const(_) => true,
                 DagNode::Var(k) => k < self.n,
-                _ => operands(node).iter().all(|&a| a < i),
+                _ => operands(node).iter().all(|&a| a < index),
             };
             if !ok {
-                return bad(format!(
-                    "node {i} ({node:?}) refers to no earlier node or variable"
-                ));
+                return Err(DagError::Reference { index, node: *node });
             }
         }
-        let nn = self.nodes.len();
-        if self.f >= nn || self.g.iter().any(|&r| r >= nn) {
-            return bad("an output refers to no node".into());
+        let nodes = self.nodes.len();
+        if self.f >= nodes || self.g.iter().any(|&r| r >= nodes) {
+            return Err(DagError::Output { nodes });
         }
         Ok(())
     }
 
     /// The NLP as ocp-ad expressions: `(x, f, g)` with `x` new symbols `x_0 .. x_{n-1}`.
-    pub fn to_exprs(&self) -> Result<(Vec<Expr>, Expr, Vec<Expr>), TranscribeError> {
+    pub fn to_exprs(&self) -> Result<(Vec<Expr>, Expr, Vec<Expr>), DagError> {
         self.check()?;
         let x = Expr::symbols("x", self.n);
         let mut e: Vec<Expr> = Vec::with_capacity(self.nodes.len());
@@ -238,6 +242,38 @@ impl NlpDag {
         let g = self.g.iter().map(|&r| e[r].clone()).collect();
         Ok((x, f, g))
     }
+}
+
+/// Why a text or value is not a valid [`NlpDag`].
+#[derive(Debug, Error)]
+pub enum DagError {
+    /// The text is not an NLP DAG's JSON.
+    #[error("reading the NLP DAG: {0}")]
+    Json(#[from] serde_json::Error),
+    /// A vector of the wrong length.
+    #[error("invalid NLP DAG: {field} has {len} entries, expected {expected}")]
+    Length {
+        /// The field.
+        field: &'static str,
+        /// Its length.
+        len: usize,
+        /// `n` or `m`.
+        expected: usize,
+    },
+    /// A node whose operand is not an earlier node, or a variable out of range.
+    #[error("invalid NLP DAG: node {index} ({node:?}) refers to no earlier node or variable")]
+    Reference {
+        /// The node's index.
+        index: usize,
+        /// The node.
+        node: DagNode,
+    },
+    /// The objective or a constraint row refers to no node.
+    #[error("invalid NLP DAG: an output refers to no node (there are {nodes})")]
+    Output {
+        /// Number of nodes.
+        nodes: usize,
+    },
 }
 
 /// The operands of a node.
@@ -564,9 +600,7 @@ impl TranscribedNlp {
         for inst in &self.instances {
             let kf = &self.funcs[inst.func];
             let ins: Vec<Rec> = inst.inputs.iter().map(affine).collect();
-            let out =
-                kf.f.eval(&ins)
-                    .map_err(|e| TranscribeError::Ad(format!("{}: {e}", kf.name)))?;
+            let out = kf.f.eval(&ins)?;
             vals.push(out);
         }
         // Objective terms in the order of `objective`, rows in the order of `constraints`.
@@ -613,7 +647,7 @@ pub fn first_round(
     opts: &SolverOptions,
 ) -> Result<(TranscribedNlp, ocp_nlp::Options), TranscribeError> {
     let mut nlp_opts = opts.nlp.clone();
-    if loose_rounds(opts) {
+    if opts.loose_rounds() {
         nlp_opts.set_tol(opts.round_tol);
     }
     let nlp = transcribe(model, tr, opts, None)?;
@@ -643,7 +677,7 @@ fn transcribe(
     opts: &SolverOptions,
     check_points: Option<&[CheckPoint]>,
 ) -> Result<TranscribedNlp, TranscribeError> {
-    let costed = costed_model(model, opts);
+    let costed = opts.costed(model);
     let model: &Model = &costed;
     let grid = tr.grid()?;
     let cps: Vec<CheckPoint> = match check_points {
