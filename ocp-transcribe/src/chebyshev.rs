@@ -70,7 +70,7 @@ impl ChebyshevLobatto {
 
 /// Chebyshev–Lobatto points in ascending order, `-cos(i pi / N)`, symmetrised so that
 /// `zeta_i = -zeta_{N-i}` exactly (the sine form is accurate near the ends).
-pub fn points(n_points: usize) -> Vec<f64> {
+fn points(n_points: usize) -> Vec<f64> {
     let n = (n_points - 1) as f64;
     (0..n_points)
         .map(|i| {
@@ -81,7 +81,7 @@ pub fn points(n_points: usize) -> Vec<f64> {
 }
 
 /// Barycentric weights (5.21): `(-1)^j`, halved at both ends.
-pub fn barycentric_weights(n_points: usize) -> Vec<f64> {
+fn barycentric_weights(n_points: usize) -> Vec<f64> {
     (0..n_points)
         .map(|j| {
             let s = if j % 2 == 0 { 1.0 } else { -1.0 };
@@ -99,7 +99,7 @@ pub fn barycentric_weights(n_points: usize) -> Vec<f64> {
 ///
 /// (The thesis prints `cos(2 k zeta_j)`; the angle is `theta_j`, as in Waldvogel's paper.)
 /// The weights are symmetric, so the ascending order needs no change.
-pub fn clenshaw_curtis_weights(n_points: usize) -> Vec<f64> {
+fn clenshaw_curtis_weights(n_points: usize) -> Vec<f64> {
     let n = n_points - 1;
     let nf = n as f64;
     (0..n_points)
@@ -119,7 +119,7 @@ pub fn clenshaw_curtis_weights(n_points: usize) -> Vec<f64> {
 
 /// Differentiation matrix (5.30) for points `x` with barycentric weights `v` (row-major):
 /// `D_ij = (v_j / v_i) / (x_i - x_j)` for `i != j`, `D_ii = -sum_{j != i} D_ij`.
-pub fn differentiation_matrix(x: &[f64], v: &[f64]) -> Vec<f64> {
+pub(crate) fn differentiation_matrix(x: &[f64], v: &[f64]) -> Vec<f64> {
     let n = x.len();
     let mut d = vec![0.0; n * n];
     for i in 0..n {
@@ -137,7 +137,7 @@ pub fn differentiation_matrix(x: &[f64], v: &[f64]) -> Vec<f64> {
 }
 
 /// Lagrange basis values `l_j(t)` at `t` from the barycentric formula (5.20).
-pub fn lagrange_row(x: &[f64], v: &[f64], t: f64) -> Vec<f64> {
+pub(crate) fn lagrange_row(x: &[f64], v: &[f64], t: f64) -> Vec<f64> {
     let mut row = vec![0.0; x.len()];
     if let Some(k) = x.iter().position(|&xk| xk == t) {
         row[k] = 1.0;
@@ -156,7 +156,7 @@ pub fn lagrange_row(x: &[f64], v: &[f64], t: f64) -> Vec<f64> {
 }
 
 /// The barycentric interpolant (5.20) through `(x_j, f_j)` evaluated at `t`.
-pub fn barycentric(x: &[f64], v: &[f64], f: &[f64], t: f64) -> f64 {
+fn barycentric(x: &[f64], v: &[f64], f: &[f64], t: f64) -> f64 {
     let mut num = 0.0;
     let mut den = 0.0;
     for ((&xj, &vj), &fj) in x.iter().zip(v).zip(f) {

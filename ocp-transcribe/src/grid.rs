@@ -321,7 +321,7 @@ fn weights3(x: &[f64; 3]) -> [f64; 3] {
 /// Second-order finite-difference rows on any increasing grid: the derivative of the quadratic
 /// through three neighbouring points (centred inside, one-sided at the ends; two points: the
 /// difference quotient).
-pub fn finite_differences(s: &[f64]) -> Vec<Row> {
+fn finite_differences(s: &[f64]) -> Vec<Row> {
     let n = s.len();
     if n == 2 {
         let h = s[1] - s[0];

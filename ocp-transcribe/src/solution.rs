@@ -189,7 +189,7 @@ impl OcpSolution {
     }
 
     /// Normalised time of `t`.
-    pub fn normalised(&self, t: f64) -> f64 {
+    fn normalised(&self, t: f64) -> f64 {
         (t - self.t0) / (self.tf - self.t0)
     }
 
