@@ -70,6 +70,33 @@ pub enum TranscribeError {
         /// "initial" or "final".
         end: &'static str,
     },
+    /// An equation that is not finite at the initial guess, found before the NLP starts.
+    #[error(
+        "{equation} is {value} at t = {t} at the initial guess: give a guess (`Ocp::guess`) or \
+         bounds that keep it finite there"
+    )]
+    NotFiniteAtGuess {
+        /// Which equation: the dynamics of a state, a path constraint, a derivative definition.
+        equation: String,
+        /// The time of the grid point.
+        t: f64,
+        /// Its value there (NaN or infinite).
+        value: f64,
+    },
+    /// A parameter name that is not a fixed parameter of the model.
+    #[error(
+        "`{name}` is {}; the fixed parameters are: {}", 
+        if *.optimised { "an optimised parameter (the solver chooses its value), not a fixed one" } else { "no parameter of the model" },
+        .fixed.join(", ")
+    )]
+    NotAFixedParameter {
+        /// The name given.
+        name: String,
+        /// Whether it names an optimised parameter.
+        optimised: bool,
+        /// The fixed parameters.
+        fixed: Vec<String>,
+    },
     /// The NLP solver rejected the problem.
     #[error("NLP solver: {0}")]
     Nlp(#[from] ocp_nlp::NlpError),

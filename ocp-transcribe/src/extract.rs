@@ -103,7 +103,7 @@ fn multipliers(model: &Model, nlp: &TranscribedNlp, lambda: &[f64]) -> Multiplie
         let lam = lambda.get(r).copied().unwrap_or(0.0);
         match *kind {
             RowKind::Defect { state, .. } => mult.defects[state].push(lam),
-            RowKind::Path { c, .. } => mult.path[c].push(lam),
+            RowKind::Path { c, .. } | RowKind::Point { c, .. } => mult.path[c].push(lam),
             RowKind::Boundary { c } => mult.boundary[c] = lam,
             _ => {}
         }

@@ -28,9 +28,8 @@ pub(crate) struct Compiled<'m> {
 }
 
 impl<'m> Compiled<'m> {
-    /// Compiles `model` as `opts` transcribe it.
-    pub fn new(model: &'m Model, opts: &SolverOptions) -> Result<Self, TranscribeError> {
-        let model = opts.costed(model);
+    /// Compiles `model`, as [`SolverOptions::costed`] gives it.
+    pub fn from_costed(model: Cow<'m, Model>) -> Result<Self, TranscribeError> {
         let verifier = Verifier::new(&model)?;
         let kf = KnotFunctions::new(&model)?;
         Ok(Compiled {
@@ -86,6 +85,9 @@ impl<'m> Compiled<'m> {
                     )?;
                     timings.build_s += nlp.times.build_s;
                     timings.derivatives_s += nlp.times.derivatives_s;
+                    if rounds.is_empty() {
+                        nlp.check_start(model)?;
+                    }
                     nlp
                 }
             };

@@ -105,7 +105,7 @@ impl DenseSamples {
     }
 }
 
-/// The knot-function inputs `[x, u, d, w, p, t, t0, tf]` at any time, from the interpolants
+/// The knot-function inputs `[x, u, d, w, p, t, t0, tf, q]` at any time, from the interpolants
 /// of a solution.
 pub(crate) struct PointInputs<'a> {
     model: &'a Model,
@@ -133,6 +133,7 @@ impl<'a> PointInputs<'a> {
         v.extend(std::iter::repeat_n(0.0, model.der_vars.len()));
         v.extend(sol.parameters.iter().map(|p| p.1));
         v.extend([t, sol.t0, sol.tf]);
+        v.extend(model.fixed_parameters.iter().map(|q| q.value));
         v
     }
 }

@@ -30,7 +30,8 @@ pub struct Multipliers {
     /// Per state: multipliers of its dynamics defect rows (costate estimates up to quadrature
     /// weights).
     pub defects: Vec<Vec<f64>>,
-    /// Per path constraint (whole interval): multipliers at the grid points.
+    /// Per path constraint: multipliers at the grid points (whole interval), at its one point
+    /// otherwise.
     pub path: Vec<Vec<f64>>,
     /// Boundary constraints.
     pub boundary: Vec<f64>,

@@ -161,6 +161,7 @@ fn knot_violation(sol: &OcpSolution, nlp: &TranscribedNlp, x: &[f64]) -> f64 {
             kind,
             RowKind::Path { .. }
                 | RowKind::Boundary { .. }
+                | RowKind::Point { .. }
                 | RowKind::Check { .. }
                 | RowKind::CheckBound { .. }
         ) {

@@ -82,6 +82,7 @@ enum RowKey {
     Path(usize, usize),
     Check(usize, u64),
     CheckBound(usize, u64),
+    Point(usize),
     Boundary(usize),
 }
 
@@ -94,6 +95,7 @@ impl RowKey {
             // `+ 0.0` maps -0 to 0, as `==` on the times does.
             RowKind::Check { c, s } => RowKey::Check(c, (s + 0.0).to_bits()),
             RowKind::CheckBound { v, s } => RowKey::CheckBound(v, (s + 0.0).to_bits()),
+            RowKind::Point { c, .. } => RowKey::Point(c),
             RowKind::Boundary { c } => RowKey::Boundary(c),
         }
     }

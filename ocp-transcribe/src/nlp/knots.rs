@@ -36,19 +36,21 @@ fn compile(name: &str, inputs: &[Expr], outputs: &[Expr]) -> Result<KnotFn, Tran
     })
 }
 
-/// Symbols of a knot function, in input order: `[x, u, d, w, p, t, t0, tf]`.
+/// Symbols of a knot function, in input order: `[x, u, d, w, p, t, t0, tf, q]` (`q` the
+/// fixed parameters, inputs whose values the transcription holds).
 pub fn point_symbols(model: &Model) -> Vec<Expr> {
     let mut s: Vec<Expr> = model.grid().map(|v| v.symbol.clone()).collect();
     s.extend(model.derivatives.iter().map(|d| d.value.clone()));
     s.extend(model.parameters.iter().map(|v| v.symbol.clone()));
     s.extend([model.t.clone(), model.t0.clone(), model.tf.clone()]);
+    s.extend(model.fixed_parameter_symbols());
     s
 }
 
 /// The knot functions of a model, compiled once with their sparse Jacobians and Lagrangian
 /// Hessians: dynamics, path constraints (with the `der` definitions), start/end constraints,
-/// Lagrange integrand, boundary function (with the Mayer cost), and each path constraint
-/// alone once a check point imposes it ([`TranscribedNlp::with_functions`](super::TranscribedNlp::with_functions) compiles those on
+/// Lagrange integrand, boundary function (with the Mayer cost), each constraint at a point
+/// (`At::Point`) alone, and each path constraint alone once a check point imposes it ([`TranscribedNlp::with_functions`](super::TranscribedNlp::with_functions) compiles those on
 /// the caller's thread, which owns the model's expressions).
 #[derive(Clone)]
 pub struct KnotFunctions {
@@ -62,6 +64,8 @@ pub struct KnotFunctions {
     pub(super) path_c: Vec<usize>,
     pub(super) start_c: Vec<usize>,
     pub(super) end_c: Vec<usize>,
+    /// The constraints at a point (`At::Point(s)`): `(constraint, s, function)`.
+    pub(super) point_c: Vec<(usize, f64, usize)>,
     pub(super) mayer: bool,
     /// Per whole-interval path constraint (position in `path_c`): its function alone, for the
     /// check points, compiled when the first check point imposes it.
@@ -88,16 +92,14 @@ impl KnotFunctions {
         let mut path_out: Vec<Expr> = path_c.iter().map(|&c| model.path[c].expr.clone()).collect();
         path_out.extend(model.derivatives.iter().map(|d| &d.value - &d.of));
         let start_c: Vec<usize> = (0..model.path.len())
-            .filter(|&c| model.path[c].at == At::Start)
+            .filter(|&c| model.path[c].at == At::Initial)
             .collect();
         let end_c: Vec<usize> = (0..model.path.len())
-            .filter(|&c| model.path[c].at == At::End)
+            .filter(|&c| model.path[c].at == At::Final)
             .collect();
         let lagr = model.lagrange.as_constant() != Some(0.0);
         let mayer = model.mayer.as_constant() != Some(0.0);
-        let mut bnd_in: Vec<Expr> = model.endpoints.iter().map(|e| e.symbol.clone()).collect();
-        bnd_in.extend(model.parameters.iter().map(|v| v.symbol.clone()));
-        bnd_in.extend([t0s.clone(), tfs.clone()]);
+        let bnd_in = model.boundary_symbols();
         let mut bnd_out: Vec<Expr> = model.boundary.iter().map(|b| b.expr.clone()).collect();
         if mayer {
             bnd_out.push(model.mayer.clone());
@@ -138,6 +140,14 @@ impl KnotFunctions {
             None
         };
         let bnd_fn = add("boundary", &bnd_in, &bnd_out)?;
+        let mut point_c = Vec::new();
+        for (c, pc) in model.path.iter().enumerate() {
+            if let At::Point(s) = pc.at {
+                let name = format!("point[{}]", pc.name);
+                funcs.push(compile(&name, &syms, std::slice::from_ref(&pc.expr))?);
+                point_c.push((c, s, funcs.len() - 1));
+            }
+        }
         let derivatives_s = t_der.elapsed().as_secs_f64();
         Ok(KnotFunctions {
             funcs,
@@ -151,6 +161,7 @@ impl KnotFunctions {
             path_c,
             start_c,
             end_c,
+            point_c,
             mayer,
             build_s,
             derivatives_s,

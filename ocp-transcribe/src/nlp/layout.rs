@@ -157,7 +157,7 @@ impl Affine {
     }
 }
 
-/// The inputs `[z, p, t, t0, tf]` of the knot functions as affine functions of the NLP
+/// The inputs `[z, p, t, t0, tf, q]` of the knot functions as affine functions of the NLP
 /// variables, at a grid point or through the interpolant at any normalised time.
 pub(super) struct Inputs<'a> {
     layout: Layout,
@@ -166,6 +166,8 @@ pub(super) struct Inputs<'a> {
     /// `t0` and `tf` when fixed (0 when free).
     t0_fixed: f64,
     tf_fixed: f64,
+    /// The values of the fixed parameters: constant inputs.
+    fixed: Vec<f64>,
 }
 
 impl<'a> Inputs<'a> {
@@ -180,6 +182,7 @@ impl<'a> Inputs<'a> {
             grid,
             t0_fixed: fixed(model.t0_kind),
             tf_fixed: fixed(model.tf_kind),
+            fixed: model.fixed_parameter_values(),
         }
     }
 
@@ -213,11 +216,20 @@ impl<'a> Inputs<'a> {
         [self.time(1.0, 0.0), self.time(0.0, 1.0)]
     }
 
-    /// `[p, t, t0, tf]` at normalised time `s`.
+    /// The fixed parameters, at their values.
+    pub fn fixed_parameters(&self) -> impl Iterator<Item = Affine> + '_ {
+        self.fixed.iter().map(|&offset| Affine {
+            offset,
+            terms: Vec::new(),
+        })
+    }
+
+    /// `[p, t, t0, tf, q]` at normalised time `s`.
     fn tail(&self, s: f64) -> Vec<Affine> {
         let mut v = self.parameters();
         v.push(self.time(1.0 - s, s));
         v.extend(self.times());
+        v.extend(self.fixed_parameters());
         v
     }
 

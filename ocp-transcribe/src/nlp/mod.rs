@@ -283,6 +283,43 @@ impl TranscribedNlp {
         x[c] * self.scale[c]
     }
 
+    /// Checks that the dynamics and the whole-interval path constraints are finite at the
+    /// starting point; otherwise the error names the first equation that is not, and the time.
+    pub(crate) fn check_start(&self, model: &Model) -> Result<(), TranscribeError> {
+        let x = &self.x0;
+        let l = self.layout;
+        let t0 = l.t0_col.map_or_else(|| model.t0_kind.guess(), |c| x[c]);
+        let tf = l.tf_col.map_or_else(|| model.tf_kind.guess(), |c| x[c]);
+        let path_c: Vec<usize> = (0..model.path.len())
+            .filter(|&c| model.path[c].at == ocp_core::At::Path)
+            .collect();
+        let der_name = |k: usize| format!("the definition of `{}`", model.der_vars[k].name);
+        for j in 0..l.n_points {
+            let t = t0 + (tf - t0) * self.grid.s[j];
+            let not_finite =
+                |site: Option<&usize>| -> Result<Option<(usize, f64)>, TranscribeError> {
+                    let Some(&i) = site else { return Ok(None) };
+                    let out = self.site_outputs(i, x)?;
+                    Ok(out.iter().position(|v| !v.is_finite()).map(|k| (k, out[k])))
+                };
+            if let Some((k, value)) = not_finite(self.dynamics_at.get(j))? {
+                let equation = match model.states.get(k) {
+                    Some(state) => format!("the dynamics of `{}`", state.name),
+                    None => der_name(k - l.ns),
+                };
+                return Err(TranscribeError::NotFiniteAtGuess { equation, t, value });
+            }
+            if let Some((k, value)) = not_finite(self.path_at.get(j))? {
+                let equation = match path_c.get(k) {
+                    Some(&c) => format!("path constraint `{}`", model.path[c].name),
+                    None => der_name(k - path_c.len()),
+                };
+                return Err(TranscribeError::NotFiniteAtGuess { equation, t, value });
+            }
+        }
+        Ok(())
+    }
+
     /// Number of nonlinear knot-function instances (for reports).
     pub fn n_instances(&self) -> usize {
         self.instances.len()

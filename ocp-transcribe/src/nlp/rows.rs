@@ -49,6 +49,13 @@ pub enum RowKind {
         /// Normalised time.
         s: f64,
     },
+    /// A constraint at a point (`At::Point(s)`), imposed at `s` through the interpolant.
+    Point {
+        /// Constraint index.
+        c: usize,
+        /// Normalised time.
+        s: f64,
+    },
     /// A boundary constraint.
     Boundary {
         /// Constraint index.
@@ -112,6 +119,7 @@ impl Rows {
         let mut rows = Rows::default();
         rows.dynamics(model, kf, grid, layout, scale, inputs);
         rows.path(model, kf, layout, inputs);
+        rows.points(model, kf, inputs);
         rows.checks(model, grid, layout, scale, inputs, check_points, check_fns);
         // Lagrange cost by quadrature.
         if let Some(f) = kf.lag_fn {
@@ -203,6 +211,17 @@ impl Rows {
         }
     }
 
+    /// The constraints at a fraction `s` of the horizon (`At::Point(s)`), exactly at
+    /// `t0 + s (tf - t0)` through the interpolant, as a check point would impose them.
+    fn points(&mut self, model: &Model, kf: &KnotFunctions, inputs: &Inputs) {
+        for &(c, s, f) in &kf.point_c {
+            let row = self.push(RowKind::Point { c, s }, model.path[c].bounds);
+            let targets = vec![vec![(Target::Row(row), 1.0)]];
+            self.sites
+                .push(Site::new(f, inputs.interpolated(s), targets));
+        }
+    }
+
     /// Check points: path constraints through the interpolant, bounds as linear rows.
     #[allow(clippy::too_many_arguments)]
     fn checks(
@@ -247,6 +266,7 @@ impl Rows {
             .collect();
         ins.extend(inputs.parameters());
         ins.extend(inputs.times());
+        ins.extend(inputs.fixed_parameters());
         let mut targets: Targets = (0..model.boundary.len())
             .map(|c| {
                 let row = self.push(RowKind::Boundary { c }, model.boundary[c].bounds);
