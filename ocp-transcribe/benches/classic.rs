@@ -7,14 +7,13 @@
 //! `python3 scripts/casadi_cgl.py` runs the same CGL transcription in CasADi + Ipopt for
 //! comparison (not in CI).
 
-use std::path::Path;
+#[path = "../tests/common/mod.rs"]
+mod common;
 
-use ocp_core::load;
 use ocp_transcribe::{solve, Method, SolverOptions, Transcription};
 
 fn main() {
     let quick = std::env::args().any(|a| a == "quick");
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/problems");
     let problems = [
         "double_integrator.toml",
         "bryson_denham.toml",
@@ -44,7 +43,7 @@ fn main() {
         "x base"
     );
     for file in problems {
-        let model = load(&dir.join(file)).unwrap().ocp.build().unwrap();
+        let model = common::problem(file);
         for method in [
             Method::ChebyshevLobatto,
             Method::Trapezoidal,

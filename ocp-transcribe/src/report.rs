@@ -5,46 +5,68 @@
 
 use std::fmt::Write as _;
 
-use serde_json::{json, Map, Value};
+use ocp_nlp::Status;
+use serde::ser::{SerializeMap, Serializer};
+use serde::Serialize;
 
-use crate::solution::OcpSolution;
+use crate::solution::{OcpSolution, Timings, Trajectory};
 
 /// The JSON summary of the `ocp` command: `{status, objective, tf, iterations, timings {build_s,
 /// derivatives_s, solve_s, total_s}, max_violation_knots, max_violation_dense,
-/// defect_resimulated, knots, times, states {name: [..]}, controls {name: [..]}}`.
-pub fn summary_json(sol: &OcpSolution) -> Value {
-    let named = |ts: &[crate::solution::Trajectory]| -> Value {
-        let mut m = Map::new();
-        for t in ts {
-            m.insert(t.name.clone(), json!(t.values));
+/// defect_resimulated, knots, times, states {name: [..]}, controls {name: [..]}}`, states and
+/// controls in declaration order (non-finite numbers as `null`).
+pub fn summary_json(sol: &OcpSolution) -> Summary<'_> {
+    let num = |v: f64| v.is_finite().then_some(v);
+    Summary {
+        status: sol.status,
+        objective: num(sol.objective),
+        tf: num(sol.tf),
+        iterations: sol.iterations,
+        timings: sol.timings,
+        max_violation_knots: num(sol.verification.max_violation_knots),
+        max_violation_dense: num(sol.verification.max_violation_dense),
+        defect_resimulated: num(sol.verification.defect_resimulated),
+        knots: sol.times.len(),
+        times: &sol.times,
+        states: Named(&sol.states),
+        controls: Named(&sol.controls),
+    }
+}
+
+/// The JSON summary of a solution (see [`summary_json`]).
+#[derive(Debug, Serialize)]
+pub struct Summary<'a> {
+    status: Status,
+    objective: Option<f64>,
+    tf: Option<f64>,
+    iterations: usize,
+    timings: Timings,
+    max_violation_knots: Option<f64>,
+    max_violation_dense: Option<f64>,
+    defect_resimulated: Option<f64>,
+    knots: usize,
+    times: &'a [f64],
+    states: Named<'a>,
+    controls: Named<'a>,
+}
+
+/// Trajectories as a JSON object `{name: values}` in their order.
+#[derive(Debug)]
+struct Named<'a>(&'a [Trajectory]);
+
+impl Serialize for Named<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for t in self.0 {
+            map.serialize_entry(&t.name, &t.values)?;
         }
-        Value::Object(m)
-    };
-    let num = |v: f64| if v.is_finite() { json!(v) } else { Value::Null };
-    json!({
-        "status": sol.status,
-        "objective": num(sol.objective),
-        "tf": num(sol.tf),
-        "iterations": sol.iterations,
-        "timings": {
-            "build_s": sol.timings.build_s,
-            "derivatives_s": sol.timings.derivatives_s,
-            "solve_s": sol.timings.solve_s,
-            "total_s": sol.timings.total_s,
-        },
-        "max_violation_knots": num(sol.verification.max_violation_knots),
-        "max_violation_dense": num(sol.verification.max_violation_dense),
-        "defect_resimulated": num(sol.verification.defect_resimulated),
-        "knots": sol.times.len(),
-        "times": sol.times,
-        "states": named(&sol.states),
-        "controls": named(&sol.controls),
-    })
+        map.end()
+    }
 }
 
 /// CSV of the knot values: `t, states..., controls..., derivatives...`.
 pub fn csv(sol: &OcpSolution) -> String {
-    let all: Vec<&crate::solution::Trajectory> = sol
+    let all: Vec<&Trajectory> = sol
         .states
         .iter()
         .chain(&sol.controls)

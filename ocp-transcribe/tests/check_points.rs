@@ -2,8 +2,11 @@
 //! on first use and reused by later rounds): the check rows' values against the model's
 //! expression at the interpolated point, their Jacobian and Hessian against finite differences.
 
+mod common;
+
+use common::{everything, lcg, Everything};
 use ocp_ad::Function;
-use ocp_core::{At, Model, Ocp, Time};
+use ocp_core::{At, Model, Time};
 use ocp_nlp::NlpProblem;
 use ocp_transcribe::nlp::{point_symbols, CheckPoint, KnotFunctions, RowKind};
 use ocp_transcribe::{Grid, Method, TranscribedNlp};
@@ -11,15 +14,16 @@ use ocp_transcribe::{Grid, Method, TranscribedNlp};
 /// Path constraints 0, 1 and 3 on the whole interval, 2 at the start only: the position of a
 /// whole-interval constraint among them (3 is the third) differs from its index.
 fn model() -> Model {
-    let mut ocp = Ocp::new("checks");
-    let [x, v] = ocp.states(["x", "v"]);
-    let u = ocp.control("u");
-    let p = ocp.parameter("p");
-    let t = ocp.time();
-    let tf = ocp.free_final_time(0.5..=5.0, 2.0);
-    ocp.dynamics([v.clone(), &u - &p * x.sin() + 0.1 * &t]);
-    ocp.path(&(x.square() + &v), ..=3.0);
-    let j = ocp.der(&(&u * &x));
+    let Everything {
+        mut ocp,
+        x,
+        v,
+        u,
+        p,
+        t,
+        tf,
+        j,
+    } = everything("checks");
     let jj = ocp.der(&(j.square() + &v));
     ocp.path(&(&jj + &u * &v), -10.0..=10.0);
     ocp.point(0.0, &j, 0.0);
@@ -34,13 +38,6 @@ fn model() -> Model {
     ocp.minimize_integral(u.square() + &x * &v);
     ocp.minimize(&tf + p.square());
     ocp.build().unwrap()
-}
-
-fn lcg(seed: &mut u64) -> f64 {
-    *seed = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    ((*seed >> 11) as f64) / ((1u64 << 53) as f64)
 }
 
 fn check_point(s: f64, c: usize) -> CheckPoint {

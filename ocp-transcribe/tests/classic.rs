@@ -1,18 +1,10 @@
 //! Classic optimal control problems against their known optima, for every transcription.
 
-use ocp_core::{load, Model, Ocp};
-use ocp_transcribe::{solve, Method, OcpSolution, SolverOptions, Transcription};
+mod common;
 
-fn model(file: &str) -> Model {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../examples/problems")
-        .join(file);
-    load(&p)
-        .unwrap_or_else(|e| panic!("{e}"))
-        .ocp
-        .build()
-        .unwrap()
-}
+use common::{double_integrator, problem as model, DoubleIntegrator};
+use ocp_core::{Model, Ocp};
+use ocp_transcribe::{solve, Method, OcpSolution, SolverOptions, Transcription};
 
 fn run(m: &Model, tr: Transcription) -> OcpSolution {
     let sol = solve(m, &tr, &SolverOptions::default()).unwrap();
@@ -35,6 +27,18 @@ const ALL: [(Method, usize); 3] = [
 
 fn tr(method: Method, knots: usize) -> Transcription {
     Transcription { method, knots }
+}
+
+/// Solves `m` with every transcription of [`ALL`] and checks its `tf` against `exact`.
+fn tf_on_all(m: &Model, exact: f64, tol: f64) {
+    for (method, knots) in ALL {
+        let sol = run(m, tr(method, knots));
+        assert!(
+            (sol.tf - exact).abs() < tol,
+            "{method:?}: tf = {} vs {exact}",
+            sol.tf
+        );
+    }
 }
 
 #[test]
@@ -118,46 +122,20 @@ fn brachistochrone() {
 #[test]
 fn jerk_limited_triple_integrator() {
     // Jerk +1, -1, +1 on quarters: d = T^3 / 32, T = 32^(1/3).
-    let exact = 32f64.cbrt();
-    let m = model("triple_integrator_jerk.toml");
-    for (method, knots) in ALL {
-        let sol = run(&m, tr(method, knots));
-        assert!(
-            (sol.tf - exact).abs() < 3e-2,
-            "{method:?}: tf = {} vs {exact}",
-            sol.tf
-        );
-    }
+    tf_on_all(&model("triple_integrator_jerk.toml"), 32f64.cbrt(), 3e-2);
 }
 
 #[test]
 fn jerk_limit_through_der_matches_the_triple_integrator() {
     // The control is the acceleration; der(a) is bounded and a = 0 at both ends.
-    let exact = 32f64.cbrt();
-    let m = model("double_integrator_der.toml");
-    for (method, knots) in ALL {
-        let sol = run(&m, tr(method, knots));
-        assert!(
-            (sol.tf - exact).abs() < 3e-2,
-            "{method:?}: tf = {} vs {exact}",
-            sol.tf
-        );
-    }
+    tf_on_all(&model("double_integrator_der.toml"), 32f64.cbrt(), 3e-2);
 }
 
 #[test]
 fn builder_api_matches_the_issue_snippet() {
     use ocp_transcribe::Solve;
-    let mut ocp = Ocp::new("double_integrator");
-    let [x, v] = ocp.states(["x", "v"]);
-    let u = ocp.control("u");
-    let tf = ocp.free_final_time(0.1..=10.0, 2.0);
-    ocp.dynamics([&v, &u]);
-    ocp.bounds(&u, -1.0..=1.0);
-    ocp.initial([(&x, 0.0), (&v, 0.0)]);
-    ocp.final_([(&x, 1.0), (&v, 0.0)]);
-    ocp.minimize(tf.clone());
-    let sol = ocp
+    let sol = double_integrator("double_integrator")
+        .ocp
         .solve(
             &Transcription::chebyshev_lobatto(20),
             &SolverOptions::default(),
@@ -219,15 +197,7 @@ fn der_of_a_nonlinear_torque_expression() {
 
 #[test]
 fn path_expressions_evaluate_along_the_solution() {
-    let mut ocp = Ocp::new("di");
-    let [x, v] = ocp.states(["x", "v"]);
-    let u = ocp.control("u");
-    let tf = ocp.free_final_time(0.1..=10.0, 2.0);
-    ocp.dynamics([&v, &u]);
-    ocp.bounds(&u, -1.0..=1.0);
-    ocp.initial([(&x, 0.0), (&v, 0.0)]);
-    ocp.final_([(&x, 1.0), (&v, 0.0)]);
-    ocp.minimize(tf.clone());
+    let DoubleIntegrator { ocp, x, v, .. } = double_integrator("di");
     let m = ocp.build().unwrap();
     let sol = run(&m, Transcription::hermite_simpson(21));
     // Energy-like expression: x + v^2 / 2 at the knots equals the knot values.
@@ -239,4 +209,27 @@ fn path_expressions_evaluate_along_the_solution() {
         assert!((row[0] - (xs[j] + 0.5 * vs[j] * vs[j])).abs() < 1e-6);
     }
     assert!(sol.values("nope").is_none());
+}
+
+#[test]
+fn solution_json_lists_states_and_controls_in_declaration_order() {
+    // Declared b, a (not alphabetical), their equations in the other order.
+    let mut ocp = Ocp::new("order");
+    let [b, a] = ocp.states(["b", "a"]);
+    let [w, c] = ocp.controls(["w", "c"]);
+    ocp.fixed_final_time(1.0);
+    ocp.ode(&a, c.clone());
+    ocp.ode(&b, &a + &w);
+    ocp.initial([(&b, 0.0), (&a, 0.0)]);
+    ocp.final_([(&b, 1.0)]);
+    ocp.minimize_integral(w.square() + c.square());
+    let sol = run(&ocp.build().unwrap(), Transcription::chebyshev_lobatto(8));
+    let names = |ts: &[ocp_transcribe::solution::Trajectory]| -> Vec<String> {
+        ts.iter().map(|t| t.name.clone()).collect()
+    };
+    assert_eq!(names(&sol.states), ["b", "a"]);
+    assert_eq!(names(&sol.controls), ["w", "c"]);
+    let text = sol.to_json().unwrap();
+    let at = |key: &str| text.find(&format!("\"name\": \"{key}\"")).unwrap();
+    assert!(at("b") < at("a") && at("a") < at("w") && at("w") < at("c"));
 }

@@ -1,9 +1,11 @@
 //! The `ocp` command end to end: summary, JSON fields, CSV, SVG plots, error exit codes.
 
+mod common;
+
 use std::process::{Command, Output};
 
 fn problems() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/problems")
+    common::problem_path("")
 }
 
 /// `ocp solve FILE ARGS..`: its exit status and output.
@@ -94,6 +96,31 @@ fn solve_writes_json_csv_and_plots() {
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
         assert_eq!(svg.matches("<circle").count(), 16);
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The positions of `"name":` keys in a JSON text, in order of `names`.
+fn key_positions(text: &str, names: &[&str]) -> Vec<usize> {
+    names
+        .iter()
+        .map(|n| text.find(&format!("\"{n}\":")).unwrap())
+        .collect()
+}
+
+#[test]
+fn the_summary_lists_states_and_controls_in_declaration_order() {
+    // x, y, v: not alphabetical.
+    let dir = out_dir("order");
+    let json = dir.join("out.json");
+    let out = ocp_solve(
+        &problems().join("brachistochrone.toml"),
+        &["--knots", "10", "--json", path(&json)],
+    );
+    assert!(out.status.success());
+    let text = std::fs::read_to_string(&json).unwrap();
+    let states = &text[text.find("\"states\"").unwrap()..];
+    let at = key_positions(states, &["x", "y", "v", "controls", "theta"]);
+    assert!(at.windows(2).all(|w| w[0] < w[1]), "{states}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

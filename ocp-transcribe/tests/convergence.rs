@@ -2,13 +2,13 @@
 //! J* = tanh(1)/2. Pseudospectral converges exponentially in N, trapezoidal at order 2,
 //! Hermite–Simpson at order 4.
 
-use ocp_core::{load, Model, Ocp};
+mod common;
+
+use ocp_core::{Model, Ocp};
 use ocp_transcribe::{solve, Method, SolverOptions, Transcription};
 
 fn model() -> Model {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../examples/problems/lq_smooth.toml");
-    load(&p).unwrap().ocp.build().unwrap()
+    common::problem("lq_smooth.toml")
 }
 
 fn error(m: &Model, method: Method, knots: usize) -> f64 {

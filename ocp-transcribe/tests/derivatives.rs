@@ -1,21 +1,25 @@
 //! The assembled NLP derivatives against finite differences, for every transcription, on a
 //! model that uses every feature (free tf, parameter, time, der, check points, scaling).
 
-use ocp_core::{Bounds, Ocp};
+mod common;
+
+use common::{everything, lcg, Everything};
+use ocp_core::Bounds;
 use ocp_nlp::NlpProblem;
 use ocp_transcribe::nlp::CheckPoint;
 use ocp_transcribe::{Grid, Method, TranscribedNlp};
 
 fn model() -> ocp_core::Model {
-    let mut ocp = Ocp::new("everything");
-    let [x, v] = ocp.states(["x", "v"]);
-    let u = ocp.control("u");
-    let p = ocp.parameter("p");
-    let t = ocp.time();
-    let tf = ocp.free_final_time(0.5..=5.0, 2.0);
-    ocp.dynamics([v.clone(), &u - &p * x.sin() + 0.1 * &t]);
-    ocp.path(&(x.square() + &v), ..=3.0);
-    let j = ocp.der(&(&u * &x));
+    let Everything {
+        mut ocp,
+        x,
+        v,
+        u,
+        p,
+        tf,
+        j,
+        ..
+    } = everything("everything");
     ocp.bounds(&j, -2.0..=2.0);
     let jj = ocp.der(&(j.square() + &v));
     ocp.path(&(&jj + &u), -10.0..=10.0);
@@ -30,13 +34,6 @@ fn model() -> ocp_core::Model {
     ocp.minimize(&tf + p.square() + &xf * &v0);
     ocp.boundary(&(&xf - &x0), Bounds::fixed(1.0));
     ocp.build().unwrap()
-}
-
-fn lcg(seed: &mut u64) -> f64 {
-    *seed = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    ((*seed >> 11) as f64) / ((1u64 << 53) as f64)
 }
 
 fn check(method: Method, knots: usize) {

@@ -1,6 +1,9 @@
 //! Modelling features through a solve: free t0, parameters, boundary constraints in endpoint
 //! values, scaling, initial guesses.
 
+mod common;
+
+use common::Brachistochrone;
 use ocp_core::{Bounds, Guess, Model, Ocp};
 use ocp_nlp::NlpProblem;
 use ocp_transcribe::{solve, Grid, Method, SolverOptions, TranscribedNlp, Transcription};
@@ -53,19 +56,15 @@ fn free_initial_time_parameter_and_boundary_constraints() {
     }
 }
 
+/// The brachistochrone with a constant guess of the angle and `v` scaled by `scale_v`.
 fn brachistochrone(scale_v: f64) -> Model {
-    let mut ocp = Ocp::new("brachistochrone");
-    let [x, y, v] = ocp.states(["x", "y", "v"]);
-    let th = ocp.control("theta");
-    let tf = ocp.free_final_time(0.1..=5.0, 1.0);
-    ocp.dynamics([&v * th.sin(), &v * th.cos(), 9.81 * th.cos()]);
-    ocp.bounds(&th, 0.0..=std::f64::consts::PI);
-    ocp.bounds(&v, 0.0..);
-    ocp.initial([(&x, 0.0), (&y, 0.0), (&v, 0.0)]);
-    ocp.final_([(&x, 2.0), (&y, 1.0)]);
-    ocp.guess(&th, Guess::Constant(1.5));
+    let Brachistochrone {
+        mut ocp,
+        states: [_, _, v],
+        theta,
+    } = common::brachistochrone(1.0);
+    ocp.guess(&theta, Guess::Constant(1.5));
     ocp.scale(&v, scale_v);
-    ocp.minimize(tf);
     ocp.build().unwrap()
 }
 
@@ -129,21 +128,16 @@ fn a_previous_solution_as_a_guess() {
     )
     .unwrap();
     let (t, th) = coarse.sample("theta", 50).unwrap();
-    let mut ocp = Ocp::new("brachistochrone");
-    let [x, y, v] = ocp.states(["x", "y", "v"]);
-    let theta = ocp.control("theta");
-    let tf = ocp.free_final_time(0.1..=5.0, coarse.tf);
-    ocp.dynamics([&v * theta.sin(), &v * theta.cos(), 9.81 * theta.cos()]);
-    ocp.bounds(&theta, 0.0..=std::f64::consts::PI);
-    ocp.bounds(&v, 0.0..);
-    ocp.initial([(&x, 0.0), (&y, 0.0), (&v, 0.0)]);
-    ocp.final_([(&x, 2.0), (&y, 1.0)]);
+    let Brachistochrone {
+        mut ocp,
+        states,
+        theta,
+    } = common::brachistochrone(coarse.tf);
     ocp.guess(&theta, Guess::Samples { t, v: th });
-    for (sym, name) in [(&x, "x"), (&y, "y"), (&v, "v")] {
+    for (sym, name) in states.iter().zip(["x", "y", "v"]) {
         let (t, vals) = coarse.sample(name, 50).unwrap();
         ocp.guess(sym, Guess::Samples { t, v: vals });
     }
-    ocp.minimize(tf);
     let warm = solve(
         &ocp.build().unwrap(),
         &Transcription::chebyshev_lobatto(16),

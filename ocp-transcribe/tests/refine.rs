@@ -1,16 +1,11 @@
 //! Verification, check points and the refinement loop; solutions as JSON and warm starts.
 
-use ocp_core::{load, Model};
+mod common;
+
+use common::problem as model;
 use ocp_transcribe::{
     solve, solve_warm, Method, OcpSolution, SolutionError, SolverOptions, Transcription,
 };
-
-fn model(file: &str) -> Model {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../examples/problems")
-        .join(file);
-    load(&p).unwrap().ocp.build().unwrap()
-}
 
 /// The refinement loop with a dense tolerance of 1e-3, the other options their defaults.
 fn refining() -> SolverOptions {
