@@ -85,9 +85,13 @@ pub enum TranscribeError {
     },
     /// A parameter name that is not a fixed parameter of the model.
     #[error(
-        "`{name}` is {}; the fixed parameters are: {}", 
-        if *.optimised { "an optimised parameter (the solver chooses its value), not a fixed one" } else { "no parameter of the model" },
-        .fixed.join(", ")
+        "`{name}` is {}; the fixed parameters are: {}",
+        if *.optimised {
+            "an optimised parameter (the solver chooses its value), not a fixed one"
+        } else {
+            "no parameter of the model"
+        },
+        names_or_none(.fixed)
     )]
     NotAFixedParameter {
         /// The name given.
@@ -100,4 +104,13 @@ pub enum TranscribeError {
     /// The NLP solver rejected the problem.
     #[error("NLP solver: {0}")]
     Nlp(#[from] ocp_nlp::NlpError),
+}
+
+/// `a, b, c`, or `none (declare one with Ocp::fixed_parameter)`.
+fn names_or_none(names: &[String]) -> String {
+    if names.is_empty() {
+        "none (declare one with `Ocp::fixed_parameter`)".into()
+    } else {
+        names.join(", ")
+    }
 }
