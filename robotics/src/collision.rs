@@ -165,29 +165,32 @@ impl SphereModel {
     pub fn validate(&self, chain: &Chain) -> Result<(), RoboticsError> {
         for s in &self.robot {
             if s.link >= chain.dof() {
-                return Err(RoboticsError::InvalidModel(format!(
-                    "sphere `{}` is on link #{}, the chain has {} links",
-                    s.name,
-                    s.link,
-                    chain.dof()
-                )));
+                return Err(RoboticsError::data(
+                    format!("sphere `{}` (link #{})", s.name, s.link),
+                    "is on a link the chain does not have",
+                ));
             }
             if s.radius.is_nan() || s.radius < 0.0 {
-                return Err(RoboticsError::InvalidModel(format!(
-                    "sphere `{}` has a negative radius",
-                    s.name
-                )));
+                return Err(RoboticsError::data(
+                    format!("sphere `{}`", s.name),
+                    "has a negative radius",
+                ));
             }
         }
         for &(a, b) in &self.self_pairs {
             if a >= self.robot.len() || b >= self.robot.len() || a == b {
-                return Err(RoboticsError::InvalidModel(format!(
-                    "self-collision pair ({a}, {b}) is not a pair of distinct robot spheres"
-                )));
+                return Err(RoboticsError::data(
+                    format!("self-collision pair ({a}, {b})"),
+                    "is not a pair of distinct robot spheres",
+                ));
             }
         }
         if self.epsilon.is_nan() || self.epsilon < 0.0 {
-            return Err(RoboticsError::InvalidModel("epsilon must be >= 0".into()));
+            return Err(RoboticsError::setting(
+                "sphere clearance epsilon",
+                ">= 0",
+                self.epsilon,
+            ));
         }
         Ok(())
     }

@@ -50,23 +50,23 @@ pub struct Drives {
 impl Drives {
     /// Reads drive data from TOML text (`[[drive]]` tables).
     pub fn from_toml_str(text: &str) -> Result<Drives, RoboticsError> {
-        let d: Drives = toml::from_str(text).map_err(|e| RoboticsError::Drives(e.to_string()))?;
+        let d: Drives = toml::from_str(text)?;
         for (i, dr) in d.drive.iter().enumerate() {
             if dr.gear_ratio.is_nan()
                 || dr.gear_ratio <= 0.0
                 || dr.rotor_inertia.is_nan()
                 || dr.rotor_inertia < 0.0
             {
-                return Err(RoboticsError::Drives(format!(
-                    "drive {i} (`{}`): gear ratio must be > 0 and rotor inertia >= 0",
-                    dr.joint
-                )));
+                return Err(RoboticsError::data(
+                    format!("drive {i} (`{}`)", dr.joint),
+                    "gear ratio must be > 0 and rotor inertia >= 0",
+                ));
             }
             if dr.position_min_deg.is_nan() || dr.position_min_deg >= dr.position_max_deg {
-                return Err(RoboticsError::Drives(format!(
-                    "drive {i} (`{}`): position_min_deg must be below position_max_deg",
-                    dr.joint
-                )));
+                return Err(RoboticsError::data(
+                    format!("drive {i} (`{}`)", dr.joint),
+                    "position_min_deg must be below position_max_deg",
+                ));
             }
         }
         Ok(d)
@@ -77,10 +77,10 @@ impl Drives {
         chain.check_len("drives", self.drive.len())?;
         for (d, j) in self.drive.iter().zip(&chain.joints) {
             if d.joint != j.name {
-                return Err(RoboticsError::Drives(format!(
-                    "drive `{}` does not match joint `{}`",
-                    d.joint, j.name
-                )));
+                return Err(RoboticsError::data(
+                    format!("drive `{}` (at joint `{}`)", d.joint, j.name),
+                    "does not match the chain's joint; list the drives in joint order",
+                ));
             }
         }
         Ok(())
@@ -237,9 +237,11 @@ impl Drives {
     ) -> Result<Vec<Expr>, RoboticsError> {
         chain.check_len("qddd", qddd.len())?;
         if let Some(x) = q.iter().chain(qd).chain(qdd).find(|x| !x.is_symbol()) {
-            return Err(RoboticsError::InvalidModel(format!(
-                "scaled_torque_rate_expr needs symbols for q, qd, qdd, got `{x}`"
-            )));
+            return Err(RoboticsError::setting(
+                "scaled_torque_rate_expr's q, qd, qdd",
+                "symbols",
+                format!("`{x}`"),
+            ));
         }
         let tau = self.scaled_motor_torque(chain, q, qd, qdd)?;
         let wrt: Vec<Expr> = q.iter().chain(qd).chain(qdd).cloned().collect();

@@ -5,7 +5,10 @@
 pub enum RoboticsError {
     /// The URDF text could not be parsed.
     #[error("URDF parse error: {0}")]
-    Urdf(String),
+    Urdf(#[from] urdf_rs::UrdfError),
+    /// The drive-data TOML could not be parsed.
+    #[error("drive data: {0}")]
+    DrivesToml(#[from] toml::de::Error),
     /// A link name that the model does not have.
     #[error("link `{0}` not found")]
     UnknownLink(String),
@@ -28,12 +31,27 @@ pub enum RoboticsError {
         /// Its URDF type.
         kind: String,
     },
-    /// Inconsistent model data.
-    #[error("invalid model: {0}")]
-    InvalidModel(String),
-    /// The drive-data TOML could not be read.
-    #[error("drive data: {0}")]
-    Drives(String),
+    /// Inconsistent robot data: a link, joint, drive or sphere and what is wrong with it.
+    #[error("{item}: {problem}")]
+    ModelData {
+        /// The link, joint, drive or sphere, by name.
+        item: String,
+        /// What is wrong with it.
+        problem: &'static str,
+    },
+    /// A setting or argument outside its domain.
+    #[error("{what} must be {expected}, got {got}")]
+    InvalidSetting {
+        /// The setting.
+        what: &'static str,
+        /// What is allowed.
+        expected: &'static str,
+        /// The value given.
+        got: String,
+    },
+    /// A wafer test case the thesis does not define.
+    #[error("wafer test case {0} does not exist; use 1 or 2")]
+    UnknownWaferCase(u8),
     /// A vector of the wrong length.
     #[error("{what} has length {got}, expected {expected}")]
     Dimension {
@@ -52,4 +70,62 @@ pub enum RoboticsError {
         /// Pivot value.
         value: f64,
     },
+    /// Inverse kinematics stopped making progress before reaching the target pose.
+    #[error("inverse kinematics stalled at pose error {error:.3e}; start closer to the target")]
+    IkStalled {
+        /// The remaining pose error.
+        error: f64,
+    },
+    /// Inverse kinematics used its iterations without reaching the target pose.
+    #[error("inverse kinematics did not converge in {iterations} iterations (pose error {error:.3e}); start closer to the target")]
+    IkMaxIterations {
+        /// The iteration limit.
+        iterations: usize,
+        /// The remaining pose error.
+        error: f64,
+    },
+    /// The simulator's adaptive Runge–Kutta step failed (step size underflow).
+    #[error("integration failed at t = {t} s; loosen the tolerances or shorten the sample")]
+    Integration {
+        /// Time of the failed step (s).
+        t: f64,
+    },
+    /// The path-velocity-decomposition baseline found no admissible S-curve.
+    #[error("PVD baseline: {0}")]
+    NoBaseline(&'static str),
+    /// The path-velocity-decomposition baseline found no collision-free via path.
+    #[error("PVD baseline: no collision-free via path found (clearance {clearance:.4} m)")]
+    NoClearPath {
+        /// The best path's smallest clearance (m).
+        clearance: f64,
+    },
+    /// A symbolic NLP (the SI shaper design) could not be built.
+    #[error("SI design NLP: {0}")]
+    SymbolicNlp(#[from] ocp_nlp::SymbolicNlpError),
+    /// The SI shaper design NLP failed.
+    #[error("SI design NLP: {0}")]
+    Nlp(#[from] ocp_nlp::NlpError),
+}
+
+impl RoboticsError {
+    /// [`RoboticsError::ModelData`] of `item` (a link, joint, drive or sphere, named).
+    pub fn data(item: impl Into<String>, problem: &'static str) -> Self {
+        RoboticsError::ModelData {
+            item: item.into(),
+            problem,
+        }
+    }
+
+    /// [`RoboticsError::InvalidSetting`]: `what` must be `expected`, got `got`.
+    pub fn setting(
+        what: &'static str,
+        expected: &'static str,
+        got: impl std::fmt::Display,
+    ) -> Self {
+        RoboticsError::InvalidSetting {
+            what,
+            expected,
+            got: got.to_string(),
+        }
+    }
 }

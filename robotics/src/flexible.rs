@@ -87,10 +87,11 @@ impl SCurve {
     pub fn new(length: f64, v_max: f64, a_max: f64, jerk: f64) -> Result<SCurve, RoboticsError> {
         let all = [length, v_max, a_max, jerk];
         if !all.iter().all(|x| x.is_finite() && *x > 0.0) {
-            return Err(RoboticsError::InvalidModel(format!(
-                "S-curve needs positive finite length, v_max, a_max, jerk: {length}, {v_max}, \
-                 {a_max}, {jerk}"
-            )));
+            return Err(RoboticsError::setting(
+                "S-curve length, v_max, a_max, jerk",
+                "positive and finite",
+                format!("{length}, {v_max}, {a_max}, {jerk}"),
+            ));
         }
         // Ramp times for a cruise speed v: jerk time tj, constant-acceleration time ta.
         let ramps = |v: f64| {
@@ -276,9 +277,11 @@ impl JointTable {
         t_end: f64,
     ) -> Result<JointTable, RoboticsError> {
         if !(dt > 0.0 && t_end > 0.0) {
-            return Err(RoboticsError::InvalidModel(format!(
-                "tabulation needs dt > 0 and t_end > 0, got {dt}, {t_end}"
-            )));
+            return Err(RoboticsError::setting(
+                "tabulation dt and t_end",
+                "> 0",
+                format!("{dt}, {t_end}"),
+            ));
         }
         let n = (t_end / dt).ceil() as usize + 1;
         let mut states = Vec::with_capacity(n);
@@ -288,6 +291,21 @@ impl JointTable {
             guess = st.0;
             states.push(st);
         }
+        Ok(JointTable { dt, states })
+    }
+
+    /// Tabulates a joint motion `f(t) = (q, q̇, q̈)` every `dt` over `[0, t_end]` (the last
+    /// sample at `t_end` itself), e.g. an optimised motion from its interpolants.
+    pub fn sample(
+        t_end: f64,
+        dt: f64,
+        f: impl Fn(f64) -> JointState,
+    ) -> Result<JointTable, RoboticsError> {
+        if dt.is_nan() || dt <= 0.0 {
+            return Err(RoboticsError::setting("sampling interval", "> 0", dt));
+        }
+        let n = (t_end / dt).round() as usize + 1;
+        let states = (0..n).map(|k| f((k as f64 * dt).min(t_end))).collect();
         Ok(JointTable { dt, states })
     }
 
@@ -459,9 +477,11 @@ pub fn simulate(
     s: &SimSettings,
 ) -> Result<SimResult, RoboticsError> {
     if !(s.sample > 0.0 && s.after >= 0.0 && s.rtol > 0.0 && s.atol > 0.0 && motion_time >= 0.0) {
-        return Err(RoboticsError::InvalidModel(format!(
-            "simulation settings must be positive: {s:?}, motion time {motion_time}"
-        )));
+        return Err(RoboticsError::setting(
+            "simulation settings and motion time",
+            "positive",
+            format!("{s:?}, {motion_time}"),
+        ));
     }
     let t_end = motion_time + s.after;
     let n = (t_end / s.sample).ceil() as usize + 1;
@@ -510,9 +530,9 @@ pub fn simulate(
         }
         if k + 1 < n {
             let Some((xn, steps)) = rk45(&mut rhs, t, t + s.sample, &x, s.rtol, s.atol) else {
-                return Err(err.take().unwrap_or_else(|| {
-                    RoboticsError::InvalidModel(format!("integration failed at t = {t}"))
-                }));
+                return Err(err
+                    .take()
+                    .unwrap_or_else(|| RoboticsError::Integration { t }));
             };
             x = xn;
             out.steps += steps;

@@ -140,18 +140,15 @@ pub fn inverse_kinematics(
             }
             lambda *= 10.0;
             if lambda > 1e6 {
-                return Err(RoboticsError::InvalidModel(format!(
-                    "inverse kinematics stalled at pose error {:.3e}",
-                    norm(&e)
-                )));
+                return Err(RoboticsError::IkStalled { error: norm(&e) });
             }
         }
     }
     if norm(&e) < tol {
         return Ok(q);
     }
-    Err(RoboticsError::InvalidModel(format!(
-        "inverse kinematics did not converge in {max_iter} iterations (pose error {:.3e})",
-        norm(&e)
-    )))
+    Err(RoboticsError::IkMaxIterations {
+        iterations: max_iter,
+        error: norm(&e),
+    })
 }

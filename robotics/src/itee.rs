@@ -19,7 +19,7 @@ use ocp_core::{Guess, Ocp};
 use serde::{Deserialize, Serialize};
 
 use crate::error::RoboticsError;
-use crate::flexible::{tool_inputs, JointTable, Payload, SimResult};
+use crate::flexible::{tool_inputs, JointTable, LineMotion, Payload, SCurve, SimResult};
 use crate::models::{m16ib20, m16ib20_drives};
 
 /// Settings of the ITEE problem.
@@ -130,17 +130,22 @@ pub fn itee_ocp(
     sims: &[SimResult],
 ) -> Result<IteeOcp, RoboticsError> {
     if s.payloads.is_empty() || sims.len() != s.payloads.len() || s.tf.is_nan() || s.tf <= 0.0 {
-        return Err(RoboticsError::InvalidModel(format!(
-            "ITEE needs >= 1 payload with one simulation each and tf > 0, got {} payloads, {} \
-             simulations, tf {}",
-            s.payloads.len(),
-            sims.len(),
-            s.tf
-        )));
+        return Err(RoboticsError::setting(
+            "ITEE payloads, simulations and tf",
+            ">= 1 payload with one simulation each and tf > 0",
+            format!(
+                "{} payloads, {} simulations, tf {}",
+                s.payloads.len(),
+                sims.len(),
+                s.tf
+            ),
+        ));
     }
     if reference.states.len() < 2 {
-        return Err(RoboticsError::InvalidModel(
-            "ITEE needs a reference with at least two samples".into(),
+        return Err(RoboticsError::setting(
+            "ITEE reference samples",
+            "at least two",
+            reference.states.len(),
         ));
     }
     let chain = m16ib20()?;
@@ -337,31 +342,42 @@ pub fn tail_cost(p: &Payload, tf: f64) -> [f64; 3] {
     out
 }
 
-/// The joint motion `(q, q̇, q̈)` of a solution of [`itee_ocp`], sampled every `dt` (the
-/// solution's interpolant), for the simulator.
-pub fn joint_table(
-    sol: &ocp_transcribe::OcpSolution,
-    dt: f64,
-) -> Result<JointTable, RoboticsError> {
-    if dt.is_nan() || dt <= 0.0 {
-        return Err(RoboticsError::InvalidModel(format!(
-            "sampling interval {dt} must be > 0"
-        )));
+/// The Chapter 6 line, its S-curve (v_max 1 m/s, a_max 10 m/s², jerk 100 m/s³) and the
+/// reference in joint space every `dt`: the motion the ITEE problem starts from and the
+/// shapers filter.
+pub fn chapter6_reference(dt: f64) -> Result<(LineMotion, SCurve, JointTable), RoboticsError> {
+    let chain = m16ib20()?;
+    let line = LineMotion::chapter6(chain);
+    let sc = SCurve::new(line.length(), 1.0, 10.0, 100.0)?;
+    let table = JointTable::from_line(
+        &line,
+        |t| {
+            let s = sc.eval(t);
+            [s[0], s[1], s[2]]
+        },
+        dt,
+        sc.duration(),
+    )?;
+    Ok((line, sc, table))
+}
+
+/// The payload frequencies of the robust ITEE variant, × the nominal 2.55 Hz. The nominal
+/// model is held at rest at `t_f`; the others pay their ITEE cost after `t_f` too
+/// ([`tail_cost`], weight [`ROBUST_TAIL_WEIGHT`]); each model's `r̈₁` has a
+/// collocation-defect control bounded by [`ROBUST_DEFECT_BOUND`] (see
+/// [`IteeSettings::defect_bound`]).
+pub const ROBUST_RATIOS: [f64; 5] = [0.8, 0.9, 1.0, 1.1, 1.2];
+/// Weight of the off-nominal models' cost after `t_f` (the residual vibration is the point of
+/// the robust variant; measured at N+1 = 15: weights 1 to 100 give the same motion).
+pub const ROBUST_TAIL_WEIGHT: f64 = 100.0;
+/// Bound on the collocation-defect controls (m/s², 1e-4 of the peak acceleration).
+pub const ROBUST_DEFECT_BOUND: f64 = 1e-3;
+
+/// The robust ITEE settings over `tf`.
+pub fn robust_settings(tf: f64) -> IteeSettings {
+    IteeSettings {
+        tail_weight: ROBUST_TAIL_WEIGHT,
+        defect_bound: ROBUST_DEFECT_BOUND,
+        ..IteeSettings::robust(Payload::default(), tf, &ROBUST_RATIOS)
     }
-    let n = (sol.tf / dt).round() as usize + 1;
-    let mut states = Vec::with_capacity(n);
-    for k in 0..n {
-        let t = (k as f64 * dt).min(sol.tf);
-        let mut st = ([0.0; 6], [0.0; 6], [0.0; 6]);
-        for i in 0..6 {
-            for (name, slot) in [("q", &mut st.0), ("qd", &mut st.1), ("qdd", &mut st.2)] {
-                let var = format!("{name}{}", i + 1);
-                slot[i] = sol.value(&var, t).ok_or_else(|| {
-                    RoboticsError::InvalidModel(format!("the solution has no trajectory `{var}`"))
-                })?;
-            }
-        }
-        states.push(st);
-    }
-    Ok(JointTable { dt, states })
 }

@@ -37,8 +37,6 @@ pub mod scalar;
 pub mod shaping;
 pub mod sixaxis;
 pub mod spatial;
-pub mod table53;
-pub mod thesis_ch6;
 pub mod urdf;
 pub mod wafer;
 

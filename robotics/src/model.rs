@@ -271,10 +271,10 @@ impl Chain {
         let mut prev_after = Transform::identity();
         for (i, row) in rows.iter().enumerate() {
             if row.sign != 1.0 && row.sign != -1.0 {
-                return Err(RoboticsError::InvalidModel(format!(
-                    "DH row {i}: sign must be +1 or -1, got {}",
-                    row.sign
-                )));
+                return Err(RoboticsError::data(
+                    format!("DH row {i}"),
+                    "sign must be +1 or -1",
+                ));
             }
             let (before, after) = match row.kind {
                 JointKind::Revolute => (

@@ -30,8 +30,7 @@ pub fn m16ib20() -> Result<Chain, RoboticsError> {
 
 /// The same robot without the payload.
 pub fn m16ib20_without_payload() -> Result<Chain, RoboticsError> {
-    let mut robot =
-        urdf_rs::read_from_string(M16IB20_URDF).map_err(|e| RoboticsError::Urdf(e.to_string()))?;
+    let mut robot = urdf_rs::read_from_string(M16IB20_URDF)?;
     robot.links.retain(|l| l.name != "payload");
     robot.joints.retain(|j| j.child.link != "payload");
     Chain::from_urdf(&robot, "tool0")

@@ -329,7 +329,7 @@ pub fn wafer_baseline(q0: &[f64], qf: &[f64]) -> Result<Baseline, RoboticsError>
     let (n_search, n_final) = (120, 4000);
     let need = model.epsilon + 2e-3;
     let bang = SCurve::new([0.25, 0.0, 0.0, 0.25, 0.0])
-        .ok_or_else(|| RoboticsError::InvalidModel("bad default S-curve".into()))?;
+        .ok_or_else(|| RoboticsError::NoBaseline("the default S-curve shape is infeasible"))?;
     let cost = |b: &[f64], shape: &SCurve, n: usize| -> f64 {
         let path = ViaPath {
             q0: q0.to_vec(),
@@ -379,8 +379,9 @@ pub fn wafer_baseline(q0: &[f64], qf: &[f64]) -> Result<Baseline, RoboticsError>
             0.1,
             400,
         );
-        shape = shape_of(&p)
-            .ok_or_else(|| RoboticsError::InvalidModel("S-curve search failed".into()))?;
+        shape = shape_of(&p).ok_or_else(|| {
+            RoboticsError::NoBaseline("the S-curve search found no feasible shape")
+        })?;
     }
     let path = ViaPath {
         q0: q0.to_vec(),
@@ -389,9 +390,9 @@ pub fn wafer_baseline(q0: &[f64], qf: &[f64]) -> Result<Baseline, RoboticsError>
     };
     let min_clearance = path_clearance(&chain, &model, &path, n_final)?;
     if min_clearance < model.epsilon {
-        return Err(RoboticsError::InvalidModel(format!(
-            "no collision-free via path found (clearance {min_clearance:.4} m)"
-        )));
+        return Err(RoboticsError::NoClearPath {
+            clearance: min_clearance,
+        });
     }
     let tf = min_time(&chain, &path, &shape, &limits, n_final)?;
     let jerk_lower_bound = (0..3)

@@ -22,9 +22,11 @@ pub struct Shaper {
 
 fn check_mode(f_hz: f64, zeta: f64) -> Result<(), RoboticsError> {
     if !(f_hz > 0.0 && f_hz.is_finite() && (0.0..1.0).contains(&zeta)) {
-        return Err(RoboticsError::InvalidModel(format!(
-            "shaper needs a frequency > 0 and a damping ratio in [0, 1), got {f_hz} Hz and {zeta}"
-        )));
+        return Err(RoboticsError::setting(
+            "shaper frequency and damping ratio",
+            "> 0 and in [0, 1)",
+            format!("{f_hz} Hz and {zeta}"),
+        ));
     }
     Ok(())
 }
@@ -46,10 +48,11 @@ impl Shaper {
             && times.windows(2).all(|w| w[1] >= w[0])
             && (amplitudes.iter().sum::<f64>() - 1.0).abs() < 1e-2;
         if !ok {
-            return Err(RoboticsError::InvalidModel(format!(
-                "a shaper needs as many non-negative amplitudes summing to 1 as increasing times, \
-                 got {amplitudes:?} at {times:?}"
-            )));
+            return Err(RoboticsError::setting(
+                "shaper amplitudes and times",
+                "as many non-negative amplitudes summing to 1 as increasing times",
+                format!("{amplitudes:?} at {times:?}"),
+            ));
         }
         Ok(Shaper { amplitudes, times })
     }
@@ -82,9 +85,7 @@ impl Shaper {
     pub fn ei(f_hz: f64, zeta: f64, v_tol: f64) -> Result<Shaper, RoboticsError> {
         check_mode(f_hz, zeta)?;
         if !(0.0..0.5).contains(&v_tol) {
-            return Err(RoboticsError::InvalidModel(format!(
-                "EI tolerance must be in [0, 0.5), got {v_tol}"
-            )));
+            return Err(RoboticsError::setting("EI tolerance", "in [0, 0.5)", v_tol));
         }
         let (td, k) = damped(f_hz, zeta);
         // Residual at ω₀: K² V / (a₁ + a₂K + a₃K²) = v_tol, linear in V.
@@ -222,9 +223,11 @@ pub fn design_si(s: &SiSettings) -> Result<SiDesign, RoboticsError> {
     check_mode(s.f_hz, s.zeta)?;
     let n = s.impulses;
     if n < 2 || s.samples < 2 || !(s.band.0 > 0.0 && s.band.1 > s.band.0) || s.v0 <= 0.0 {
-        return Err(RoboticsError::InvalidModel(format!(
-            "SI design needs >= 2 impulses, >= 2 samples, a band 0 < lo < hi and V0 > 0, got {s:?}"
-        )));
+        return Err(RoboticsError::setting(
+            "SI design settings",
+            ">= 2 impulses, >= 2 samples, a band 0 < lo < hi and V0 > 0",
+            format!("{s:?}"),
+        ));
     }
     let (td, _) = damped(s.f_hz, s.zeta);
     let mut samples: Vec<f64> = (0..s.samples)
@@ -327,17 +330,11 @@ fn solve_si_round(
         xl[i] = 0.0;
         xu[i] = 10.0;
     }
-    let nlp_err = |e: ocp_nlp::SymbolicNlpError| RoboticsError::InvalidModel(e.to_string());
-    let mut nlp = SymbolicNlp::new(&x, &tn, &g)
-        .map_err(nlp_err)?
-        .with_bounds(&xl, &xu)
-        .map_err(nlp_err)?
-        .with_constraint_bounds(&gl, &gu)
-        .map_err(nlp_err)?
-        .with_start(x0)
-        .map_err(nlp_err)?;
-    let sol = ocp_nlp::solve(&mut nlp, opts)
-        .map_err(|e| RoboticsError::InvalidModel(format!("SI design NLP: {e}")))?;
+    let mut nlp = SymbolicNlp::new(&x, &tn, &g)?
+        .with_bounds(&xl, &xu)?
+        .with_constraint_bounds(&gl, &gu)?
+        .with_start(x0)?;
+    let sol = ocp_nlp::solve(&mut nlp, opts)?;
     Ok((sol.x, sol.stats.iterations, sol.status))
 }
 
@@ -423,9 +420,11 @@ pub fn shape_path(
     check_mode(f_hz, zeta)?;
     let tn = shaper.delay();
     if !(t_motion > tn && dt > 0.0 && t_end > 0.0) {
-        return Err(RoboticsError::InvalidModel(format!(
-            "shaping needs a motion longer than the shaper's delay ({t_motion} <= {tn} s), dt > 0"
-        )));
+        return Err(RoboticsError::setting(
+            "shaping's motion time (s) and dt",
+            "longer than the shaper's delay and > 0",
+            format!("{t_motion} (delay {tn}) and {dt}"),
+        ));
     }
     let ext = |t: f64| {
         if t <= 0.0 {

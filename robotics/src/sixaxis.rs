@@ -14,12 +14,11 @@
 //! self-collision and obstacle rows (5.41c)-(5.41e), and the scaled motor torque and torque
 //! rate within `torque_fraction` (0.8 in the thesis) of Table 5.2 (5.42a)-(5.42b), as rows
 //! divided by their Table 5.2 limits; rest to rest with zero acceleration (5.43);
-//! `t_f ∈ [0.2, 10]` s. The solver settings used with it are
-//! [`crate::table53::sixaxis_options`].
+//! `t_f ∈ [0.2, 10]` s. Solving it (settings, refinement, the grid of Table 5.3) is the
+//! `thesis` app's part.
 
 use ocp_ad::Expr;
 use ocp_core::{Guess, Ocp};
-use ocp_transcribe::OcpSolution;
 use serde::Serialize;
 
 use crate::error::RoboticsError;
@@ -174,16 +173,14 @@ impl SixAxisSettings {
     pub fn validate(&self) -> Result<(), RoboticsError> {
         let fraction_ok = self.torque_fraction > 0.0 && self.torque_fraction <= 1.0;
         if !((0.0..1.0).contains(&self.margin) && fraction_ok) {
-            return Err(RoboticsError::InvalidModel(format!(
-                "margin must be in [0, 1) and torque_fraction in (0, 1], got {} and {}",
-                self.margin, self.torque_fraction
-            )));
+            return Err(RoboticsError::setting(
+                "margin and torque_fraction",
+                "in [0, 1) and (0, 1]",
+                format!("{} and {}", self.margin, self.torque_fraction),
+            ));
         }
         if self.mu.is_nan() || self.mu < 0.0 {
-            return Err(RoboticsError::InvalidModel(format!(
-                "mu must be >= 0, got {}",
-                self.mu
-            )));
+            return Err(RoboticsError::setting("mu", ">= 0", self.mu));
         }
         Ok(())
     }
@@ -363,40 +360,6 @@ pub fn check_dense(
         c.min_clearance_m = c.min_clearance_m.min(cl.min());
     }
     Ok(c)
-}
-
-/// [`check_dense`] of a solution of [`sixaxis_ocp`] (its interpolants).
-pub fn check_solution(
-    s: &SixAxisSettings,
-    sol: &OcpSolution,
-    n: usize,
-) -> Result<SixAxisCheck, RoboticsError> {
-    for v in ["q", "qd", "qdd", "jerk"] {
-        for i in 1..=6 {
-            let name = format!("{v}{i}");
-            if sol.value(&name, 0.0).is_none() {
-                return Err(RoboticsError::InvalidModel(format!(
-                    "solution has no `{name}`"
-                )));
-            }
-        }
-    }
-    // The grid (with its differentiation matrix) once, not per sample and variable.
-    let grid = sol.grid();
-    let names: Vec<Vec<String>> = ["q", "qd", "qdd", "jerk"]
-        .iter()
-        .map(|v| (1..=6).map(|i| format!("{v}{i}")).collect())
-        .collect();
-    let f = |t: f64| -> [[f64; 6]; 4] {
-        let mut out = [[0.0; 6]; 4];
-        for (k, row) in names.iter().enumerate() {
-            for (i, name) in row.iter().enumerate() {
-                out[k][i] = sol.value_on(&grid, name, t).unwrap_or(f64::NAN);
-            }
-        }
-        out
-    };
-    check_dense(s, sol.tf, n, &f)
 }
 
 /// The thesis's own formulation (5.37)-(5.38), for cross-checking [`sixaxis_ocp`]: state

@@ -69,10 +69,10 @@ impl<'a> Builder<'a> {
                 continue;
             }
             if j.joint_type != urdf_rs::JointType::Fixed {
-                return Err(RoboticsError::InvalidModel(format!(
-                    "moving joint `{}` branches off the serial chain at link `{name}`",
-                    j.name
-                )));
+                return Err(RoboticsError::data(
+                    format!("moving joint `{}` (at link `{name}`)", j.name),
+                    "branches off the serial chain",
+                ));
             }
             let t = acc.compose(&pose(&j.origin));
             self.lump(&j.child.link, at, &t, None)?;
@@ -84,8 +84,7 @@ impl<'a> Builder<'a> {
 impl Chain {
     /// A serial chain from URDF text, from the root link to the link `tip`.
     pub fn from_urdf_str(xml: &str, tip: &str) -> Result<Chain, RoboticsError> {
-        let robot =
-            urdf_rs::read_from_string(xml).map_err(|e| RoboticsError::Urdf(e.to_string()))?;
+        let robot = urdf_rs::read_from_string(xml)?;
         Self::from_urdf(&robot, tip)
     }
 
@@ -95,10 +94,10 @@ impl Chain {
         let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
         for j in &robot.joints {
             if parent_joint.insert(j.child.link.as_str(), j).is_some() {
-                return Err(RoboticsError::InvalidModel(format!(
-                    "link `{}` has two parent joints",
-                    j.child.link
-                )));
+                return Err(RoboticsError::data(
+                    format!("link `{}`", j.child.link),
+                    "has two parent joints",
+                ));
             }
             children.entry(j.parent.link.as_str()).or_default().push(j);
         }
@@ -112,8 +111,9 @@ impl Chain {
         let mut cur = tip;
         while let Some(j) = parent_joint.get(cur) {
             if path.len() > robot.joints.len() {
-                return Err(RoboticsError::InvalidModel(
-                    "the joint graph has a cycle".into(),
+                return Err(RoboticsError::data(
+                    format!("joint `{}`", j.name),
+                    "closes a cycle in the joint graph",
                 ));
             }
             path.push(j);
@@ -163,10 +163,10 @@ impl Chain {
                     let a = j.axis.xyz.0;
                     let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
                     if n.is_nan() || n <= 0.0 {
-                        return Err(RoboticsError::InvalidModel(format!(
-                            "joint `{}` has a zero axis",
-                            j.name
-                        )));
+                        return Err(RoboticsError::data(
+                            format!("joint `{}`", j.name),
+                            "has a zero axis",
+                        ));
                     }
                     let continuous = j.joint_type == urdf_rs::JointType::Continuous;
                     let l = &j.limit;

@@ -9,7 +9,6 @@
 
 use ocp_ad::Expr;
 use ocp_core::{Guess, Ocp};
-use ocp_transcribe::{OcpSolution, SolverOptions};
 use serde::Serialize;
 
 use crate::error::RoboticsError;
@@ -18,40 +17,12 @@ use crate::models::{
     WAFER_PORT_LOWER, WAFER_PORT_RIGHT,
 };
 
-/// Options of the verified solve (the `thesis` command's default): check points until, on the
-/// dense samples, the joint rates and the wafer acceleration exceed their Table 5.1 limits by
-/// at most 1 % (the check allows 2 %: the margin covers the coarser sampling here), and
-/// the sphere constraints are violated by at most 1e-3 of squared distance (about 1 mm,
-/// inside the clearance ε = 5 mm). `refine = false`: the raw transcription.
-pub fn wafer_options(refine: bool) -> SolverOptions {
-    SolverOptions {
-        refine,
-        tolerance: 1e-3,
-        // The rates are scaled by their limits.
-        bound_tolerance: 0.01,
-        path_tolerances: vec![(
-            "wafer acceleration".to_string(),
-            0.01 * WAFER_LIMITS.wafer_acceleration,
-        )],
-        // Rounds at NLP tolerance 1e-4, the verified one polished at 1e-8 (measured, best of
-        // 5: case 1 63 -> 53 ms, 52 -> 41 iterations; case 2 121 -> 81 ms, 80 -> 50).
-        round_tol: 1e-4,
-        // The jerk is bang-bang: once its bound is violated between knots, check it at the
-        // lesser overshoots too (measured, instructions of the verified solve: case 2 -27 %,
-        // 50 -> 38 iterations; case 1 -2 %).
-        bound_peak_fraction: 0.25,
-        ..Default::default()
-    }
-}
-
 /// The thesis's test cases: 1 to the right port, 2 to the left, both from the lower port.
 pub fn wafer_case(case: u8) -> Result<([f64; 3], [f64; 3]), RoboticsError> {
     match case {
         1 => Ok((WAFER_PORT_LOWER, WAFER_PORT_RIGHT)),
         2 => Ok((WAFER_PORT_LOWER, WAFER_PORT_LEFT)),
-        _ => Err(RoboticsError::InvalidModel(format!(
-            "wafer test case {case} does not exist (1 or 2)"
-        ))),
+        _ => Err(RoboticsError::UnknownWaferCase(case)),
     }
 }
 
@@ -74,9 +45,7 @@ pub struct WaferOcp {
 /// of Table 5.1 (the thesis's remedy for violations between knots).
 pub fn wafer_ocp(q0: [f64; 3], qf: [f64; 3], margin: f64) -> Result<WaferOcp, RoboticsError> {
     if !(0.0..1.0).contains(&margin) {
-        return Err(RoboticsError::InvalidModel(format!(
-            "margin must be in [0, 1), got {margin}"
-        )));
+        return Err(RoboticsError::setting("margin", "in [0, 1)", margin));
     }
     let scale = 1.0 - margin;
     let lim = WAFER_LIMITS;
@@ -218,28 +187,4 @@ pub fn check_dense(
         c.wafer_acceleration.push([a.x, a.y]);
     }
     Ok(c)
-}
-
-/// [`check_dense`] of a solution of [`wafer_ocp`] (its interpolants).
-pub fn check_solution(sol: &OcpSolution, n: usize) -> Result<DenseCheck, RoboticsError> {
-    let get = |name: String, t: f64| -> Result<f64, RoboticsError> {
-        sol.value(&name, t)
-            .ok_or_else(|| RoboticsError::InvalidModel(format!("solution has no `{name}`")))
-    };
-    // Probe once so that a wrong solution is an error, not a panic inside the closure.
-    for v in ["q", "qd", "qdd", "jerk"] {
-        for i in 1..=3 {
-            get(format!("{v}{i}"), 0.0)?;
-        }
-    }
-    let f = |t: f64| -> [[f64; 3]; 4] {
-        let mut out = [[0.0; 3]; 4];
-        for (k, v) in ["q", "qd", "qdd", "jerk"].iter().enumerate() {
-            for i in 0..3 {
-                out[k][i] = sol.value(&format!("{v}{}", i + 1), t).unwrap_or(f64::NAN);
-            }
-        }
-        out
-    };
-    check_dense(sol.tf, n, &f)
 }

@@ -153,26 +153,3 @@ fn path_shaping_modes_suppress_the_oscillator_and_keep_their_motion_times() {
         assert!((p.at(t_end + 1e-3) - 1.0).abs() < 1e-3 && (p.at(2.9) - 1.0).abs() < 1e-3);
     }
 }
-
-#[test]
-fn shapers_report_has_the_issue_fields() {
-    let r = robotics::thesis_ch6::run_shapers().unwrap();
-    let j = serde_json::to_value(&r).unwrap();
-    for k in ["si", "thesis_si"] {
-        for f in ["amplitudes", "times", "max_residual_in_band"] {
-            assert!(j[k][f].is_array() || j[k][f].is_number(), "{k}.{f}");
-        }
-    }
-    for f in [
-        "shaper",
-        "delay_s",
-        "motion_length_s",
-        "alpha",
-        "alpha_prime",
-    ] {
-        assert!(!j["ztd"][f].is_null(), "ztd.{f}");
-    }
-    assert_eq!(r.sensitivity.len(), 4);
-    assert!(r.si.max_residual_in_band <= 0.15 + 1e-6);
-    assert!(r.thesis_si.max_residual_in_band > r.si.max_residual_in_band);
-}

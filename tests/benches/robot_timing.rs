@@ -12,11 +12,13 @@ use std::time::Instant;
 use ocp_core::Ocp;
 use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
 use robotics::flexible::Payload;
+use robotics::itee::chapter6_reference;
 use robotics::itee::IteeSettings;
 use robotics::sixaxis::{sixaxis_middle, sixaxis_ocp, Init, SixAxisSettings};
-use robotics::table53::sixaxis_options;
-use robotics::thesis_ch6::{chapter6_reference, solve_itee};
-use robotics::wafer::{wafer_case, wafer_ocp, wafer_options};
+use robotics::wafer::{wafer_case, wafer_ocp};
+use thesis::ch6::solve_itee;
+use thesis::sixaxis::sixaxis_options;
+use thesis::wafer::wafer_options;
 
 /// Best of `reps` end-to-end solves (model construction included) and the last solution.
 fn time(

@@ -7,7 +7,8 @@ use ocp_ad::{Expr, Function};
 use ocp_core::Ocp;
 use ocp_nlp::NlpProblem;
 use ocp_transcribe::{first_round, symbolic_nlp_for, NlpDag, SolverOptions, Transcription};
-use robotics::wafer::{wafer_case, wafer_ocp, wafer_options};
+use robotics::wafer::{wafer_case, wafer_ocp};
+use thesis::wafer::wafer_options;
 
 fn close(a: f64, b: f64, what: &str) {
     assert!(

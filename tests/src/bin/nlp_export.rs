@@ -31,13 +31,15 @@ use ocp_transcribe::{
     Transcription,
 };
 use robotics::flexible::{simulate, Payload, SimSettings};
+use robotics::itee::chapter6_reference;
 use robotics::itee::{itee_ocp, IteeSettings};
 use robotics::models::m16ib20;
 use robotics::sixaxis::{sixaxis_middle, sixaxis_ocp, Init, SixAxisSettings};
-use robotics::table53::sixaxis_options;
-use robotics::thesis_ch6::{chapter6_reference, itee_options};
-use robotics::wafer::{wafer_case, wafer_ocp, wafer_options};
+use robotics::wafer::{wafer_case, wafer_ocp};
 use serde_json::json;
+use thesis::ch6::itee_options;
+use thesis::sixaxis::sixaxis_options;
+use thesis::wafer::wafer_options;
 
 /// The problem's OCP, knots and solver options (`refine` selects the verified solve's).
 fn problem(name: &str, refine: bool) -> Result<(Ocp, usize, SolverOptions), String> {

@@ -1,15 +1,24 @@
-//! Reports of Chapters 3, 4 and 6 for the `thesis` command: the shaper checks and sensitivity
-//! curves (`thesis shapers`), and the simulated comparison of the shaping methods on the
-//! Chapter 6 line with its robustness study.
+//! `thesis shapers` and `thesis itee`, Chapters 3, 4 and 6: the shaper checks and sensitivity
+//! curves, the ITEE problem (nominal and robust) solved with check points, and the simulated
+//! comparison of the shaping methods on the Chapter 6 line with its robustness study.
 
-use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::Path;
 
-use crate::error::RoboticsError;
-use crate::flexible::{simulate, JointTable, LineMotion, Payload, SCurve, SimResult, SimSettings};
-use crate::models::m16ib20;
-use crate::shaping::{
+use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
+use robotics::flexible::{simulate, JointTable, Payload, SCurve, SimResult, SimSettings};
+use robotics::itee::{chapter6_reference, itee_ocp, robust_settings, IteeSettings, ROBUST_RATIOS};
+use robotics::models::m16ib20;
+use robotics::shaping::{
     compensate, design_si, recover_motion_length, ztd_scales, Shaper, SiSettings,
 };
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
+use crate::files::{create_dir, write_text};
+use crate::motion::joint_motion;
+use crate::sixaxis::max6;
+use crate::svg::{line_plot, Series};
 
 /// A shaper with its dense in-band residual.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,7 +71,7 @@ pub struct ShapersReport {
 }
 
 /// Runs the two checks and the sensitivity curves.
-pub fn run_shapers() -> Result<ShapersReport, RoboticsError> {
+pub fn run_shapers() -> Result<ShapersReport> {
     let s = SiSettings::default();
     let d = design_si(&s)?;
     let dense = 20001;
@@ -120,24 +129,21 @@ pub struct LimitRatios {
 }
 
 /// [`LimitRatios`] of `table` sampled every millisecond over `[0, t_end]`.
-pub fn limit_ratios(table: &JointTable, t_end: f64) -> Result<LimitRatios, RoboticsError> {
+pub fn limit_ratios(table: &JointTable, t_end: f64) -> Result<LimitRatios> {
     limit_ratios_of(&|t| table.with_jerk(t), t_end)
 }
 
 /// [`LimitRatios`] of a motion `t -> (q, q̇, q̈, q⃛)` sampled every millisecond over
 /// `[0, t_end]`.
-pub fn limit_ratios_of(
-    motion: &dyn Fn(f64) -> [[f64; 6]; 4],
-    t_end: f64,
-) -> Result<LimitRatios, RoboticsError> {
+pub fn limit_ratios_of(motion: &dyn Fn(f64) -> [[f64; 6]; 4], t_end: f64) -> Result<LimitRatios> {
     // The 6-axis problem's dense check against the full Table 5.2 limits.
-    let full_limits = crate::sixaxis::SixAxisSettings {
+    let full_limits = robotics::sixaxis::SixAxisSettings {
         torque_fraction: 1.0,
         margin: 0.0,
         ..Default::default()
     };
     let n = (t_end / 1e-3).ceil().max(1.0) as usize;
-    let check = crate::sixaxis::check_dense(&full_limits, t_end, n, motion)?;
+    let check = robotics::sixaxis::check_dense(&full_limits, t_end, n, motion)?;
     let mut c = LimitRatios {
         joint_velocity_ratio: check.joint_velocity_ratio,
         motor_torque_ratio: check.motor_torque_ratio,
@@ -178,7 +184,7 @@ pub struct MethodResult {
 }
 
 impl MethodResult {
-    fn of(run: &MethodRun) -> Result<MethodResult, RoboticsError> {
+    fn of(run: &MethodRun) -> Result<MethodResult> {
         let sim = &run.sim;
         let dt = sim.t.get(1).copied().unwrap_or(1.0) - sim.t.first().copied().unwrap_or(0.0);
         Ok(MethodResult {
@@ -195,6 +201,16 @@ impl MethodResult {
             limits: run.limits.clone(),
         })
     }
+}
+
+/// The joint motion `(q, q̇, q̈)` of a solution of [`itee_ocp`], tabulated every `dt` from its
+/// interpolants, for the simulator.
+pub fn joint_table(sol: &OcpSolution, dt: f64) -> Result<JointTable> {
+    let motion = joint_motion::<6>(sol, None)?;
+    Ok(JointTable::sample(sol.tf, dt, |t| {
+        let [q, qd, qdd, _] = motion(t);
+        (q, qd, qdd)
+    })?)
 }
 
 /// Residual tip acceleration of one method against the true payload frequency.
@@ -236,28 +252,16 @@ pub struct MethodRun {
 
 impl MethodRun {
     /// Simulates `table` on the nominal payload.
-    pub fn new(name: &str, table: JointTable, motion_time: f64) -> Result<Self, RoboticsError> {
+    pub fn new(name: &str, table: JointTable, motion_time: f64) -> Result<Self> {
         let limits = limit_ratios(&table, motion_time)?;
         Self::with_limits(name, table, motion_time, limits)
     }
 
     /// An ITEE solution: simulated from its table every 5 ms, its limits checked on its own
     /// interpolants (the table's jerk is a resampling, ~0.2% off at the peaks).
-    pub fn of_solution(
-        name: &str,
-        sol: &ocp_transcribe::OcpSolution,
-    ) -> Result<Self, RoboticsError> {
-        let table = crate::itee::joint_table(sol, 0.005)?;
-        let motion = |t: f64| {
-            let mut out = [[0.0; 6]; 4];
-            for (k, v) in ["q", "qd", "qdd", "jerk"].iter().enumerate() {
-                for (i, o) in out[k].iter_mut().enumerate() {
-                    *o = sol.value(&format!("{v}{}", i + 1), t).unwrap_or(f64::NAN);
-                }
-            }
-            out
-        };
-        let limits = limit_ratios_of(&motion, sol.tf)?;
+    pub fn of_solution(name: &str, sol: &OcpSolution) -> Result<Self> {
+        let table = joint_table(sol, 0.005)?;
+        let limits = limit_ratios_of(&joint_motion::<6>(sol, None)?, sol.tf)?;
         Self::with_limits(name, table, sol.tf, limits)
     }
 
@@ -266,7 +270,7 @@ impl MethodRun {
         table: JointTable,
         motion_time: f64,
         limits: LimitRatios,
-    ) -> Result<Self, RoboticsError> {
+    ) -> Result<Self> {
         let chain = m16ib20()?;
         let sim = simulate(
             &chain,
@@ -285,7 +289,7 @@ impl MethodRun {
     }
 
     /// Residual tip acceleration with the payload's true frequency `ratios × 2.55 Hz`.
-    pub fn robustness(&self, ratios: &[f64]) -> Result<Robustness, RoboticsError> {
+    pub fn robustness(&self, ratios: &[f64]) -> Result<Robustness> {
         let chain = m16ib20()?;
         let nominal = Payload::default();
         let mut res = Vec::with_capacity(ratios.len());
@@ -326,7 +330,7 @@ pub struct ShapingComparison {
 type Command = (String, f64, Vec<[f64; 3]>);
 
 /// The commands of the four methods.
-fn commands(sc: &SCurve, payload: &Payload, dt: f64) -> Result<Vec<Command>, RoboticsError> {
+fn commands(sc: &SCurve, payload: &Payload, dt: f64) -> Result<Vec<Command>> {
     let tf = sc.duration();
     let zvd = Shaper::zvd(payload.f_hz, payload.zeta)?;
     let t_end = tf + zvd.delay();
@@ -364,27 +368,9 @@ fn commands(sc: &SCurve, payload: &Payload, dt: f64) -> Result<Vec<Command>, Rob
     ])
 }
 
-/// The Chapter 6 line, its S-curve (v_max 1 m/s, a_max 10 m/s², jerk 100 m/s³) and the
-/// reference in joint space every `dt`.
-pub fn chapter6_reference(dt: f64) -> Result<(LineMotion, SCurve, JointTable), RoboticsError> {
-    let chain = m16ib20()?;
-    let line = LineMotion::chapter6(chain);
-    let sc = SCurve::new(line.length(), 1.0, 10.0, 100.0)?;
-    let table = JointTable::from_line(
-        &line,
-        |t| {
-            let s = sc.eval(t);
-            [s[0], s[1], s[2]]
-        },
-        dt,
-        sc.duration(),
-    )?;
-    Ok((line, sc, table))
-}
-
 /// The joint commands of the shaping methods on the Chapter 6 line (the shapers designed for
 /// 2.55 Hz), simulated on the nominal payload.
-pub fn shaping_runs() -> Result<Vec<MethodRun>, RoboticsError> {
+pub fn shaping_runs() -> Result<Vec<MethodRun>> {
     let (line, sc, _) = chapter6_reference(0.01)?;
     let payload = Payload::default();
     let dt = 0.005;
@@ -403,7 +389,7 @@ pub fn shaping_runs() -> Result<Vec<MethodRun>, RoboticsError> {
 
 /// Simulates the shaping methods on the Chapter 6 line, nominal and against the true
 /// frequency `ratios × 2.55 Hz` (the shapers designed for 2.55 Hz).
-pub fn run_shaping_comparison(ratios: &[f64]) -> Result<ShapingComparison, RoboticsError> {
+pub fn run_shaping_comparison(ratios: &[f64]) -> Result<ShapingComparison> {
     let runs = shaping_runs()?;
     Ok(ShapingComparison {
         tf: runs[0].motion_time,
@@ -449,30 +435,10 @@ pub struct IteeReport {
     pub robustness: Vec<Robustness>,
 }
 
-/// The payload frequencies of the robust ITEE variant, × the nominal 2.55 Hz. The nominal
-/// model is held at rest at `t_f`; the others pay their ITEE cost after `t_f` too
-/// ([`crate::itee::tail_cost`], weight [`ROBUST_TAIL_WEIGHT`]); each model's `r̈₁` has a
-/// collocation-defect control bounded by [`ROBUST_DEFECT_BOUND`] (see
-/// [`crate::itee::IteeSettings::defect_bound`]).
-pub const ROBUST_RATIOS: [f64; 5] = [0.8, 0.9, 1.0, 1.1, 1.2];
-/// Weight of the off-nominal models' cost after `t_f` (the residual vibration is the point of
-/// the robust variant; measured at N+1 = 15: weights 1 to 100 give the same motion).
-pub const ROBUST_TAIL_WEIGHT: f64 = 100.0;
-/// Bound on the collocation-defect controls (m/s², 1e-4 of the peak acceleration).
-pub const ROBUST_DEFECT_BOUND: f64 = 1e-3;
 /// Default knots of the robust variant: at the thesis's N+1 = 15 the motion has too little
 /// freedom for five payload models (worst residual over ±20% 6.2 m/s², measured); at 20 it is
 /// 0.7 m/s².
 pub const ROBUST_KNOTS: usize = 20;
-
-/// The robust ITEE settings over `tf`.
-pub fn robust_settings(tf: f64) -> crate::itee::IteeSettings {
-    crate::itee::IteeSettings {
-        tail_weight: ROBUST_TAIL_WEIGHT,
-        defect_bound: ROBUST_DEFECT_BOUND,
-        ..crate::itee::IteeSettings::robust(Payload::default(), tf, &ROBUST_RATIOS)
-    }
-}
 
 /// The true payload frequencies of the robustness study, × the model's 2.55 Hz.
 pub const STUDY_RATIOS: [f64; 9] = [0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.15, 1.2];
@@ -495,7 +461,7 @@ pub struct SolveSummary {
 }
 
 impl SolveSummary {
-    fn of(sol: &ocp_transcribe::OcpSolution) -> SolveSummary {
+    fn of(sol: &OcpSolution) -> SolveSummary {
         SolveSummary {
             status: format!("{:?}", sol.status),
             objective: sol.objective,
@@ -515,9 +481,9 @@ pub struct IteeRun {
     /// Each method's command and nominal simulation, in the order of `report.methods`.
     pub runs: Vec<MethodRun>,
     /// The ITEE solution.
-    pub sol: ocp_transcribe::OcpSolution,
+    pub sol: OcpSolution,
     /// The robust ITEE solution.
-    pub robust_sol: ocp_transcribe::OcpSolution,
+    pub robust_sol: OcpSolution,
 }
 
 /// NLP tolerance of the nominal ITEE problem, on the objective scaled by
@@ -534,8 +500,8 @@ pub const ITEE_OBJ_SCALING: f64 = 1000.0;
 
 /// Solver options of the nominal ITEE problem: check points only (the thesis's N+1 = 15 is
 /// the problem), NLP tolerance [`ITEE_NLP_TOL`] on the cost scaled by [`ITEE_OBJ_SCALING`].
-pub fn itee_options() -> ocp_transcribe::SolverOptions {
-    ocp_transcribe::SolverOptions {
+pub fn itee_options() -> SolverOptions {
+    SolverOptions {
         refine: true,
         tolerance: 1e-3,
         nlp: {
@@ -559,7 +525,7 @@ pub fn itee_options() -> ocp_transcribe::SolverOptions {
 }
 
 /// [`itee_options`] with the NLP tolerance `tol` (the dense verification stays at 1e-3).
-pub fn itee_options_tol(tol: f64) -> ocp_transcribe::SolverOptions {
+pub fn itee_options_tol(tol: f64) -> SolverOptions {
     let mut o = itee_options();
     o.nlp.tol = tol;
     o.nlp.acceptable_tol = ocp_nlp::Options::default().acceptable_tol.max(tol);
@@ -569,8 +535,8 @@ pub fn itee_options_tol(tol: f64) -> ocp_transcribe::SolverOptions {
 /// Solver options of the robust ITEE problem (the cost unscaled: J ~ 0.25 with the tail
 /// costs; mesh refinement allowed), NLP tolerance [`ROBUST_NLP_TOL`], dense verification
 /// [`ROBUST_DENSE_FACTOR`] samples per knot.
-pub fn robust_options() -> ocp_transcribe::SolverOptions {
-    ocp_transcribe::SolverOptions {
+pub fn robust_options() -> SolverOptions {
+    SolverOptions {
         refine: true,
         tolerance: 1e-3,
         nlp: ocp_nlp::Options {
@@ -597,22 +563,17 @@ pub const ROBUST_NLP_TOL: f64 = 1e-4;
 
 /// Solves the ITEE problem `s` at `knots` points from the reference (its deformation guess
 /// from the reference simulated on each payload model).
-pub fn solve_itee(
-    s: &crate::itee::IteeSettings,
-    reference: &JointTable,
-    knots: usize,
-) -> Result<ocp_transcribe::OcpSolution, RoboticsError> {
+pub fn solve_itee(s: &IteeSettings, reference: &JointTable, knots: usize) -> Result<OcpSolution> {
     solve_itee_with(s, reference, knots, &itee_options())
 }
 
 /// [`solve_itee`] with other solver options.
 pub fn solve_itee_with(
-    s: &crate::itee::IteeSettings,
+    s: &IteeSettings,
     reference: &JointTable,
     knots: usize,
-    opts: &ocp_transcribe::SolverOptions,
-) -> Result<ocp_transcribe::OcpSolution, RoboticsError> {
-    use ocp_transcribe::{Solve, Transcription};
+    opts: &SolverOptions,
+) -> Result<OcpSolution> {
     let chain = m16ib20()?;
     let settings = SimSettings::default();
     let sims = s
@@ -620,27 +581,22 @@ pub fn solve_itee_with(
         .iter()
         .map(|p| simulate(&chain, p, |t| reference.at(t), s.tf, &settings))
         .collect::<Result<Vec<_>, _>>()?;
-    let w = crate::itee::itee_ocp(s, reference, &sims)?;
-    w.ocp
-        .solve(&Transcription::chebyshev_lobatto(knots), opts)
-        .map_err(|e| RoboticsError::InvalidModel(format!("ITEE solve: {e}")))
+    let w = itee_ocp(s, reference, &sims)?;
+    Ok(w.ocp
+        .solve(&Transcription::chebyshev_lobatto(knots), opts)?)
 }
 
 /// Solves the nominal ITEE problem at `knots` points and the robust one at `robust_knots`,
 /// and simulates them with the shapers.
-pub fn run_itee(knots: usize, robust_knots: usize) -> Result<IteeRun, RoboticsError> {
+pub fn run_itee(knots: usize, robust_knots: usize) -> Result<IteeRun> {
     run_itee_with(knots, robust_knots, &itee_options())
 }
 
 /// [`run_itee`] with the nominal problem's solver options `opts`.
-pub fn run_itee_with(
-    knots: usize,
-    robust_knots: usize,
-    opts: &ocp_transcribe::SolverOptions,
-) -> Result<IteeRun, RoboticsError> {
+pub fn run_itee_with(knots: usize, robust_knots: usize, opts: &SolverOptions) -> Result<IteeRun> {
     let (_, sc, reference) = chapter6_reference(0.01)?;
     let tf = sc.duration();
-    let s = crate::itee::IteeSettings::nominal(Payload::default(), tf);
+    let s = IteeSettings::nominal(Payload::default(), tf);
     let sol = solve_itee_with(&s, &reference, knots, opts)?;
     let robust_sol = solve_itee_with(
         &robust_settings(tf),
@@ -677,4 +633,122 @@ pub fn run_itee_with(
         sol,
         robust_sol,
     })
+}
+
+/// One line per method: motion time, peaks, residual, Table 5.2 ratios.
+pub fn itee_methods_text(r: &IteeReport) -> String {
+    let mut s = String::new();
+    for m in &r.methods {
+        let l = &m.limits;
+        let _ = writeln!(
+            s,
+            "  {:<24} motion {:.3} s, peak accel {:.3} m/s², residual tip accel {:.5} m/s², settling {:.3} s; Table 5.2 peaks: speed {:.3}, torque {:.3}, torque rate {:.3}{}",
+            m.name, m.motion_time_s, m.peak_accel_mps2, m.residual_tip_accel_mps2, m.settling_time_s,
+            max6(&l.joint_velocity_ratio), max6(&l.motor_torque_ratio), max6(&l.torque_rate_ratio),
+            if l.within_limits { "" } else { "  BREAKS THE LIMITS" }
+        );
+    }
+    let _ = write!(
+        s,
+        "  robustness: residual tip accel (m/s²) at true/model frequency"
+    );
+    if let Some(first) = r.robustness.first() {
+        for f in &first.frequency_ratio {
+            let _ = write!(s, " {f:>8.2}");
+        }
+    }
+    s.push('\n');
+    for rb in &r.robustness {
+        let _ = write!(s, "  {:<24}", rb.name);
+        for x in &rb.residual_tip_accel_mps2 {
+            let _ = write!(s, " {x:>8.4}");
+        }
+        let _ = writeln!(
+            s,
+            "   worst ±10% {:.4}, ±20% {:.4}",
+            rb.worst(0.9, 1.1),
+            rb.worst(0.8, 1.2)
+        );
+    }
+    s
+}
+
+/// A figure: file name, title, unit, series, knot times to mark.
+type Figure<'a> = (&'a str, &'a str, &'a str, Vec<Series>, &'a [f64]);
+
+/// The analogues of Figs. 6.5-6.10; returns the file names.
+pub fn itee_plots(run: &IteeRun, dir: &Path) -> Result<Vec<String>> {
+    create_dir(dir)?;
+    let mut files = Vec::new();
+    let by = |name: &str| run.runs.iter().find(|r| r.name == name);
+    let sim_series = |names: &[&str], f: &dyn Fn(&SimResult) -> &Vec<f64>| {
+        names
+            .iter()
+            .filter_map(|n| by(n))
+            .map(|r| (r.name.clone(), r.sim.t.clone(), f(&r.sim).clone()))
+            .collect::<Vec<_>>()
+    };
+    let all: Vec<&str> = run.runs.iter().map(|r| r.name.as_str()).collect();
+    let knots = &run.sol.times;
+    let figs: [Figure; 4] = [
+        (
+            "itee_tcp_acceleration.svg",
+            "Fig. 6.5: TCP acceleration along the motion (tool X), reference and optimised",
+            "m/s²",
+            sim_series(&["reference", "ITEE-optimal", "robust ITEE"], &|s| &s.x1dd),
+            knots,
+        ),
+        (
+            "itee_x_acceleration_all.svg",
+            "Fig. 6.6: TCP acceleration (tool X) of all methods",
+            "m/s²",
+            sim_series(&all, &|s| &s.x1dd),
+            &[],
+        ),
+        (
+            "itee_deformation.svg",
+            "Fig. 6.8: simulated payload deformation r1 (2.55 Hz)",
+            "m",
+            sim_series(&all, &|s| &s.r),
+            &[],
+        ),
+        (
+            "itee_tip_acceleration.svg",
+            "Figs. 6.9-6.10: simulated tip acceleration (tool X)",
+            "m/s²",
+            sim_series(&all, &|s| &s.tip_accel),
+            &[],
+        ),
+    ];
+    for (name, title, unit, series, kn) in figs {
+        write_text(&dir.join(name), &line_plot(title, unit, &series, &[], kn))?;
+        files.push(name.to_string());
+    }
+    // Fig. 6.7: joint velocities of the in-plane joints, reference and ITEE-optimal.
+    let mut series = Vec::new();
+    for name in ["reference", "ITEE-optimal"] {
+        if let Some(r) = by(name) {
+            let n = (r.motion_time / 0.002).ceil() as usize;
+            let t: Vec<f64> = (0..=n)
+                .map(|k| k as f64 * r.motion_time / n as f64)
+                .collect();
+            for j in [1usize, 2, 4] {
+                let v = t.iter().map(|&tk| r.table.at(tk).1[j]).collect();
+                series.push((format!("{name} q{}'", j + 1), t.clone(), v));
+            }
+        }
+    }
+    let name = "itee_joint_velocity.svg";
+    write_text(
+        &dir.join(name),
+        &line_plot(
+            "Fig. 6.7: joint velocities (q1, q4, q6 stay near 0)",
+            "rad/s",
+            &series,
+            &[],
+            knots,
+        ),
+    )?;
+    files.push(name.to_string());
+    Ok(files)
 }

@@ -4,7 +4,7 @@
 //! build (transcription with derivatives) and solve times, iterations and t_f; the baseline of
 //! each ratio is the wafer case 1 total.
 //!
-//! Run: `cargo bench -p robotics --bench ocp_examples`.
+//! Run: `cargo bench -p thesis --bench ocp_examples`.
 
 use std::time::Instant;
 

@@ -4,6 +4,7 @@
 use ocp_transcribe::{Grid, Method, TranscribedNlp};
 use robotics::models::*;
 use robotics::sixaxis::*;
+use thesis::sixaxis::check_solution;
 
 #[test]
 fn sixaxis_problem_solves_at_12_knots_within_every_limit_at_the_knots() {
@@ -77,12 +78,12 @@ fn verified_sixaxis_solution_is_safe_between_knots() {
     // The planner as `thesis sixaxis` runs it: its own acceptance rule holds (1e-3 in row
     // units, 0.2 % of the speed limits on the speeds).
     let s = SixAxisSettings::default();
-    let run = robotics::table53::solve_sixaxis(&s, 12, true).unwrap();
+    let run = thesis::sixaxis::solve_sixaxis(&s, 12, true).unwrap();
     let sol = &run.sol;
     assert!(sol.status.is_success(), "{:?}", sol.status);
     let model = sixaxis_ocp(&s).unwrap().ocp.build().unwrap();
-    let opts = robotics::table53::sixaxis_options(true);
-    assert!(robotics::table53::meets_tolerance(
+    let opts = thesis::sixaxis::sixaxis_options(true);
+    assert!(thesis::sixaxis::meets_tolerance(
         &model,
         &sol.verification,
         &opts
@@ -127,7 +128,7 @@ fn jerk_penalty_only_lengthens_the_motion() {
 
 #[test]
 fn table53_cell_raw_and_verified_at_8_knots() {
-    let c = robotics::table53::table53_cell(8, 0.3, "intuitive", &Default::default());
+    let c = thesis::table53::table53_cell(8, 0.3, "intuitive", &Default::default());
     assert!(c.error.is_none(), "{:?}", c.error);
     assert!(c.status.starts_with("Solved"), "{}", c.status);
     assert!(c.verified_passes_dense, "{c:?}");
@@ -300,11 +301,11 @@ fn intuitive_guess_is_a_consistent_motion_through_the_middle_point() {
 /// iteration budget, passes the dense check; its t_f is no shorter than the raw one.
 #[test]
 fn table53_mu0_cell_at_8_knots_is_verified_within_its_budget() {
-    let c = robotics::table53::table53_cell(8, 0.0, "intuitive", &Default::default());
+    let c = thesis::table53::table53_cell(8, 0.0, "intuitive", &Default::default());
     assert!(c.error.is_none(), "{:?}", c.error);
     assert!(c.status.starts_with("Solved"), "{}", c.status);
     assert!(c.verified_passes_dense, "{c:?}");
     assert!(c.verified_tf >= c.tf - 1e-3, "{c:?}");
-    let budget = robotics::table53::CellBudget::default();
+    let budget = thesis::table53::CellBudget::default();
     assert!(c.verified_iterations <= (budget.mu0_rounds + 1) * budget.mu0_round_iter);
 }

@@ -5,8 +5,9 @@ use ocp_transcribe::{Solve, Transcription};
 use robotics::flexible::{
     payload_inputs, simulate, JointTable, LineMotion, Payload, SCurve, SimSettings,
 };
-use robotics::itee::{itee_ocp, joint_table, IteeSettings};
+use robotics::itee::{itee_ocp, IteeSettings};
 use robotics::models::m16ib20;
+use thesis::ch6::joint_table;
 
 #[test]
 fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibration() {
@@ -29,7 +30,7 @@ fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibratio
     let sim0 = simulate(&chain, &payload, |t| reference.at(t), tf, &settings).unwrap();
     let s = IteeSettings::nominal(payload, tf);
     let w = itee_ocp(&s, &reference, std::slice::from_ref(&sim0)).unwrap();
-    let opts = robotics::thesis_ch6::itee_options();
+    let opts = thesis::ch6::itee_options();
     let t0 = std::time::Instant::now();
     let sol = w
         .ocp
@@ -84,9 +85,9 @@ fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibratio
 /// most a fifth of the nominal ITEE's, at the same motion time (measured 0.716 vs 7.57 m/s²).
 #[test]
 fn robust_itee_is_five_times_more_robust_than_itee_at_the_same_motion_time() {
-    use robotics::thesis_ch6::{
-        chapter6_reference, itee_options, robust_options, robust_settings, solve_itee_with,
-        MethodRun, ROBUST_KNOTS, STUDY_RATIOS,
+    use robotics::itee::{chapter6_reference, robust_settings};
+    use thesis::ch6::{
+        itee_options, robust_options, solve_itee_with, MethodRun, ROBUST_KNOTS, STUDY_RATIOS,
     };
     let (_, sc, reference) = chapter6_reference(0.01).unwrap();
     let tf = sc.duration();

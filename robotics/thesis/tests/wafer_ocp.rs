@@ -91,7 +91,7 @@ fn wafer_problem_solves_at_20_knots_and_beats_the_baseline() {
 #[test]
 fn verified_wafer_solution_is_safe_between_knots() {
     use ocp_transcribe::{Solve, SolverOptions, Transcription};
-    use robotics::wafer::check_solution;
+    use thesis::wafer::check_solution;
     let (q0, qf) = wafer_case(1).unwrap();
     let w = wafer_ocp(q0, qf, 0.0).unwrap();
     let opts = SolverOptions {
@@ -138,7 +138,7 @@ fn verified_wafer_solution_is_safe_between_knots() {
 #[test]
 fn thesis_options_give_verified_wafer_solutions() {
     use ocp_transcribe::{Solve, Transcription};
-    use robotics::wafer::{check_solution, wafer_options};
+    use thesis::wafer::{check_solution, wafer_options};
     for case in [1u8, 2] {
         let (q0, qf) = wafer_case(case).unwrap();
         let w = wafer_ocp(q0, qf, 0.0).unwrap();
