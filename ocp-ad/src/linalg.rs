@@ -35,6 +35,30 @@ impl<T: Scalar> Vec3<T> {
     pub fn to_array(&self) -> [T; 3] {
         [self.x.clone(), self.y.clone(), self.z.clone()]
     }
+    /// The numeric components, if numeric (`None` for a symbolic entry).
+    pub fn to_f64(&self) -> Option<[f64; 3]> {
+        Some([self.x.to_f64()?, self.y.to_f64()?, self.z.to_f64()?])
+    }
+    /// `s v` for a number `s`.
+    pub fn scale_f64(&self, s: f64) -> Vec3<T> {
+        Vec3::new(self.x.clone() * s, self.y.clone() * s, self.z.clone() * s)
+    }
+    /// `s c` for a constant vector `c`: zero components of `c` give exact zeros and `±1`
+    /// components `±s`, so expression graphs carry no multiplications by 0 or 1.
+    pub fn const_times(c: [f64; 3], s: &T) -> Self {
+        let f = |v: f64| {
+            if v == 0.0 {
+                T::zero()
+            } else if v == 1.0 {
+                s.clone()
+            } else if v == -1.0 {
+                -s.clone()
+            } else {
+                s.clone() * v
+            }
+        };
+        Vec3::new(f(c[0]), f(c[1]), f(c[2]))
+    }
     /// Euclidean inner product.
     pub fn dot(&self, o: &Vec3<T>) -> T {
         self.x.clone() * o.x.clone() + self.y.clone() * o.y.clone() + self.z.clone() * o.z.clone()
@@ -70,6 +94,12 @@ impl<T: Scalar> Vec3<T> {
             y: f(&self.y),
             z: f(&self.z),
         }
+    }
+}
+
+impl<T> From<[T; 3]> for Vec3<T> {
+    fn from([x, y, z]: [T; 3]) -> Self {
+        Vec3 { x, y, z }
     }
 }
 
@@ -182,6 +212,22 @@ impl<T: Scalar> Mat3<T> {
     pub fn from_rows(rows: [[T; 3]; 3]) -> Self {
         Mat3 { m: rows }
     }
+    /// A matrix of numbers converted to `T`.
+    pub fn from_f64(a: [[f64; 3]; 3]) -> Self {
+        Mat3 {
+            m: a.map(|r| r.map(T::from)),
+        }
+    }
+    /// The numeric entries, if numeric (`None` for a symbolic entry).
+    pub fn to_f64(&self) -> Option<[[f64; 3]; 3]> {
+        let mut a = [[0.0; 3]; 3];
+        for (i, row) in self.m.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                a[i][j] = v.to_f64()?;
+            }
+        }
+        Some(a)
+    }
     /// From three column vectors.
     pub fn from_columns(c0: &Vec3<T>, c1: &Vec3<T>, c2: &Vec3<T>) -> Self {
         let c = [c0, c1, c2];
@@ -217,29 +263,37 @@ impl<T: Scalar> Mat3<T> {
             [z.clone(), z, o],
         ])
     }
-    /// Rotation by `angle` about a fixed `axis` (normalised here; Rodrigues' formula
-    /// `R = I + sin(a) K + (1 - cos(a)) K^2` with `K = skew(axis)`). A zero axis gives the identity.
+    /// Rotation by `angle` about a fixed `axis` (normalised here), Rodrigues' formula entry by
+    /// entry, `R_ij = k_i k_j + (δ_ij - k_i k_j) cos(a) + [k]×_ij sin(a)`, with the terms whose
+    /// constant factor is 0 omitted and factors 1 not multiplied, so that a coordinate axis gives
+    /// the familiar matrix of three trigonometric entries and expression graphs stay sparse.
+    /// A zero axis gives the identity.
     pub fn rot_axis(axis: Vec3<f64>, angle: impl Borrow<T>) -> Self {
         let n = axis.norm();
         if n == 0.0 || !n.is_finite() {
             return Mat3::identity();
         }
-        let u = Vec3::new(axis.x / n, axis.y / n, axis.z / n);
-        let k = Mat3::<f64>::skew(&u);
-        let k2 = k * k;
-        let (s, c) = (angle.borrow().sin(), angle.borrow().cos());
-        let one_c = T::one() - c;
+        let k = [axis.x / n, axis.y / n, axis.z / n];
+        let skew = Mat3::<f64>::skew(&Vec3::from(k)).m;
+        let (c, s) = (angle.borrow().cos(), angle.borrow().sin());
         Mat3::from_fn(|i, j| {
-            let id = if i == j { 1.0 } else { 0.0 };
-            // Skip exact zeros so expression graphs stay sparse.
-            let mut e = T::from(id);
-            if k.m[i][j] != 0.0 {
-                e += s.clone() * k.m[i][j];
+            let kk = k[i] * k[j];
+            let cc = if i == j { 1.0 } else { 0.0 } - kk;
+            let mut e: Option<T> = (kk != 0.0).then(|| T::from(kk));
+            for (coef, f) in [(cc, &c), (skew[i][j], &s)] {
+                if coef != 0.0 {
+                    let term = if coef == 1.0 {
+                        f.clone()
+                    } else {
+                        f.clone() * coef
+                    };
+                    e = Some(match e {
+                        Some(e) => e + term,
+                        None => term,
+                    });
+                }
             }
-            if k2.m[i][j] != 0.0 {
-                e += one_c.clone() * k2.m[i][j];
-            }
-            e
+            e.unwrap_or_else(T::zero)
         })
     }
     /// The cross-product matrix: `skew(v) w = v x w`.
@@ -287,6 +341,15 @@ impl<T: Scalar> Mat3<T> {
                 + self.m[i][2].clone() * v.z.clone()
         };
         Vec3::new(r(0), r(1), r(2))
+    }
+    /// `Mᵀ v`, without forming the transpose.
+    pub fn tmul_vec(&self, v: &Vec3<T>) -> Vec3<T> {
+        let c = |j: usize| {
+            self.m[0][j].clone() * v.x.clone()
+                + self.m[1][j].clone() * v.y.clone()
+                + self.m[2][j].clone() * v.z.clone()
+        };
+        Vec3::new(c(0), c(1), c(2))
     }
     /// `A B`.
     pub fn mul_mat(&self, b: &Mat3<T>) -> Mat3<T> {
@@ -341,18 +404,36 @@ macro_rules! mat3_mul {
 mat3_mul!(Mat3<T>, Mat3<T>, mul_mat);
 mat3_mul!(Vec3<T>, Vec3<T>, mul_vec);
 
-impl<T: Scalar> Add<&Mat3<T>> for &Mat3<T> {
-    type Output = Mat3<T>;
-    fn add(self, o: &Mat3<T>) -> Mat3<T> {
-        Mat3::from_fn(|i, j| self.m[i][j].clone() + o.m[i][j].clone())
-    }
+macro_rules! mat3_op {
+    ($tr:ident, $m:ident) => {
+        impl<T: Scalar> $tr<&Mat3<T>> for &Mat3<T> {
+            type Output = Mat3<T>;
+            fn $m(self, o: &Mat3<T>) -> Mat3<T> {
+                Mat3::from_fn(|i, j| self.m[i][j].clone().$m(o.m[i][j].clone()))
+            }
+        }
+        impl<T: Scalar> $tr<Mat3<T>> for Mat3<T> {
+            type Output = Mat3<T>;
+            fn $m(self, o: Mat3<T>) -> Mat3<T> {
+                (&self).$m(&o)
+            }
+        }
+        impl<T: Scalar> $tr<&Mat3<T>> for Mat3<T> {
+            type Output = Mat3<T>;
+            fn $m(self, o: &Mat3<T>) -> Mat3<T> {
+                (&self).$m(o)
+            }
+        }
+        impl<T: Scalar> $tr<Mat3<T>> for &Mat3<T> {
+            type Output = Mat3<T>;
+            fn $m(self, o: Mat3<T>) -> Mat3<T> {
+                self.$m(&o)
+            }
+        }
+    };
 }
-impl<T: Scalar> Sub<&Mat3<T>> for &Mat3<T> {
-    type Output = Mat3<T>;
-    fn sub(self, o: &Mat3<T>) -> Mat3<T> {
-        Mat3::from_fn(|i, j| self.m[i][j].clone() - o.m[i][j].clone())
-    }
-}
+mat3_op!(Add, add);
+mat3_op!(Sub, sub);
 
 /// A dynamic column vector.
 #[derive(Clone, Debug, PartialEq)]

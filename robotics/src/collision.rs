@@ -213,7 +213,7 @@ impl SphereModel {
                 continue;
             }
             for (k, o) in self.obstacles.iter().enumerate() {
-                let d = c.sub(&Vec3::from_f64(o.center));
+                let d = c - &Vec3::from_f64(o.center);
                 let r = s.radius + o.radius + self.epsilon;
                 out.push(
                     d.norm_squared(),
@@ -242,7 +242,7 @@ impl SphereModel {
                 if lo.is_finite() || hi.is_finite() {
                     let m = s.radius + self.epsilon;
                     out.push(
-                        c.get(axis).clone(),
+                        c[axis].clone(),
                         lo + m,
                         hi - m,
                         format!("{} in workspace {}", s.name, ["x", "y", "z"][axis]),
@@ -257,7 +257,7 @@ impl SphereModel {
     pub fn self_collision_constraints<T: Scalar>(&self, centres: &[Vec3<T>]) -> ConstraintSet<T> {
         let mut out = ConstraintSet::default();
         for &(a, b) in &self.self_pairs {
-            let d = centres[a].sub(&centres[b]);
+            let d = &centres[a] - &centres[b];
             let r = self.robot[a].radius + self.robot[b].radius + self.epsilon;
             out.push(
                 d.norm_squared(),

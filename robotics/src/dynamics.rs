@@ -29,21 +29,21 @@ impl<T: Scalar> Spatial<T> {
     }
     fn add(&self, o: &Self) -> Self {
         Spatial {
-            ang: self.ang.add(&o.ang),
-            lin: self.lin.add(&o.lin),
+            ang: &self.ang + &o.ang,
+            lin: &self.lin + &o.lin,
         }
     }
     /// Motion cross product `self ×m m`.
     fn cross_motion(&self, m: &Self) -> Self {
         Spatial {
             ang: self.ang.cross(&m.ang),
-            lin: self.ang.cross(&m.lin).add(&self.lin.cross(&m.ang)),
+            lin: self.ang.cross(&m.lin) + self.lin.cross(&m.ang),
         }
     }
     /// Force cross product `self ×* f`.
     fn cross_force(&self, f: &Self) -> Self {
         Spatial {
-            ang: self.ang.cross(&f.ang).add(&self.lin.cross(&f.lin)),
+            ang: self.ang.cross(&f.ang) + self.lin.cross(&f.lin),
             lin: self.ang.cross(&f.lin),
         }
     }
@@ -54,7 +54,7 @@ impl<T: Scalar> Spatial<T> {
 fn motion_to_child<T: Scalar>(x: &Transform<T>, m: &Spatial<T>) -> Spatial<T> {
     Spatial {
         ang: x.rot.tmul_vec(&m.ang),
-        lin: x.rot.tmul_vec(&m.lin.add(&m.ang.cross(&x.pos))),
+        lin: x.rot.tmul_vec(&(&m.lin + &m.ang.cross(&x.pos))),
     }
 }
 
@@ -62,7 +62,7 @@ fn motion_to_child<T: Scalar>(x: &Transform<T>, m: &Spatial<T>) -> Spatial<T> {
 fn force_to_parent<T: Scalar>(x: &Transform<T>, f: &Spatial<T>) -> Spatial<T> {
     let lin = x.rot.mul_vec(&f.lin);
     Spatial {
-        ang: x.rot.mul_vec(&f.ang).add(&x.pos.cross(&lin)),
+        ang: x.rot.mul_vec(&f.ang) + x.pos.cross(&lin),
         lin,
     }
 }
@@ -98,8 +98,8 @@ impl<T: Scalar> BodyInertia<T> {
     /// `I v`: `(I_o ω + h × v, m v - h × ω)`.
     fn apply(&self, v: &Spatial<T>) -> Spatial<T> {
         Spatial {
-            ang: self.i_o.mul_vec(&v.ang).add(&self.h.cross(&v.lin)),
-            lin: v.lin.scale(&self.m).sub(&self.h.cross(&v.ang)),
+            ang: self.i_o.mul_vec(&v.ang) + self.h.cross(&v.lin),
+            lin: v.lin.scale(&self.m) - self.h.cross(&v.ang),
         }
     }
 
@@ -110,9 +110,9 @@ impl<T: Scalar> BodyInertia<T> {
         let r = &x.pos;
         let sr = Mat3::skew(r);
         let seh = Mat3::skew(&eh);
-        let rot_i = x.rot.mul(&self.i_o).mul(&x.rot.transpose());
-        let mut i_p = rot_i.sub(&sr.mul(&seh)).sub(&seh.mul(&sr));
-        let srr = sr.mul(&sr);
+        let rot_i = x.rot.mul_mat(&self.i_o).mul_mat(&x.rot.transpose());
+        let mut i_p = rot_i - sr.mul_mat(&seh) - seh.mul_mat(&sr);
+        let srr = sr.mul_mat(&sr);
         for a in 0..3 {
             for k in 0..3 {
                 i_p.m[a][k] -= srr.m[a][k].clone() * self.m.clone();
@@ -120,7 +120,7 @@ impl<T: Scalar> BodyInertia<T> {
         }
         BodyInertia {
             m: self.m.clone(),
-            h: r.scale(&self.m).add(&eh),
+            h: r.scale(&self.m) + eh,
             i_o: i_p,
         }
     }
@@ -128,8 +128,8 @@ impl<T: Scalar> BodyInertia<T> {
     fn add(&self, o: &Self) -> Self {
         BodyInertia {
             m: self.m.clone() + o.m.clone(),
-            h: self.h.add(&o.h),
-            i_o: self.i_o.add(&o.i_o),
+            h: &self.h + &o.h,
+            i_o: &self.i_o + &o.i_o,
         }
     }
 }
@@ -161,9 +161,9 @@ fn project<T: Scalar>(chain: &Chain, i: usize, f: &Spatial<T>) -> T {
     for (k, &a) in j.axis.iter().enumerate() {
         if a != 0.0 {
             let term = if a == 1.0 {
-                v.get(k).clone()
+                v[k].clone()
             } else {
-                v.get(k).clone() * a
+                v[k].clone() * a
             };
             out = Some(match out {
                 Some(o) => o + term,

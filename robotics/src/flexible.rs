@@ -217,9 +217,9 @@ impl LineMotion {
                 (0..6)
                     .map(|c| {
                         if r < 3 {
-                            *jac.linear[c].get(r)
+                            jac.linear[c][r]
                         } else {
-                            *jac.angular[c].get(r - 3)
+                            jac.angular[c][r - 3]
                         }
                     })
                     .collect()
@@ -249,8 +249,8 @@ impl LineMotion {
         let bias = m.point_acceleration(TCP);
         let mut acc = vec![0.0; 6];
         for i in 0..3 {
-            acc[i] = s[2] * dir[i] - bias.get(i);
-            acc[i + 3] = -m.omega_dot.get(i);
+            acc[i] = s[2] * dir[i] - bias[i];
+            acc[i + 3] = -m.omega_dot[i];
         }
         let qdd = solve(&acc)?;
         let arr = |v: &[f64]| [v[0], v[1], v[2], v[3], v[4], v[5]];

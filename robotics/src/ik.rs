@@ -72,7 +72,7 @@ fn pose_error(chain: &Chain, q: &[f64], t: &IkTarget) -> Result<Vec<f64>, Roboti
         t.position[2] - p.z,
     ];
     if let Some(rd) = t.rotation {
-        let re = Mat3 { m: rd }.mul(&pose.rot.transpose());
+        let re = Mat3 { m: rd }.mul_mat(&pose.rot.transpose());
         e.extend(rotation_vector(&re.m));
     }
     Ok(e)
@@ -106,9 +106,9 @@ pub fn inverse_kinematics(
                 (0..n)
                     .map(|c| {
                         if r < 3 {
-                            *jac.linear[c].get(r)
+                            jac.linear[c][r]
                         } else {
-                            *jac.angular[c].get(r - 3)
+                            jac.angular[c][r - 3]
                         }
                     })
                     .collect()

@@ -21,17 +21,17 @@ pub fn joint_transform<T: Scalar>(chain: &Chain, i: usize, qi: &T) -> Transform<
     let identity = j.origin.rot == Mat3::<f64>::identity();
     match j.kind {
         JointKind::Revolute if identity => Transform {
-            rot: Mat3::rot_axis(j.axis, qi),
+            rot: Mat3::rot_axis(Vec3::from(j.axis), qi),
             pos: o.pos,
         },
         JointKind::Revolute => Transform {
-            rot: o.rot.mul(&Mat3::rot_axis(j.axis, qi)),
+            rot: o.rot.mul_mat(&Mat3::rot_axis(Vec3::from(j.axis), qi)),
             pos: o.pos,
         },
         JointKind::Prismatic => {
             let shift = o.rot.mul_vec(&Vec3::const_times(j.axis, qi));
             Transform {
-                pos: o.pos.add(&shift),
+                pos: o.pos + shift,
                 rot: o.rot,
             }
         }
@@ -113,16 +113,14 @@ impl<T: Scalar> LinkMotion<T> {
     /// Velocity of the point `p` (link coordinates) of this link.
     pub fn point_velocity(&self, p: [f64; 3]) -> Vec3<T> {
         let r = self.pose.rot.mul_vec(&Vec3::from_f64(p));
-        self.velocity.add(&self.omega.cross(&r))
+        &self.velocity + &self.omega.cross(&r)
     }
 
     /// Acceleration of the point `p` (link coordinates) of this link:
     /// `a_o + ω̇ × r + ω × (ω × r)`.
     pub fn point_acceleration(&self, p: [f64; 3]) -> Vec3<T> {
         let r = self.pose.rot.mul_vec(&Vec3::from_f64(p));
-        self.acceleration
-            .add(&self.omega_dot.cross(&r))
-            .add(&self.omega.cross(&self.omega.cross(&r)))
+        &self.acceleration + &self.omega_dot.cross(&r) + self.omega.cross(&self.omega.cross(&r))
     }
 
     /// Angular velocity in the link's own frame (e.g. the tool-frame ω of (6.17)).
@@ -156,24 +154,21 @@ pub fn link_motions<T: Scalar>(
         let j = &chain.joints[i];
         // Joint axis in the world: the link frame's rotation times the (link-frame) axis.
         let z = pose.rot.mul_vec(&Vec3::from_f64(j.axis));
-        let r = pose.pos.sub(&prev.pose.pos);
-        let mut velocity = prev.velocity.add(&prev.omega.cross(&r));
-        let mut acceleration = prev
-            .acceleration
-            .add(&prev.omega_dot.cross(&r))
-            .add(&prev.omega.cross(&prev.omega.cross(&r)));
+        let r = &pose.pos - &prev.pose.pos;
+        let mut velocity = &prev.velocity + &prev.omega.cross(&r);
+        let mut acceleration = &prev.acceleration
+            + &prev.omega_dot.cross(&r)
+            + prev.omega.cross(&prev.omega.cross(&r));
         let (omega, omega_dot) = match j.kind {
             JointKind::Revolute => (
-                prev.omega.add(&z.scale(&qd[i])),
-                prev.omega_dot
-                    .add(&z.scale(&qdd[i]))
-                    .add(&prev.omega.cross(&z).scale(&qd[i])),
+                &prev.omega + &z.scale(&qd[i]),
+                &prev.omega_dot + &z.scale(&qdd[i]) + prev.omega.cross(&z).scale(&qd[i]),
             ),
             JointKind::Prismatic => {
-                velocity = velocity.add(&z.scale(&qd[i]));
+                velocity = velocity + z.scale(&qd[i]);
                 acceleration = acceleration
-                    .add(&z.scale(&qdd[i]))
-                    .add(&prev.omega.cross(&z).scale(&(qd[i].clone() * 2.0)));
+                    + z.scale(&qdd[i])
+                    + prev.omega.cross(&z).scale(&(qd[i].clone() * 2.0));
                 (prev.omega.clone(), prev.omega_dot.clone())
             }
         };
@@ -233,8 +228,8 @@ impl<T: Scalar> Jacobian<T> {
         let mut v = Vec3::zero();
         let mut w = Vec3::zero();
         for (j, qdj) in qd.iter().enumerate() {
-            v = v.add(&self.linear[j].scale(qdj));
-            w = w.add(&self.angular[j].scale(qdj));
+            v = v + self.linear[j].scale(qdj);
+            w = w + self.angular[j].scale(qdj);
         }
         (v, w)
     }
@@ -259,7 +254,7 @@ pub fn jacobian<T: Scalar>(
         let z = pose.rot.mul_vec(&Vec3::from_f64(chain.joints[j].axis));
         match chain.joints[j].kind {
             JointKind::Revolute => {
-                jac.linear[j] = z.cross(&point.sub(&pose.pos));
+                jac.linear[j] = z.cross(&(&point - &pose.pos));
                 jac.angular[j] = z;
             }
             JointKind::Prismatic => jac.linear[j] = z,

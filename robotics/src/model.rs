@@ -92,7 +92,7 @@ impl Inertial {
     pub fn transformed(&self, t: &Transform<f64>) -> Inertial {
         let c = t.apply(&Vec3::new(self.com[0], self.com[1], self.com[2]));
         let r = &t.rot;
-        let i = r.mul(&Mat3 { m: self.inertia }).mul(&r.transpose());
+        let i = r.mul_mat(&Mat3 { m: self.inertia }).mul_mat(&r.transpose());
         Inertial {
             mass: self.mass,
             com: [c.x, c.y, c.z],
