@@ -530,9 +530,7 @@ pub fn simulate(
         }
         if k + 1 < n {
             let Some((xn, steps)) = rk45(&mut rhs, t, t + s.sample, &x, s.rtol, s.atol) else {
-                return Err(err
-                    .take()
-                    .unwrap_or_else(|| RoboticsError::Integration { t }));
+                return Err(err.take().unwrap_or(RoboticsError::Integration { t }));
             };
             x = xn;
             out.steps += steps;

@@ -328,8 +328,9 @@ pub fn wafer_baseline(q0: &[f64], qf: &[f64]) -> Result<Baseline, RoboticsError>
     // verified on a dense sampling.
     let (n_search, n_final) = (120, 4000);
     let need = model.epsilon + 2e-3;
-    let bang = SCurve::new([0.25, 0.0, 0.0, 0.25, 0.0])
-        .ok_or_else(|| RoboticsError::NoBaseline("the default S-curve shape is infeasible"))?;
+    let bang = SCurve::new([0.25, 0.0, 0.0, 0.25, 0.0]).ok_or(RoboticsError::NoBaseline(
+        "the default S-curve shape is infeasible",
+    ))?;
     let cost = |b: &[f64], shape: &SCurve, n: usize| -> f64 {
         let path = ViaPath {
             q0: q0.to_vec(),
@@ -379,9 +380,9 @@ pub fn wafer_baseline(q0: &[f64], qf: &[f64]) -> Result<Baseline, RoboticsError>
             0.1,
             400,
         );
-        shape = shape_of(&p).ok_or_else(|| {
-            RoboticsError::NoBaseline("the S-curve search found no feasible shape")
-        })?;
+        shape = shape_of(&p).ok_or(RoboticsError::NoBaseline(
+            "the S-curve search found no feasible shape",
+        ))?;
     }
     let path = ViaPath {
         q0: q0.to_vec(),

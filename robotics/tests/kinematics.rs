@@ -16,10 +16,7 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 
 fn assert_pose_eq(a: &Transform<f64>, b: &Transform<f64>, tol: f64) {
     for i in 0..3 {
-        assert!(
-            close(*a.pos.get(i), *b.pos.get(i), tol),
-            "pos {a:?} vs {b:?}"
-        );
+        assert!(close(a.pos[i], b.pos[i], tol), "pos {a:?} vs {b:?}");
         for j in 0..3 {
             assert!(
                 close(a.rot.m[i][j], b.rot.m[i][j], tol),
@@ -108,11 +105,8 @@ fn jacobian_equals_finite_differences() {
                 let xp = point_position(&chain, &qp, link, p).unwrap();
                 let xm = point_position(&chain, &qm, link, p).unwrap();
                 for k in 0..3 {
-                    let fd = (xp.get(k) - xm.get(k)) / (2.0 * h);
-                    assert!(
-                        close(fd, *jac.linear[j].get(k), 1e-7),
-                        "linear {link} {j} {k}"
-                    );
+                    let fd = (xp[k] - xm[k]) / (2.0 * h);
+                    assert!(close(fd, jac.linear[j][k], 1e-7), "linear {link} {j} {k}");
                 }
                 // Angular: (R(q+h) - R(q-h))/2h · Rᵀ = [J_ω]×.
                 let rp = &link_poses(&chain, &qp).unwrap()[link].rot;
@@ -128,10 +122,7 @@ fn jacobian_equals_finite_differences() {
                 }
                 let fd = [w[2][1], w[0][2], w[1][0]];
                 for (k, fdk) in fd.iter().enumerate() {
-                    assert!(
-                        close(*fdk, *jac.angular[j].get(k), 1e-7),
-                        "angular {link} {j}"
-                    );
+                    assert!(close(*fdk, jac.angular[j][k], 1e-7), "angular {link} {j}");
                 }
             }
         }
@@ -166,11 +157,11 @@ fn point_velocity_and_acceleration_equal_finite_differences_along_a_motion() {
         let xm = point_position(&chain, &at(t - h).0, 5, p).unwrap();
         let v = m.point_velocity(p);
         for k in 0..3 {
-            let fdv = (xp.get(k) - xm.get(k)) / (2.0 * h);
-            let fda = (xp.get(k) - 2.0 * x0.get(k) + xm.get(k)) / (h * h);
-            assert!(close(fdv, *v.get(k), 1e-6), "velocity");
+            let fdv = (xp[k] - xm[k]) / (2.0 * h);
+            let fda = (xp[k] - 2.0 * x0[k] + xm[k]) / (h * h);
+            assert!(close(fdv, v[k], 1e-6), "velocity");
             assert!(
-                close(fda, *acc.get(k), 1e-4 * (1.0 + fda.abs())),
+                close(fda, acc[k], 1e-4 * (1.0 + fda.abs())),
                 "acc {fda} {:?}",
                 acc
             );
@@ -189,7 +180,7 @@ fn point_velocity_and_acceleration_equal_finite_differences_along_a_motion() {
             }
         }
         for (k, fd) in [s[2][1], s[0][2], s[1][0]].iter().enumerate() {
-            assert!(close(*fd, *w.get(k), 1e-6), "omega");
+            assert!(close(*fd, w[k], 1e-6), "omega");
         }
     }
 }
@@ -212,8 +203,8 @@ fn wafer_acceleration_is_the_second_derivative_of_the_wafer_centre() {
         wafer_centre(&at(-h)).unwrap(),
     );
     for k in 0..2 {
-        let fd = (p.get(k) - 2.0 * c.get(k) + m.get(k)) / (h * h);
-        assert!(close(fd, *acc.get(k), 1e-5), "{fd} vs {:?}", acc);
+        let fd = (p[k] - 2.0 * c[k] + m[k]) / (h * h);
+        assert!(close(fd, acc[k], 1e-5), "{fd} vs {:?}", acc);
     }
 }
 
@@ -282,7 +273,7 @@ fn rotation_vector_inverts_rodrigues() {
         ([0.48, 0.6, 0.64], 2.5),
         ([0.0, 0.6, -0.8], 3.0),
     ] {
-        let r = Mat3::rot_axis(axis, &angle);
+        let r = Mat3::rot_axis(axis.into(), angle);
         let v = rotation_vector(&r.m);
         for k in 0..3 {
             assert!(
@@ -307,13 +298,9 @@ fn tool_motion_is_the_world_motion_in_tool_axes() {
     // Tool-frame components are projections on the tool axes (columns of the rotation).
     for k in 0..3 {
         let axis = m.pose.rot.column(k);
-        assert!(close(*tm.acceleration.get(k), axis.dot(&a), 1e-12));
-        assert!(close(
-            *tm.velocity.get(k),
-            axis.dot(&m.point_velocity(p)),
-            1e-12
-        ));
-        assert!(close(*tm.omega.get(k), axis.dot(&m.omega), 1e-12));
+        assert!(close(tm.acceleration[k], axis.dot(&a), 1e-12));
+        assert!(close(tm.velocity[k], axis.dot(&m.point_velocity(p)), 1e-12));
+        assert!(close(tm.omega[k], axis.dot(&m.omega), 1e-12));
     }
     // Speed is frame-independent.
     assert!(close(tm.velocity.norm(), m.point_velocity(p).norm(), 1e-12));

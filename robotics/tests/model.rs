@@ -64,7 +64,7 @@ fn urdf_with_rpy_prismatic_continuous_and_fixed_branches() {
         ))
         .compose(&Transform::translation([0.0, 0.0, d + 0.25]));
     for i in 0..3 {
-        assert!((tip.pos.get(i) - t.pos.get(i)).abs() < 1e-12);
+        assert!((tip.pos[i] - t.pos[i]).abs() < 1e-12);
         for j in 0..3 {
             assert!((tip.rot.m[i][j] - t.rot.m[i][j]).abs() < 1e-12);
         }
@@ -129,7 +129,7 @@ fn dh_table_with_a_prismatic_joint_signs_and_offsets() {
         .compose(&Transform::translation([0.0, 0.0, q2 + 0.1]));
     let tip = frame_pose(&chain, &[q1, q2], "dh_tip").unwrap();
     for i in 0..3 {
-        assert!((tip.pos.get(i) - t.pos.get(i)).abs() < 1e-12);
+        assert!((tip.pos[i] - t.pos[i]).abs() < 1e-12);
         for j in 0..3 {
             assert!((tip.rot.m[i][j] - t.rot.m[i][j]).abs() < 1e-12);
         }
@@ -143,7 +143,7 @@ fn dh_table_with_a_prismatic_joint_signs_and_offsets() {
     ));
     let expect = Transform::rot_z(-q1 + 0.3).apply(&robotics::spatial::Vec3::new(0.25, 0.0, 0.2));
     for i in 0..3 {
-        assert!((c.get(i) - expect.get(i)).abs() < 1e-12);
+        assert!((c[i] - expect[i]).abs() < 1e-12);
     }
     let bad = vec![DhRow {
         sign: 2.0,

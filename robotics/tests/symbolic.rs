@@ -68,7 +68,7 @@ fn symbolic_jacobian_of_forward_kinematics_equals_the_geometric_jacobian() {
         let v = f.eval(&qv).unwrap();
         let j = jacobian(&chain, &qv, 5, p).unwrap();
         for ((r, c, _), val) in jac.entries.iter().zip(&v) {
-            let expect = *j.linear[*c].get(*r);
+            let expect = j.linear[*c][*r];
             assert!((val - expect).abs() < 1e-10, "({r},{c}) {val} vs {expect}");
         }
     }

@@ -214,7 +214,7 @@ fn workspace_plot(title: &str, paths: &[(&str, &[[f64; 2]])], snapshots: &[[f64;
                 let tip = if i == 2 {
                     p.apply(&Vec3::new(WAFER_LINKS[2], 0.0, 0.0))
                 } else {
-                    poses[i + 1].pos.clone()
+                    poses[i + 1].pos
                 };
                 pts.push(format!("{:.1},{:.1}", px(tip.x), py(tip.y)));
             }
