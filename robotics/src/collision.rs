@@ -165,29 +165,32 @@ impl SphereModel {
     pub fn validate(&self, chain: &Chain) -> Result<(), RoboticsError> {
         for s in &self.robot {
             if s.link >= chain.dof() {
-                return Err(RoboticsError::InvalidModel(format!(
-                    "sphere `{}` is on link #{}, the chain has {} links",
-                    s.name,
-                    s.link,
-                    chain.dof()
-                )));
+                return Err(RoboticsError::data(
+                    format!("sphere `{}` (link #{})", s.name, s.link),
+                    "is on a link the chain does not have",
+                ));
             }
             if s.radius.is_nan() || s.radius < 0.0 {
-                return Err(RoboticsError::InvalidModel(format!(
-                    "sphere `{}` has a negative radius",
-                    s.name
-                )));
+                return Err(RoboticsError::data(
+                    format!("sphere `{}`", s.name),
+                    "has a negative radius",
+                ));
             }
         }
         for &(a, b) in &self.self_pairs {
             if a >= self.robot.len() || b >= self.robot.len() || a == b {
-                return Err(RoboticsError::InvalidModel(format!(
-                    "self-collision pair ({a}, {b}) is not a pair of distinct robot spheres"
-                )));
+                return Err(RoboticsError::data(
+                    format!("self-collision pair ({a}, {b})"),
+                    "is not a pair of distinct robot spheres",
+                ));
             }
         }
         if self.epsilon.is_nan() || self.epsilon < 0.0 {
-            return Err(RoboticsError::InvalidModel("epsilon must be >= 0".into()));
+            return Err(RoboticsError::setting(
+                "sphere clearance epsilon",
+                ">= 0",
+                self.epsilon,
+            ));
         }
         Ok(())
     }
@@ -210,7 +213,7 @@ impl SphereModel {
                 continue;
             }
             for (k, o) in self.obstacles.iter().enumerate() {
-                let d = c.sub(&Vec3::from_f64(o.center));
+                let d = c - &Vec3::from_f64(o.center);
                 let r = s.radius + o.radius + self.epsilon;
                 out.push(
                     d.norm_squared(),
@@ -239,7 +242,7 @@ impl SphereModel {
                 if lo.is_finite() || hi.is_finite() {
                     let m = s.radius + self.epsilon;
                     out.push(
-                        c.get(axis).clone(),
+                        c[axis].clone(),
                         lo + m,
                         hi - m,
                         format!("{} in workspace {}", s.name, ["x", "y", "z"][axis]),
@@ -254,7 +257,7 @@ impl SphereModel {
     pub fn self_collision_constraints<T: Scalar>(&self, centres: &[Vec3<T>]) -> ConstraintSet<T> {
         let mut out = ConstraintSet::default();
         for &(a, b) in &self.self_pairs {
-            let d = centres[a].sub(&centres[b]);
+            let d = &centres[a] - &centres[b];
             let r = self.robot[a].radius + self.robot[b].radius + self.epsilon;
             out.push(
                 d.norm_squared(),
