@@ -84,12 +84,9 @@ impl DenseSamples {
         let vars: Vec<&ocp_core::Variable> = model.grid().collect();
         let nc = checks.path_index.len();
         let mut violation = vec![vec![0.0; n]; nc + checks.bounded.len()];
-        let mut s = Vec::with_capacity(n);
-        let mut t = Vec::with_capacity(n);
-        for k in 0..n {
-            s.push(k as f64 / (n - 1) as f64);
-            let tk = sol.t0 + (sol.tf - sol.t0) * k as f64 / (n - 1) as f64;
-            t.push(tk);
+        let s: Vec<f64> = (0..n).map(|k| k as f64 / (n - 1) as f64).collect();
+        let t = uniform_times(sol.t0, sol.tf, n);
+        for (k, &tk) in t.iter().enumerate() {
             let input = inputs.at(tk, None);
             if let Some(f) = &checks.path {
                 let vals = f.eval(&input).unwrap_or_else(|_| vec![f64::NAN; nc]);
@@ -103,6 +100,13 @@ impl DenseSamples {
         }
         DenseSamples { s, t, violation }
     }
+}
+
+/// `n >= 2` equally spaced times from `t0` to `tf`.
+pub(crate) fn uniform_times(t0: f64, tf: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|k| t0 + (tf - t0) * k as f64 / (n - 1) as f64)
+        .collect()
 }
 
 /// The knot-function inputs `[x, u, d, w, p, t, t0, tf, q]` at any time, from the interpolants

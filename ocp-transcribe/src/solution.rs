@@ -10,7 +10,7 @@ use thiserror::Error;
 use crate::error::TranscribeError;
 use crate::grid::{Grid, Method};
 use crate::nlp::{point_symbols, CheckPoint, RowKind};
-use crate::sample::PointInputs;
+use crate::sample::{uniform_times, PointInputs};
 
 /// Values of one variable at the grid points.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -227,10 +227,7 @@ impl OcpSolution {
     /// Samples `name` at `n` equally spaced times: `(times, values)`.
     pub fn sample(&self, name: &str, n: usize) -> Option<(Vec<f64>, Vec<f64>)> {
         let grid = self.grid();
-        let n = n.max(2);
-        let times: Vec<f64> = (0..n)
-            .map(|k| self.t0 + (self.tf - self.t0) * k as f64 / (n - 1) as f64)
-            .collect();
+        let times = uniform_times(self.t0, self.tf, n.max(2));
         let values = times
             .iter()
             .map(|&t| self.value_on(&grid, name, t))

@@ -122,7 +122,7 @@ impl Verifier {
 fn item_name(model: &Model, item: Item) -> &str {
     match item {
         Item::Path(c) => &model.path[c].name,
-        Item::Bound(v) => &model.grid().nth(v).expect("a grid variable").name,
+        Item::Bound(v) => model.grid().nth(v).map_or("", |var| &var.name),
     }
 }
 
