@@ -132,7 +132,7 @@ fn jerk_limit_through_der_matches_the_triple_integrator() {
 }
 
 #[test]
-fn builder_api_matches_the_issue_snippet() {
+fn the_builder_api_solves_the_double_integrator() {
     use ocp_transcribe::Solve;
     let sol = double_integrator("double_integrator")
         .ocp
