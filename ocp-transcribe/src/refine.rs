@@ -93,14 +93,8 @@ impl<'m> Compiled<'m> {
             };
             let t_solve = Instant::now();
             let warm = prev.as_ref().and_then(|p| warm_start(&nlp, p));
-            let mut nlp_opts = Cow::Borrowed(&opts.nlp);
-            if !rounds.is_empty() && warm.is_some() {
-                nlp_opts.to_mut().mu_init = opts.refine_mu_init;
-            }
             let tight = !loose || polishing;
-            if !tight {
-                nlp_opts.to_mut().set_tol(opts.round_tol);
-            }
+            let nlp_opts = round_options(opts, !rounds.is_empty() && warm.is_some(), tight);
             let res = ocp_nlp::solve_reusing(&mut nlp, &nlp_opts, warm.as_ref(), &mut kkt_cache)?;
             timings.solve_s += t_solve.elapsed().as_secs_f64();
             iterations += res.stats.iterations;
@@ -158,6 +152,19 @@ impl<'m> Compiled<'m> {
             prev = Some(sol);
         }
     }
+}
+
+/// The NLP options of a round: `refine_mu_init` for a warm-started refinement round,
+/// `round_tol` for a loose one.
+fn round_options(opts: &SolverOptions, warm_round: bool, tight: bool) -> Cow<'_, ocp_nlp::Options> {
+    let mut nlp = Cow::Borrowed(&opts.nlp);
+    if warm_round {
+        nlp.to_mut().mu_init = opts.refine_mu_init;
+    }
+    if !tight {
+        nlp.to_mut().set_tol(opts.round_tol);
+    }
+    nlp
 }
 
 /// The returned solution: its re-simulation, rounds, iterations and timings.
