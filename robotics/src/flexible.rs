@@ -1,7 +1,7 @@
 //! The six-axis robot carrying the flexible payload of Chapters 4 and 6, the jerk-limited
 //! reference along the straight TCP line, and a simulator of the residual vibration.
 //!
-//! Payload (6.17): a mass-spring-damper along the tool X axis (link 6's +y, robot-models.md
+//! Payload (6.17): a mass-spring-damper along the tool X axis (link 6's +y, `models/README.md`
 //! section 3), per unit mass
 //! `r̈₁ = -c ṙ₁ - k r₁ + (ω₂² + ω₃²) r₁ - ẍ₁ + g·i` with `k = ω₀²`, `c = 2Dω₀`, `ω` the
 //! tool-frame angular velocity (its components across tool X are link 6's x and z) and `ẍ₁`
@@ -177,7 +177,7 @@ pub struct LineMotion {
 }
 
 impl LineMotion {
-    /// Issue 7's line, (0.75, 0, 0.60) -> (1.45, 0, 0.60) m.
+    /// The Chapter 6 example's line, (0.75, 0, 0.60) -> (1.45, 0, 0.60) m.
     pub fn chapter6(chain: Chain) -> LineMotion {
         LineMotion {
             chain,
@@ -212,19 +212,7 @@ impl LineMotion {
         };
         let q = inverse_kinematics(&self.chain, &target, q_guess, 1e-11, 200)?;
         let jac = jacobian(&self.chain, &q, TOOL_LINK, TCP)?;
-        let rows: Vec<Vec<f64>> = (0..6)
-            .map(|r| {
-                (0..6)
-                    .map(|c| {
-                        if r < 3 {
-                            jac.linear[c][r]
-                        } else {
-                            jac.angular[c][r - 3]
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
+        let rows = jac.rows(6);
         let solve = |rhs: &[f64]| -> Result<Vec<f64>, RoboticsError> {
             // Normal equations: J is square and regular along the line.
             let mut jtj = vec![vec![0.0; 6]; 6];

@@ -101,19 +101,7 @@ pub fn inverse_kinematics(
             return Ok(q);
         }
         let jac = jacobian(chain, &q, target.link, target.point)?;
-        let rows: Vec<Vec<f64>> = (0..e.len())
-            .map(|r| {
-                (0..n)
-                    .map(|c| {
-                        if r < 3 {
-                            jac.linear[c][r]
-                        } else {
-                            jac.angular[c][r - 3]
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
+        let rows = jac.rows(e.len());
         let mut jtj = vec![vec![0.0; n]; n];
         let mut jte = vec![0.0; n];
         for (row, er) in rows.iter().zip(&e) {

@@ -233,6 +233,17 @@ impl<T: Scalar> Jacobian<T> {
         }
         (v, w)
     }
+
+    /// The first `m` rows (at most 6) of the stacked matrix `[linear; angular]`, row by row:
+    /// `m = 3` the position Jacobian, `m = 6` the whole one.
+    pub fn rows(&self, m: usize) -> Vec<Vec<T>> {
+        (0..m.min(6))
+            .map(|r| {
+                let part = if r < 3 { &self.linear } else { &self.angular };
+                part.iter().map(|col| col[r % 3].clone()).collect()
+            })
+            .collect()
+    }
 }
 
 /// The geometric Jacobian of the point `p` (link coordinates) on link `link`:

@@ -1,4 +1,4 @@
-//! The robots of the thesis examples, with the data of `shared/robot-models.md`:
+//! The robots of the thesis examples, with the data documented in `robotics/models/README.md`:
 //! the FANUC M-16iB/20-class 6-axis robot (from the shipped URDF and drive TOML, or from its
 //! DH table) and the planar 3-joint wafer-handling robot, with their sphere models.
 //!
@@ -45,7 +45,7 @@ pub fn m16ib20_drives() -> Result<Drives, RoboticsError> {
 /// `flange = T06 · [[0,0,1],[0,-1,0],[1,0,0]]`.
 pub const TOOL0_TO_FLANGE: [[f64; 3]; 3] = [[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]];
 
-/// The M-16iB/20-class robot from its standard DH table (robot-models.md):
+/// The M-16iB/20-class robot from its standard DH table (`models/README.md`):
 /// `θ_i = s_i q_i + offset_i`, s = (1, 1, -1, -1, -1, -1), a = (0.150, 0.770, 0.100, 0, 0, 0),
 /// α = (-90, 0, -90, 90, -90, 0) deg, d = (0.525, 0, 0, 0.740, 0, 0.100),
 /// offset = (0, -90, 0, 0, 0, 0) deg, with the same joint angles as the URDF. The link
@@ -102,7 +102,7 @@ fn sphere(name: &str, link: usize, center: [f64; 3], radius: f64, env: bool) -> 
     }
 }
 
-/// The sphere model of the 6-axis robot for Chapter 5 (robot-models.md, URDF link frames), in
+/// The sphere model of the 6-axis robot for Chapter 5 (`models/README.md`, URDF link frames), in
 /// the scenario of the Chapter 5 example: one obstacle of radius 0.25 m at (1.15, 0, 0.35),
 /// workspace x ∈ [-1, 2], y ∈ [-1.5, 1.5], z ∈ [0.10, 2.50] m, ε = 0.01 m.
 /// Self-collision pairs: the link 6, link 5 and link 4 spheres against the link 1 sphere and
@@ -169,7 +169,7 @@ pub const WAFER_LIMITS: WaferLimits = WaferLimits {
 /// Loading port on the lower wall: wafer centre (0, -0.25), heading -90°, arm folded.
 pub const WAFER_PORT_LOWER: [f64; 3] = [-3.0582, 2.9747, -1.4874];
 /// Right port: wafer centre (0.50, 0), heading 0° (test case 1's target):
-/// (-π/3, 2π/3, -π/3), which the issue prints as (-1.0472, 2.0944, -1.0472).
+/// (-π/3, 2π/3, -π/3), printed as (-1.0472, 2.0944, -1.0472) in `models/README.md`.
 pub const WAFER_PORT_RIGHT: [f64; 3] = [-FRAC_PI_3, 2.0 * FRAC_PI_3, -FRAC_PI_3];
 /// Left port: wafer centre (-0.50, 0), heading 180° (test case 2's target):
 /// (-4π/3, 2π/3, -π/3), printed as (-4.1888, 2.0944, -1.0472).

@@ -1,5 +1,5 @@
-//! The path-velocity-decomposition baseline for the wafer robot (issue 5, "Also"; the thesis
-//! compares its trajectory optimisation against such a planner, its ref. 76).
+//! The path-velocity-decomposition baseline for the wafer robot (the thesis compares its
+//! trajectory optimisation against such a planner, its ref. 76).
 //!
 //! 1. **Path.** The straight joint-space line from `q0` to `qf` (the thesis's initial guess)
 //!    bent through one via point so that it clears the corner spheres and the workspace walls:
@@ -295,7 +295,7 @@ pub struct Baseline {
     pub tf: f64,
     /// Smallest clearance along the path (m), sampled densely.
     pub min_clearance: f64,
-    /// The jerk-only lower bound `max_i (32 |qf_i - q0_i| / j_i)^(1/3)` (robot-models.md).
+    /// The jerk-only lower bound `max_i (32 |qf_i - q0_i| / j_i)^(1/3)` (`models/README.md`).
     pub jerk_lower_bound: f64,
 }
 

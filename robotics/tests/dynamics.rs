@@ -441,14 +441,17 @@ fn drive_data_carries_table_5_2_and_the_reflected_inertias() {
         d.torque_limits(),
         vec![1396.5, 1402.3, 382.7, 45.2, 44.6, 32.5]
     );
-    // Every torque-rate limit is 15 x its torque limit (robot-models.md).
+    // Every torque-rate limit is 15 x its torque limit (`models/README.md`).
     for (r, t) in d.torque_rate_limits().iter().zip(d.torque_limits()) {
         assert!((r - 15.0 * t).abs() < 1e-9);
     }
     let r2j = d.reflected_inertia();
     for (a, b) in r2j.iter().zip([27.3, 27.3, 9.4, 0.48, 0.50, 0.11]) {
-        // robot-models.md prints them to two significant digits.
-        assert!((a - b).abs() / b < 0.05, "R²J_m {a} vs robot-models.md {b}");
+        // `models/README.md` prints them to two significant digits.
+        assert!(
+            (a - b).abs() / b < 0.05,
+            "R²J_m {a} vs models/README.md {b}"
+        );
     }
     // The URDF's speed limits are Table 5.2's.
     for (j, v) in chain.joints.iter().zip(d.velocity_limits()) {

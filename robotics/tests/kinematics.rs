@@ -1,5 +1,5 @@
-//! Kinematics: the URDF and DH models of the M-16iB agree, the flange is where robot-models.md
-//! says, the wafer ports map to their wafer centres, and the analytic Jacobians and point
+//! Kinematics: the URDF and DH models of the M-16iB agree, the flange is where
+//! `models/README.md` says, the wafer ports map to their wafer centres, and the analytic Jacobians and point
 //! accelerations equal finite differences.
 #![allow(clippy::needless_range_loop)]
 
@@ -240,7 +240,7 @@ fn inverse_kinematics_recovers_chapter_6_reference_poses() {
         };
         let q = inverse_kinematics(&chain, &target, &q_init, 1e-10, 200).unwrap();
         for (a, b) in q.iter().zip(expect) {
-            // Issue 7 prints the angles to 0.01 deg.
+            // The example's angles are given to 0.01 deg.
             assert!(
                 (a.to_degrees() - b).abs() < 0.01,
                 "{:?} vs {expect:?}",

@@ -1,7 +1,7 @@
 //! End-to-end timings of the thesis's robot problems through the public pipeline
 //! (`Ocp::solve`: model build, knot-function derivatives, NLP solves, dense verification and
-//! the check-point refinement): the wafer robot (issue 5, target total < 50 ms per case,
-//! verified) and the 6-axis robot at N + 1 = 12, μ = 0.3, intuitive start (issue 6, target
+//! the check-point refinement): the wafer robot (target total < 50 ms per case,
+//! verified) and the 6-axis robot at N + 1 = 12, μ = 0.3, intuitive start (target
 //! < 100 ms). Prints per run the phases, the iterations per refinement round, and the ratio of
 //! the best total to the wafer case 1 raw total measured in the same process (the baseline).
 //!
@@ -114,7 +114,7 @@ fn main() {
         let (b, s) = time(reps, &six, 12, &sixaxis_options(true));
         report("sixaxis 12/0.3 verified", b, &s, base);
     }
-    // The nominal ITEE problem of Chapter 6 at the thesis's N + 1 = 15 (issue 7, target solve
+    // The nominal ITEE problem of Chapter 6 at the thesis's N + 1 = 15 (target solve
     // < 50 ms), from the S-curve reference, with the settings of `thesis itee`.
     if run("itee 15") {
         let (_, sc, reference) = chapter6_reference(0.01).expect("chapter 6 reference");

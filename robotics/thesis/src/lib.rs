@@ -2,13 +2,15 @@
 //! the `robotics` crate expresses as `ocp-core` models.
 //!
 //! ```text
-//!   thesis  (this crate: solver settings, runs, studies, plots, report, CLI)
-//!     |         \
-//!   robotics   ocp-transcribe  (models -> NLP -> solution, verification, refinement)
-//!     |         /        \
-//!   ocp-core          ocp-nlp
-//!      \                /
-//!        ocp-ad
+//!   thesis               this crate: settings, runs, studies, plots, report, CLI
+//!     |     \
+//!     |    ocp-transcribe  OCP -> NLP, verification, refinement
+//!     |       |      \
+//!   robotics  |       \    robots and the thesis problems as ocp-core models
+//!     |   \   |        \
+//!     |   ocp-core    ocp-nlp
+//!      \      |       /
+//!           ocp-ad
 //! ```
 //!
 //! Each command of the `thesis` binary is a function here, so tests and benches call the runs
@@ -20,7 +22,7 @@
 //!
 //! The wafer robot's test case 2, raw (the thesis's 20 knots, no refinement):
 //!
-//! ```no_run
+//! ```
 //! let run = thesis::wafer::run_wafer(2, 20, 0.0, false)?;
 //! println!("{}", thesis::wafer::summary_line(&run.result));
 //! assert!(run.result.tf < run.result.baseline_tf);

@@ -62,7 +62,7 @@ pub struct SixAxisRun {
 /// The solver settings of every 6-axis solve. Verification: 1e-3 in each row's units, i.e.
 /// 0.1 % of a limit on the normalised torque rows and 1 mm on the sphere rows (which keep
 /// ε = 10 mm), and on the variable bounds 0.2 % of the variable's scale (the speed limit for
-/// q̇): inside the margins (2 % of a limit, 1 mm into a sphere) with room to spare. An
+/// q̇): inside the dense check's margins ([`passes`]: 2 % of a limit, 1 mm into a sphere) with room to spare. An
 /// absolute 1e-3 rad/s on the speeds would cost N + 1 = 12 a third round that only moves a
 /// 0.12 % speed excess. NLP tolerance 1e-6 (acceptable level 1e-4 over 5 iterations); barrier
 /// parameter starting at 1e-4 (the problem is well scaled; the refinement rounds' warm starts
@@ -335,9 +335,9 @@ struct PoseResult {
     check: SixAxisCheck,
 }
 
-/// `thesis poses`: every pair of [`POSES`] solved verified at N + 1 = 12, μ = 0.3, from the
-/// raised-midpoint start with the naive line as fallback; prints a line each, optionally
-/// writes the JSON results and the plots.
+/// `thesis poses`: every start/target pair (the analogue of Fig. 5.20) solved verified at
+/// N + 1 = 12, μ = 0.3, from the raised-midpoint start with the naive line as fallback;
+/// prints a line each, optionally writes the JSON results and the plots.
 pub fn run_poses(json: Option<&Path>, plot: Option<&Path>) -> Result<()> {
     let chain = m16ib20()?;
     let spheres = m16ib20_spheres();

@@ -74,7 +74,7 @@ fn itee_at_15_knots_meets_every_constraint_between_knots_and_suppresses_vibratio
         sim0.residual_tip_accel,
         sim1.residual_tip_accel
     );
-    // Issue 7's targets: residual below 1% of the reference's; the thesis's peak reduction
+    // The targets: residual below 1% of the reference's; the thesis's peak reduction
     // (10 -> about 7 m/s²).
     assert!(sim1.residual_tip_accel < 0.01 * sim0.residual_tip_accel);
     assert!(peak(&opt) < 0.8 * peak(&reference));

@@ -105,7 +105,7 @@ fn verified_sixaxis_solution_is_safe_between_knots() {
     assert!(c.min_clearance_m >= -1e-3, "{c:?}");
 }
 
-/// Issue 6: for the same N and initialisation, the μ = 0 optimum is no slower than μ = 0.3's
+/// For the same N and initialisation, the μ = 0 optimum is no slower than μ = 0.3's
 /// (the jerk penalty can only lengthen the motion), raw knot setting.
 #[test]
 fn jerk_penalty_only_lengthens_the_motion() {

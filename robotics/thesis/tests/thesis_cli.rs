@@ -1,18 +1,16 @@
-//! The `thesis` command: `wafer --no-refine` writes the JSON the issue specifies and the plots;
+//! The `thesis` command: `wafer --no-refine` writes its JSON result and the plots;
 //! bad arguments fail with a message instead of a panic.
 
+use std::path::Path;
 use std::process::Command;
 
-#[test]
-fn thesis_wafer_writes_json_and_plots() {
-    let dir = std::env::temp_dir().join(format!("thesis_cli_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let json = dir.join("w.json");
+/// Runs `thesis ARGS JSON --plot DIR`, checks that it succeeds, and returns the JSON it wrote.
+fn run_thesis(args: &[&str], json: &Path, dir: &Path) -> serde_json::Value {
     let out = Command::new(env!("CARGO_BIN_EXE_thesis"))
-        .args(["wafer", "--case", "2", "--no-refine", "--json"])
-        .arg(&json)
+        .args(args)
+        .arg(json)
         .arg("--plot")
-        .arg(&dir)
+        .arg(dir)
         .output()
         .unwrap();
     assert!(
@@ -20,8 +18,19 @@ fn thesis_wafer_writes_json_and_plots() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap()
+}
+
+#[test]
+fn thesis_wafer_writes_json_and_plots() {
+    let dir = std::env::temp_dir().join(format!("thesis_cli_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("w.json");
+    let v = run_thesis(
+        &["wafer", "--case", "2", "--no-refine", "--json"],
+        &json,
+        &dir,
+    );
     for key in [
         "status",
         "objective",
@@ -77,20 +86,11 @@ fn thesis_wafer_writes_json_and_plots() {
 fn thesis_sixaxis_writes_the_issue_json() {
     let json = std::env::temp_dir().join(format!("thesis_six_{}.json", std::process::id()));
     let dir = std::env::temp_dir().join(format!("thesis_six_plots_{}", std::process::id()));
-    let out = Command::new(env!("CARGO_BIN_EXE_thesis"))
-        .args(["sixaxis", "--knots", "8", "--no-refine", "--json"])
-        .arg(&json)
-        .arg("--plot")
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let v = run_thesis(
+        &["sixaxis", "--knots", "8", "--no-refine", "--json"],
+        &json,
+        &dir,
     );
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     for key in [
         "status",
         "tf",
@@ -131,20 +131,7 @@ fn thesis_sixaxis_writes_the_issue_json() {
 fn thesis_itee_writes_the_issue_json() {
     let json = std::env::temp_dir().join(format!("thesis_itee_{}.json", std::process::id()));
     let dir = std::env::temp_dir().join(format!("thesis_itee_plots_{}", std::process::id()));
-    let out = Command::new(env!("CARGO_BIN_EXE_thesis"))
-        .args(["itee", "--knots", "15", "--json"])
-        .arg(&json)
-        .arg("--plot")
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let v = run_thesis(&["itee", "--knots", "15", "--json"], &json, &dir);
     for key in [
         "status",
         "objective",

@@ -87,7 +87,7 @@ fn wafer_problem_solves_at_20_knots_and_beats_the_baseline() {
 
 /// The default (verified) setting: check points until the dense violation is small; then this
 /// crate's own dense sampling finds every limit met within 2 % and the spheres clear by ε
-/// (the issue asks for at most 1 mm into a sphere).
+/// (the report allows at most 1 mm into a sphere).
 #[test]
 fn verified_wafer_solution_is_safe_between_knots() {
     use ocp_transcribe::{Solve, SolverOptions, Transcription};
