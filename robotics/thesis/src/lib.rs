@@ -25,7 +25,7 @@
 //! ```
 //! let run = thesis::wafer::run_wafer(2, 20, 0.0, false)?;
 //! println!("{}", thesis::wafer::summary_line(&run.result));
-//! assert!(run.result.tf < run.result.baseline_tf);
+//! assert!(run.result.solve.tf < run.result.baseline_tf);
 //! # Ok::<(), thesis::ThesisError>(())
 //! ```
 #![warn(missing_docs)]
@@ -44,10 +44,56 @@ pub mod wafer;
 pub use error::ThesisError;
 
 use ocp_transcribe::OcpSolution;
+use serde::Serialize;
 
-/// The joint positions `q1..qn` of `sol` at its knots, `[knot][joint]` (the JSON results).
-pub fn knot_positions(sol: &OcpSolution, n: usize) -> Vec<Vec<f64>> {
-    (0..sol.times.len())
-        .map(|j| (0..n).map(|i| sol.states[i].values[j]).collect())
-        .collect()
+/// What the JSON of every robot solve holds: how it ended, the optimum, the work, the
+/// verification, and the knot solution.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SolveReport {
+    /// Solver status of the last round.
+    pub status: String,
+    /// Optimal cost.
+    pub objective: f64,
+    /// Final time (s).
+    pub tf: f64,
+    /// Interior-point iterations over all rounds.
+    pub iterations: usize,
+    /// Time in the NLP solver (s).
+    pub solve_time_s: f64,
+    /// Model, transcription, solves and refinement (s).
+    pub total_time_s: f64,
+    /// Largest constraint violation at the knots.
+    pub max_violation_knots: f64,
+    /// Largest constraint violation on the verification's dense grid.
+    pub max_violation_dense: f64,
+    /// Knots of the final mesh.
+    pub knots: usize,
+    /// Check points added by the verification.
+    pub check_points: usize,
+    /// Knot times (s).
+    pub times: Vec<f64>,
+    /// Joint positions `q1..qn` at the knots, `[knot][joint]`.
+    pub q: Vec<Vec<f64>>,
+}
+
+impl SolveReport {
+    /// The report of `sol` for a robot of `joints` joints, `total_time_s` measured by the run.
+    pub fn of(sol: &OcpSolution, joints: usize, total_time_s: f64) -> SolveReport {
+        SolveReport {
+            status: format!("{:?}", sol.status),
+            objective: sol.objective,
+            tf: sol.tf,
+            iterations: sol.iterations,
+            solve_time_s: sol.timings.solve_s,
+            total_time_s,
+            max_violation_knots: sol.verification.max_violation_knots,
+            max_violation_dense: sol.verification.max_violation_dense,
+            knots: sol.times.len(),
+            check_points: sol.check_points.len(),
+            times: sol.times.clone(),
+            q: (0..sol.times.len())
+                .map(|j| (0..joints).map(|i| sol.states[i].values[j]).collect())
+                .collect(),
+        }
+    }
 }

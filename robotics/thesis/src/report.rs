@@ -52,7 +52,7 @@ fn wafer_section(out: &Path) -> Result<String> {
             let label = if refine { label } else { "raw (20 knots)" };
             println!("{}{}", summary_line(r), if refine { "" } else { " [raw]" });
             let _ = writeln!(md, "| {} | {} | {} | {:.4} | {:.4} | {} | {} | {:.3} | {:.2e} | {:.4} | {:.3} | {:.3} | {:.3} | {:.3} |",
-                case, label, r.status, r.tf, r.baseline_tf, r.iterations, r.check_points, r.total_time_s, r.max_violation_dense, r.min_clearance_dense_m,
+                case, label, r.solve.status, r.solve.tf, r.baseline_tf, r.solve.iterations, r.solve.check_points, r.solve.total_time_s, r.solve.max_violation_dense, r.min_clearance_dense_m,
                 r.peak.joint_velocity_ratio, r.peak.joint_acceleration_ratio, r.peak.joint_jerk_ratio, r.peak.wafer_acceleration_ratio);
             write_json(&out.join(format!("wafer{case}{suffix}.json")), r)?;
             if refine {
@@ -74,7 +74,7 @@ fn sixaxis_section(out: &Path) -> Result<String> {
             let (suffix, label) = setting(refine);
             println!("{}{}", six_summary(&r), if refine { "" } else { " [raw]" });
             let _ = writeln!(md, "| {init} | {label} | {} | {:.4} | {} | {} | {:.3} | {:.2e} | {:.4} | {:.3} | {:.3} | {:.3} | {} |",
-                r.status, r.tf, r.iterations, r.check_points, r.total_time_s, r.max_violation_dense, r.min_clearance_dense_m,
+                r.solve.status, r.solve.tf, r.solve.iterations, r.solve.check_points, r.solve.total_time_s, r.solve.max_violation_dense, r.min_clearance_dense_m,
                 max6(&r.peak.joint_velocity_ratio), max6(&r.peak.motor_torque_ratio), max6(&r.peak.torque_rate_ratio), r.active.join(", "));
             write_json(&out.join(format!("sixaxis_{init}{suffix}.json")), &r)?;
         }

@@ -20,6 +20,7 @@ use crate::error::{Result, ThesisError};
 use crate::files::{create_dir, write_json, write_text};
 use crate::motion::joint_motion;
 use crate::svg::{line_plot, svg_open, Series};
+use crate::SolveReport;
 
 /// Dense samples of the safety check.
 pub const DENSE_SAMPLES: usize = 2000;
@@ -165,22 +166,9 @@ pub fn check_solution(s: &SixAxisSettings, sol: &OcpSolution, n: usize) -> Resul
 /// What `thesis sixaxis --json` writes.
 #[derive(Serialize)]
 pub struct SixAxisResult {
-    /// Solver status.
-    pub status: String,
-    /// Optimal cost.
-    pub objective: f64,
-    /// Final time (s).
-    pub tf: f64,
-    /// Interior-point iterations over all rounds.
-    pub iterations: usize,
-    /// Time in the NLP solver (s).
-    pub solve_time_s: f64,
-    /// Model, transcription, solves and refinement (s).
-    pub total_time_s: f64,
-    /// Largest constraint violation at the knots.
-    pub max_violation_knots: f64,
-    /// Largest constraint violation on the verification's dense grid.
-    pub max_violation_dense: f64,
+    /// The solve.
+    #[serde(flatten)]
+    pub solve: SolveReport,
     /// Smallest clearance of the dense check (m).
     pub min_clearance_dense_m: f64,
     /// Smallest clearances by kind (m).
@@ -189,18 +177,10 @@ pub struct SixAxisResult {
     pub peak: SixAxisPeaks,
     /// The limits and sphere rows at (or within 1 % of) their bounds.
     pub active: Vec<String>,
-    /// Knots of the final mesh.
-    pub knots: usize,
-    /// Check points added by the verification.
-    pub check_points: usize,
     /// Jerk weight μ.
     pub mu: f64,
     /// Initialisation name.
     pub init: String,
-    /// Knot times (s).
-    pub times: Vec<f64>,
-    /// Joint positions at the knots, `[knot][joint]`.
-    pub q: Vec<Vec<f64>>,
 }
 
 /// Per-joint peak ratios of a 6-axis motion.
@@ -261,14 +241,7 @@ pub fn run_sixaxis(knots: usize, mu: f64, init: &str, refine: bool) -> Result<Si
     let run = solve_sixaxis(&settings, knots, refine)?;
     let (sol, c) = (run.sol, run.check);
     Ok(SixAxisResult {
-        status: format!("{:?}", sol.status),
-        objective: sol.objective,
-        tf: sol.tf,
-        iterations: sol.iterations,
-        solve_time_s: sol.timings.solve_s,
-        total_time_s: run.time_s,
-        max_violation_knots: sol.verification.max_violation_knots,
-        max_violation_dense: sol.verification.max_violation_dense,
+        solve: SolveReport::of(&sol, 6, run.time_s),
         min_clearance_dense_m: c.min_clearance_m,
         active: active_set(&c),
         clearance_dense_m: c.clearance,
@@ -277,12 +250,8 @@ pub fn run_sixaxis(knots: usize, mu: f64, init: &str, refine: bool) -> Result<Si
             motor_torque_ratio: c.motor_torque_ratio,
             torque_rate_ratio: c.torque_rate_ratio,
         },
-        knots: sol.times.len(),
-        check_points: sol.check_points.len(),
         mu,
         init: init.to_string(),
-        q: crate::knot_positions(&sol, 6),
-        times: sol.times,
     })
 }
 
@@ -290,7 +259,7 @@ pub fn run_sixaxis(knots: usize, mu: f64, init: &str, refine: bool) -> Result<Si
 pub fn six_summary(r: &SixAxisResult) -> String {
     format!(
         "sixaxis N+1 = {} mu = {} {}: {} t_f = {:.4} s, {} iterations, {} check points, total {:.3} s, dense violation {:.2e}, clearance {:.4} m, peak v {:.3} torque {:.3} rate {:.3}, active {:?}",
-        r.knots, r.mu, r.init, r.status, r.tf, r.iterations, r.check_points, r.total_time_s, r.max_violation_dense,
+        r.solve.knots, r.mu, r.init, r.solve.status, r.solve.tf, r.solve.iterations, r.solve.check_points, r.solve.total_time_s, r.solve.max_violation_dense,
         r.min_clearance_dense_m, max6(&r.peak.joint_velocity_ratio), max6(&r.peak.motor_torque_ratio), max6(&r.peak.torque_rate_ratio), r.active
     )
 }

@@ -16,6 +16,7 @@ use crate::error::Result;
 use crate::files::{create_dir, write_text};
 use crate::motion::joint_motion;
 use crate::svg::{line_plot, svg_open, Series, COLORS};
+use crate::SolveReport;
 
 /// Dense samples of the report's independent check.
 pub const DENSE_SAMPLES: usize = 4000;
@@ -57,22 +58,9 @@ pub fn check_solution(sol: &OcpSolution, n: usize) -> Result<DenseCheck> {
 pub struct WaferResult {
     /// Test case (1 or 2).
     pub case: u8,
-    /// Solver status.
-    pub status: String,
-    /// Optimal cost (t_f).
-    pub objective: f64,
-    /// Final time (s).
-    pub tf: f64,
-    /// Interior-point iterations over all rounds.
-    pub iterations: usize,
-    /// Time in the NLP solver (s).
-    pub solve_time_s: f64,
-    /// Model, transcription, solves and refinement (s).
-    pub total_time_s: f64,
-    /// Largest constraint violation at the knots.
-    pub max_violation_knots: f64,
-    /// Largest constraint violation on the verification's dense grid.
-    pub max_violation_dense: f64,
+    /// The solve.
+    #[serde(flatten)]
+    pub solve: SolveReport,
     /// Smallest sphere clearance of the independent dense check (m).
     pub min_clearance_dense_m: f64,
     /// Peak ratios of the independent dense check.
@@ -81,14 +69,6 @@ pub struct WaferResult {
     pub baseline_tf: f64,
     /// Peak ratios of the PVD baseline.
     pub baseline_peak: Peaks,
-    /// Knots of the final mesh.
-    pub knots: usize,
-    /// Check points added by the verification.
-    pub check_points: usize,
-    /// Knot times (s).
-    pub times: Vec<f64>,
-    /// Joint positions at the knots, `[knot][joint]`.
-    pub q: Vec<Vec<f64>>,
 }
 
 /// A solved case with what its plots need.
@@ -133,22 +113,11 @@ pub fn run_wafer(case: u8, knots: usize, margin: f64, refine: bool) -> Result<Wa
         .collect();
     let result = WaferResult {
         case,
-        status: format!("{:?}", sol.status),
-        objective: sol.objective,
-        tf: sol.tf,
-        iterations: sol.iterations,
-        solve_time_s: sol.timings.solve_s,
-        total_time_s: total,
-        max_violation_knots: sol.verification.max_violation_knots,
-        max_violation_dense: sol.verification.max_violation_dense,
+        solve: SolveReport::of(&sol, 3, total),
         min_clearance_dense_m: dense.min_clearance_m,
         peak: dense.peak,
         baseline_tf: base.tf,
         baseline_peak: baseline.peak,
-        knots: sol.times.len(),
-        check_points: sol.check_points.len(),
-        times: sol.times.clone(),
-        q: crate::knot_positions(&sol, 3),
     };
     Ok(WaferRun {
         result,
@@ -163,7 +132,7 @@ pub fn run_wafer(case: u8, knots: usize, margin: f64, refine: bool) -> Result<Wa
 pub fn summary_line(r: &WaferResult) -> String {
     format!(
         "wafer case {}: {} t_f = {:.4} s (baseline {:.4} s), {} iterations, {} check points, total {:.3} s, dense violation {:.2e}, clearance {:.4} m, peaks v {:.3} a {:.3} j {:.3} wafer {:.3}",
-        r.case, r.status, r.tf, r.baseline_tf, r.iterations, r.check_points, r.total_time_s, r.max_violation_dense,
+        r.case, r.solve.status, r.solve.tf, r.baseline_tf, r.solve.iterations, r.solve.check_points, r.solve.total_time_s, r.solve.max_violation_dense,
         r.min_clearance_dense_m, r.peak.joint_velocity_ratio, r.peak.joint_acceleration_ratio, r.peak.joint_jerk_ratio, r.peak.wafer_acceleration_ratio
     )
 }
