@@ -1,7 +1,7 @@
 //! Expression construction: hash-consing, folding, printing, linear algebra.
 
 use ocp_ad::linalg::{Mat3, Matrix, Vec3, Vector};
-use ocp_ad::{Expr, Scalar};
+use ocp_ad::{Expr, Function, Scalar};
 
 #[test]
 fn hash_consing_makes_equal_structure_one_node() {
@@ -45,6 +45,20 @@ fn constant_folding_and_identities() {
     assert!(x.is_symbol());
     assert_eq!(x.name().as_deref(), Some("x"));
     assert_eq!(x.as_constant(), None);
+}
+
+#[test]
+fn abs_and_sign_identities_hold_for_negative_values() {
+    let x = Expr::symbol("x");
+    assert_eq!(x.abs().abs(), x.abs());
+    assert_eq!((-&x).abs(), x.abs());
+    assert_eq!(x.sign().sign(), x.sign());
+    // |sign(x)| is 1 for x < 0, not sign(x).
+    let e = x.sign().abs();
+    assert_ne!(e, x.sign());
+    assert_eq!(e.eval_tree(std::slice::from_ref(&x), &[-2.0]), Some(1.0));
+    let f = Function::new("abs_sign", &[&x], &[&e]).unwrap();
+    assert_eq!(f.eval(&[-2.0]).unwrap(), vec![1.0]);
 }
 
 #[test]

@@ -167,6 +167,8 @@ impl Signed {
 }
 
 impl Expr {
+    /// `op(a)`, folded: constants, `--a = a`, `-(x - y) = y - x`, `abs(-a) = abs(a)`,
+    /// `abs(abs(a)) = abs(a)`, `sign(sign(a)) = sign(a)`.
     pub(crate) fn unary(op: UnOp, a: &Expr) -> Expr {
         if op == UnOp::Neg {
             return Signed::from(a).negate().into_expr();
@@ -175,7 +177,7 @@ impl Expr {
             return Expr::constant(op.apply(&c));
         }
         match (op, a.kind()) {
-            (UnOp::Abs, Kind::Unary(UnOp::Abs | UnOp::Sign, _)) => return a.clone(),
+            (UnOp::Abs, Kind::Unary(UnOp::Abs, _)) => return a.clone(),
             (UnOp::Abs, Kind::Unary(UnOp::Neg, x)) => return Expr::unary(UnOp::Abs, x),
             (UnOp::Sign, Kind::Unary(UnOp::Sign, _)) => return a.clone(),
             _ => {}
@@ -183,6 +185,8 @@ impl Expr {
         intern(Kind::Unary(op, a.clone()))
     }
 
+    /// `a op b`, folded: constants and the identities of each operation (see [`Signed`] for
+    /// `+ - *`; `a / 1`, `0 / b`, `a / a`, `a^0`, `a^1`, integer and half powers, `min(a, a)`).
     pub(crate) fn binary(op: BinOp, a: &Expr, b: &Expr) -> Expr {
         match op {
             BinOp::Add => return Signed::from(a).add(Signed::from(b)).into_expr(),
@@ -248,6 +252,7 @@ impl Expr {
         intern_binary(op, a, b)
     }
 
+    /// `a^n`, folded: `a^0 = 1`, `a^1 = a`, constants, `(x^m)^n = x^(m n)`.
     pub(crate) fn powi_of(a: &Expr, n: i32) -> Expr {
         if n == 0 {
             return Expr::constant(1.0);
