@@ -1,5 +1,6 @@
 //! Solver options: one struct, a doc line and Ipopt's default per field, validated before the
-//! solve with a typed error.
+//! solve with a typed error. The SQP's own settings ([`SqpOptions`]) live here too, so that
+//! this module depends on neither algorithm.
 
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, Mutex};
@@ -255,7 +256,7 @@ pub struct Options {
 
     // ---- SQP (used when `algorithm` is `Sqp`) ----
     /// Settings of the SQP solver only; the termination options above apply to it too.
-    pub sqp: crate::sqp::SqpOptions,
+    pub sqp: SqpOptions,
 }
 
 impl Default for Options {
@@ -333,7 +334,7 @@ impl Default for Options {
             dense_max_dim: 64,
             max_refinement_steps: 10,
             residual_ratio_max: 1e-10,
-            sqp: crate::sqp::SqpOptions::default(),
+            sqp: SqpOptions::default(),
         }
     }
 }
@@ -497,6 +498,77 @@ impl Options {
         }
         if self.adaptive_mu_kkterror_red_iters == 0 {
             return bad("adaptive_mu_kkterror_red_iters", 0.0, "must be >= 1");
+        }
+        Ok(())
+    }
+}
+
+/// How the SQP builds the Hessian `B` of its QP subproblems.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SqpHessian {
+    /// The exact Hessian of the Lagrangian, convexified (see the module documentation).
+    #[default]
+    Exact,
+    /// A dense damped-BFGS approximation (Powell's damping); for small problems or when
+    /// second derivatives are unavailable or expensive.
+    DampedBfgs,
+}
+
+/// Settings of the SQP solver only (`Options::sqp`); the termination options of
+/// [`Options`] (`tol`, `acceptable_*`, `max_iter`, `max_wall_time`, `bound_push`,
+/// `diverging_iterates_tol`, `print_level`, `output`) apply to the SQP as well.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SqpOptions {
+    /// Exact (convexified) Hessian or damped BFGS. Default exact.
+    pub hessian: SqpHessian,
+    /// Tolerance handed to clarabel for the QP subproblems. Default 1e-10.
+    pub qp_tol: f64,
+    /// Armijo constant of the merit line search. Default 1e-4.
+    pub armijo: f64,
+    /// Initial l1 penalty parameter `nu`. Default 1.
+    pub penalty_init: f64,
+    /// Largest penalty parameter. Default 1e10.
+    pub penalty_max: f64,
+    /// Second-order correction when the full step is rejected. Default true.
+    pub second_order_correction: bool,
+}
+
+impl Default for SqpOptions {
+    fn default() -> Self {
+        Self {
+            hessian: SqpHessian::Exact,
+            qp_tol: 1e-10,
+            armijo: 1e-4,
+            penalty_init: 1.0,
+            penalty_max: 1e10,
+            second_order_correction: true,
+        }
+    }
+}
+
+impl SqpOptions {
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<(), NlpError> {
+        let bad = |name: &'static str, value: f64, reason: &'static str| {
+            Err(NlpError::InvalidOption {
+                name,
+                value: value.to_string(),
+                reason,
+            })
+        };
+        for (name, v) in [
+            ("sqp.qp_tol", self.qp_tol),
+            ("sqp.penalty_init", self.penalty_init),
+            ("sqp.penalty_max", self.penalty_max),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(name, v, "must be finite and > 0");
+            }
+        }
+        if !(self.armijo > 0.0 && self.armijo < 0.5) {
+            return bad("sqp.armijo", self.armijo, "must be in (0, 0.5)");
         }
         Ok(())
     }

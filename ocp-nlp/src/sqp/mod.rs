@@ -47,7 +47,7 @@ mod qp;
 
 use std::time::Instant;
 
-use serde::{Deserialize, Serialize};
+pub use crate::options::{SqpHessian, SqpOptions};
 
 use crate::options::{Options, Output};
 use crate::problem::{IterationInfo, NlpProblem};
@@ -55,77 +55,6 @@ use crate::result::{Solution, Statistics, Status};
 use crate::{NlpError, WarmStart};
 use hessian::{is_positive_definite, DampedBfgs, Shift};
 use qp::{Qp, QpOutcome, QpSolution, Side, INF_BOUND};
-
-/// How the SQP builds the Hessian `B` of its QP subproblems.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SqpHessian {
-    /// The exact Hessian of the Lagrangian, convexified (see the module documentation).
-    #[default]
-    Exact,
-    /// A dense damped-BFGS approximation (Powell's damping); for small problems or when
-    /// second derivatives are unavailable or expensive.
-    DampedBfgs,
-}
-
-/// Settings of the SQP solver only (`Options::sqp`); the termination options of
-/// [`Options`] (`tol`, `acceptable_*`, `max_iter`, `max_wall_time`, `bound_push`,
-/// `diverging_iterates_tol`, `print_level`, `output`) apply to the SQP as well.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct SqpOptions {
-    /// Exact (convexified) Hessian or damped BFGS. Default exact.
-    pub hessian: SqpHessian,
-    /// Tolerance handed to clarabel for the QP subproblems. Default 1e-10.
-    pub qp_tol: f64,
-    /// Armijo constant of the merit line search. Default 1e-4.
-    pub armijo: f64,
-    /// Initial l1 penalty parameter `nu`. Default 1.
-    pub penalty_init: f64,
-    /// Largest penalty parameter. Default 1e10.
-    pub penalty_max: f64,
-    /// Second-order correction when the full step is rejected. Default true.
-    pub second_order_correction: bool,
-}
-
-impl Default for SqpOptions {
-    fn default() -> Self {
-        Self {
-            hessian: SqpHessian::Exact,
-            qp_tol: 1e-10,
-            armijo: 1e-4,
-            penalty_init: 1.0,
-            penalty_max: 1e10,
-            second_order_correction: true,
-        }
-    }
-}
-
-impl SqpOptions {
-    /// Checks the settings.
-    pub fn validate(&self) -> Result<(), NlpError> {
-        let bad = |name: &'static str, value: f64, reason: &'static str| {
-            Err(NlpError::InvalidOption {
-                name,
-                value: value.to_string(),
-                reason,
-            })
-        };
-        for (name, v) in [
-            ("sqp.qp_tol", self.qp_tol),
-            ("sqp.penalty_init", self.penalty_init),
-            ("sqp.penalty_max", self.penalty_max),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return bad(name, v, "must be finite and > 0");
-            }
-        }
-        if !(self.armijo > 0.0 && self.armijo < 0.5) {
-            return bad("sqp.armijo", self.armijo, "must be in (0, 0.5)");
-        }
-        Ok(())
-    }
-}
 
 /// The settings the SQP reads, gathered from [`Options`].
 struct Settings {
