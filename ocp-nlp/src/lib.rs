@@ -22,23 +22,51 @@
 //! from `D`) or, for tiny systems, faer's dense Bunch–Kaufman ([`linalg`]). From the same start points it takes the same
 //! iterations as Ipopt 3.14 on the problems of its tests (HS71: 8, Rosenbrock: 21, ...).
 //!
+//! - Problem: an [`NlpProblem`] (or a [`SymbolicNlp`] from expressions), checked once into a
+//!   [`ValidatedNlp`] that both solvers consume (one rule set: bounds of magnitude >= 1e19 are
+//!   absent, as in Ipopt; see [`validated`]).
 //! - Options: [`Options`] (serde; Ipopt's names and defaults where the meaning is the same).
 //! - Log: `print_level = 5` prints Ipopt's iteration table to [`Options::output`].
 //! - Callback: [`NlpProblem::intermediate`] sees every iteration and can stop the solve.
 //! - Result: [`Solution`] with a [`Status`]; `Err(NlpError)` only for invalid input.
 //!
-//! ```no_run
-//! # fn demo(problem: &mut impl ocp_nlp::NlpProblem) -> Result<(), ocp_nlp::NlpError> {
-//! let opts = ocp_nlp::Options::default();
-//! let sol = ocp_nlp::solve(problem, &opts)?;
-//! println!("{:?} f = {}", sol.status, sol.objective);
-//! # Ok(()) }
+//! # Place in the workspace
+//!
+//! ocp-nlp depends only on ocp-ad (for [`SymbolicNlp`]) and knows nothing of optimal control:
+//! ocp-transcribe builds an [`NlpProblem`] from a transcribed OCP and solves it here, and the
+//! Hock–Schittkowski tests (the `tests` crate) exercise it on its own.
+//!
+//! # Example
+//!
+//! Hock–Schittkowski 71 by the interior-point method, from its usual start:
+//!
+//! ```
+//! use ocp_ad::Expr;
+//! use ocp_nlp::{solve, Options, Status, SymbolicNlp};
+//!
+//! // min x0 x3 (x0 + x1 + x2) + x2  s.t.  x0 x1 x2 x3 >= 25,  |x|^2 = 40,  1 <= x <= 5
+//! let x = Expr::symbols("x", 4);
+//! let f = &x[0] * &x[3] * (&x[0] + &x[1] + &x[2]) + &x[2];
+//! let g = [
+//!     &x[0] * &x[1] * &x[2] * &x[3],
+//!     &x[0] * &x[0] + &x[1] * &x[1] + &x[2] * &x[2] + &x[3] * &x[3],
+//! ];
+//! let mut nlp = SymbolicNlp::new(&x, &f, &g)?
+//!     .with_bounds(&[1.0; 4], &[5.0; 4])?
+//!     .with_constraint_bounds(&[25.0, 40.0], &[f64::INFINITY, 40.0])?
+//!     .with_start(&[1.0, 5.0, 5.0, 1.0])?;
+//! let sol = solve(&mut nlp, &Options::default())?;
+//! assert_eq!(sol.status, Status::Solved);
+//! assert!((sol.objective - 17.0140173).abs() < 1e-6);
+//! assert_eq!(sol.stats.iterations, 8); // as Ipopt 3.14
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![warn(missing_docs)]
 // Numerical loops index several vectors at once; iterator chains would obscure the maths.
 #![allow(clippy::needless_range_loop)]
 
 pub mod ampl;
+pub mod error;
 mod ipm;
 pub mod linalg;
 pub mod options;
@@ -46,75 +74,15 @@ pub mod problem;
 pub mod result;
 pub mod sqp;
 pub mod symbolic;
+pub mod validated;
 
+pub use error::{BoundError, BoundOn, Matrix, NlpError};
 pub use ipm::KktCache;
 pub use options::{Algorithm, LinearSolverChoice, MuStrategy, Options, Output, ScalingMethod};
 pub use problem::{EvalError, EvalResult, IterationInfo, NlpProblem};
 pub use result::{Solution, Statistics, Status};
 pub use symbolic::{SymbolicNlp, SymbolicNlpError};
-
-use thiserror::Error;
-
-/// Setup errors: invalid options or inconsistent problem data. Solver failures are not errors;
-/// they are reported in [`Solution::status`].
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum NlpError {
-    /// An option has an invalid value.
-    #[error("invalid option {name} = {value}: {reason}")]
-    InvalidOption {
-        /// Option name.
-        name: &'static str,
-        /// The offending value.
-        value: String,
-        /// What is required.
-        reason: &'static str,
-    },
-    /// A vector or pattern has the wrong length or size.
-    #[error("{what}: expected length {expected}, got {got}")]
-    DimensionMismatch {
-        /// Which data.
-        what: &'static str,
-        /// Expected length.
-        expected: usize,
-        /// Given length.
-        got: usize,
-    },
-    /// A lower bound exceeds its upper bound, or a bound is NaN.
-    #[error("{kind} bounds {index}: lower {lower} > upper {upper} (or NaN)")]
-    InconsistentBounds {
-        /// "variable" or "constraint".
-        kind: &'static str,
-        /// Index of the offending bound.
-        index: usize,
-        /// Lower bound.
-        lower: f64,
-        /// Upper bound.
-        upper: f64,
-    },
-    /// A sparsity pattern entry is out of range (or above the diagonal for the Hessian).
-    #[error("{what} pattern entry {index} = ({row}, {col}) is invalid")]
-    BadPattern {
-        /// "jacobian" or "hessian".
-        what: &'static str,
-        /// Entry number.
-        index: usize,
-        /// Row.
-        row: usize,
-        /// Column.
-        col: usize,
-    },
-    /// A starting value is not finite.
-    #[error("{what}[{index}] of the starting point is not finite")]
-    NonFiniteStart {
-        /// "x", "lambda", "z_l" or "z_u".
-        what: &'static str,
-        /// Offending index.
-        index: usize,
-    },
-    /// The requested algorithm is not available in this build.
-    #[error("algorithm {0} is not available")]
-    AlgorithmUnavailable(&'static str),
-}
+pub use validated::{BoundKind, ValidatedNlp};
 
 /// A primal-dual starting point for [`solve_warm`], in the problem's own (unscaled) terms.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -168,8 +136,9 @@ pub fn solve_reusing<P: NlpProblem + ?Sized>(
     cache: &mut KktCache,
 ) -> Result<Solution, NlpError> {
     opts.validate()?;
-    match opts.algorithm {
-        Algorithm::InteriorPoint => ipm::solve(problem, opts, warm, cache),
-        Algorithm::Sqp => sqp::solve(problem, opts, warm),
-    }
+    let nlp = ValidatedNlp::new(problem, warm)?;
+    Ok(match opts.algorithm {
+        Algorithm::InteriorPoint => ipm::solve(problem, nlp, opts, warm, cache),
+        Algorithm::Sqp => sqp::solve_validated(problem, nlp, opts, warm),
+    })
 }

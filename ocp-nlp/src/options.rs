@@ -347,7 +347,7 @@ impl Options {
         self.acceptable_tol = self.acceptable_tol.max(tol);
     }
 
-    /// Checks every field; the error names the first offending option.
+    /// Checks every field (the SQP's too); the error names the first offending option.
     pub fn validate(&self) -> Result<(), NlpError> {
         let bad = |name: &'static str, value: f64, need: &'static str| {
             Err(NlpError::InvalidOption {
@@ -499,7 +499,7 @@ impl Options {
         if self.adaptive_mu_kkterror_red_iters == 0 {
             return bad("adaptive_mu_kkterror_red_iters", 0.0, "must be >= 1");
         }
-        Ok(())
+        self.sqp.validate()
     }
 }
 

@@ -4,7 +4,8 @@
 //! min f(x)   s.t.   g_L <= g(x) <= g_U,   x_L <= x <= x_U
 //! ```
 //!
-//! Bounds may be infinite (`f64::INFINITY` / `f64::NEG_INFINITY`); a row with `g_L == g_U` is an
+//! Bounds may be infinite (`f64::INFINITY` / `f64::NEG_INFINITY`, or any magnitude >= 1e19: see
+//! [`crate::validated`] for the rules every solver applies); a row with `g_L == g_U` is an
 //! equality. Derivatives are sparse with fixed patterns: the Jacobian of `g` as `(row, col)` pairs
 //! and the Hessian of the Lagrangian `sigma f(x) + lambda' g(x)` as its lower triangle
 //! (`row >= col`). Values are written in the order of the pattern. Patterns may repeat an

@@ -13,7 +13,9 @@
 use ocp_ad::{AdError, Expr, Function, Workspace};
 use thiserror::Error;
 
+use crate::error::{BoundError, BoundOn};
 use crate::problem::{EvalError, EvalResult, NlpProblem};
+use crate::validated::classify_all;
 
 /// Why a [`SymbolicNlp`] could not be built.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -31,18 +33,9 @@ pub enum SymbolicNlpError {
         /// The length given.
         got: usize,
     },
-    /// A lower bound above its upper bound, or a NaN bound.
-    #[error("{what} bounds of index {index} are inconsistent: [{lo}, {hi}]")]
-    Bounds {
-        /// Which bounds.
-        what: &'static str,
-        /// The index.
-        index: usize,
-        /// The lower bound.
-        lo: f64,
-        /// The upper bound.
-        hi: f64,
-    },
+    /// A bound pair that breaks the rules every solver applies ([`crate::validated`]).
+    #[error(transparent)]
+    Bounds(#[from] BoundError),
     /// A start value that is not finite.
     #[error("start value of index {index} is not finite: {value}")]
     NotFinite {
@@ -103,35 +96,18 @@ pub struct SymbolicNlp {
     hess_in: Vec<f64>,
 }
 
-fn check_bounds(
-    what: &'static str,
-    len: usize,
-    lo: &[f64],
-    hi: &[f64],
-) -> Result<(), SymbolicNlpError> {
-    for (v, name) in [(lo, "lower"), (hi, "upper")] {
+/// Both bound vectors have length `len` and every pair passes [`classify_all`].
+fn check_bounds(on: BoundOn, len: usize, lo: &[f64], hi: &[f64]) -> Result<(), SymbolicNlpError> {
+    for (v, what) in [(lo, "lower bounds"), (hi, "upper bounds")] {
         if v.len() != len {
             return Err(SymbolicNlpError::Length {
-                what: if name == "lower" {
-                    "lower bounds"
-                } else {
-                    "upper bounds"
-                },
+                what,
                 expected: len,
                 got: v.len(),
             });
         }
     }
-    for (index, (&l, &h)) in lo.iter().zip(hi).enumerate() {
-        if l.is_nan() || h.is_nan() || l > h {
-            return Err(SymbolicNlpError::Bounds {
-                what,
-                index,
-                lo: l,
-                hi: h,
-            });
-        }
-    }
+    classify_all(on, lo, hi)?;
     Ok(())
 }
 
@@ -186,9 +162,10 @@ impl SymbolicNlp {
         })
     }
 
-    /// Sets the variable bounds (default: free). Infinite bounds are allowed.
+    /// Sets the variable bounds (default: free). Infinite bounds (or magnitudes >= 1e19)
+    /// are absent bounds.
     pub fn with_bounds(mut self, x_l: &[f64], x_u: &[f64]) -> Result<Self, SymbolicNlpError> {
-        check_bounds("variable", self.n, x_l, x_u)?;
+        check_bounds(BoundOn::Variable, self.n, x_l, x_u)?;
         self.x_l = x_l.to_vec();
         self.x_u = x_u.to_vec();
         Ok(self)
@@ -200,7 +177,7 @@ impl SymbolicNlp {
         g_l: &[f64],
         g_u: &[f64],
     ) -> Result<Self, SymbolicNlpError> {
-        check_bounds("constraint", self.m, g_l, g_u)?;
+        check_bounds(BoundOn::Constraint, self.m, g_l, g_u)?;
         self.g_l = g_l.to_vec();
         self.g_u = g_u.to_vec();
         Ok(self)
@@ -354,7 +331,10 @@ mod tests {
         let p = SymbolicNlp::new(&x, &x[0], &[]).unwrap();
         assert!(matches!(
             p.clone().with_bounds(&[0.0, 2.0], &[1.0, 1.0]),
-            Err(SymbolicNlpError::Bounds { index: 1, .. })
+            Err(SymbolicNlpError::Bounds(BoundError::LowerAboveUpper {
+                index: 1,
+                ..
+            }))
         ));
         assert!(matches!(
             p.clone().with_start(&[0.0]),

@@ -7,7 +7,7 @@ mod common;
 use std::sync::{Arc, Mutex};
 
 use common::*;
-use ocp_nlp::{NlpError, Options, Output, Status, WarmStart};
+use ocp_nlp::{BoundError, NlpError, Options, Output, Status, WarmStart};
 
 /// Logging on request, and the soft restoration / filter reset heuristics switchable from the
 /// environment (for comparisons while developing).
@@ -342,7 +342,10 @@ fn invalid_options_and_data_are_typed_errors() {
     p.x_l[2] = 6.0;
     assert!(matches!(
         ocp_nlp::solve(&mut p, &Options::default()),
-        Err(NlpError::InconsistentBounds { index: 2, .. })
+        Err(NlpError::Bounds(BoundError::LowerAboveUpper {
+            index: 2,
+            ..
+        }))
     ));
     let mut p = hs071();
     p.x0[1] = f64::NAN;
@@ -353,12 +356,6 @@ fn invalid_options_and_data_are_typed_errors() {
             index: 1
         })
     ));
-    let opts = Options {
-        algorithm: ocp_nlp::Algorithm::Sqp,
-        ..Options::default()
-    };
-    // Until the SQP solver is linked in, selecting it is an error, not a panic.
-    let _ = ocp_nlp::solve(&mut hs071(), &opts);
     let json = serde_json::to_string(&Options::default()).unwrap();
     let back: Options = serde_json::from_str(&json).unwrap();
     assert_eq!(back, Options::default());

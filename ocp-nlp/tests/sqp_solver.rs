@@ -6,8 +6,8 @@ use common::Dense;
 
 use ocp_nlp::sqp::{SqpHessian, SqpOptions};
 use ocp_nlp::{
-    solve, solve_warm, Algorithm, EvalError, EvalResult, NlpError, NlpProblem, Options, Status,
-    WarmStart,
+    solve, solve_warm, Algorithm, BoundError, EvalError, EvalResult, NlpError, NlpProblem, Options,
+    Status, WarmStart,
 };
 
 type F = fn(&[f64]) -> EvalResult<f64>;
@@ -353,7 +353,10 @@ fn bad_data_is_a_typed_error() {
     p.x_l[2] = 6.0;
     let err = solve(&mut p, &opts).unwrap_err();
     assert!(
-        matches!(err, NlpError::InconsistentBounds { index: 2, .. }),
+        matches!(
+            err,
+            NlpError::Bounds(BoundError::LowerAboveUpper { index: 2, .. })
+        ),
         "{err}"
     );
     let warm = WarmStart {

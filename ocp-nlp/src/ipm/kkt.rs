@@ -11,6 +11,8 @@
 
 use std::time::Instant;
 
+use thiserror::Error;
+
 use crate::linalg::{new_solver, FactorError, Inertia, LowerPattern, SymmetricSolver};
 use crate::options::{LinearSolverChoice, Options};
 
@@ -65,12 +67,26 @@ enum Degeneracy {
 /// (Ipopt's `degen_iters_max`).
 const DEGEN_ITERS_MAX: usize = 3;
 
+/// What one factorisation of the KKT matrix showed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Factored {
+    /// The right inertia `(n, m, 0)` and an accurate solve.
+    Good,
+    /// Too many negative eigenvalues: the Hessian needs a larger `delta_w` (non-convex).
+    NonConvex,
+    /// Zero eigenvalues, too few negative ones or an inaccurate solve: singular (a
+    /// rank-deficient Jacobian needs `delta_c`).
+    Singular,
+}
+
 /// Why no step could be computed.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Error)]
 pub(crate) enum KktFailure {
     /// delta_w exceeded its maximum.
+    #[error("no Hessian perturbation up to max_hessian_perturbation gives the KKT matrix the right inertia")]
     PerturbationTooLarge,
     /// The factorisation failed for another reason.
+    #[error(transparent)]
     Linalg(FactorError),
 }
 
@@ -247,29 +263,27 @@ impl Kkt {
         loop {
             self.assemble(hess, jac, sigma, dw, dc);
             let fact = self.factor_once(dw, dc);
-            // Classify: Ok(true) = good, Ok(false) = too many negative eigenvalues (non-convex),
-            // Err(()) = singular (zero eigenvalues or too few negative ones: rank-deficient J).
             let class = match fact {
                 Ok(inertia) => {
                     if inertia.zero > 0 || inertia.negative < self.m {
-                        Err(())
+                        Factored::Singular
                     } else if inertia.negative > self.m {
-                        Ok(false)
+                        Factored::NonConvex
                     } else {
                         // Right inertia: the solve must also be accurate.
                         let ratio = self.solve_refined_inner(rhs, sol, opts);
                         if ratio.is_finite() && ratio <= 1e-5 {
-                            Ok(true)
+                            Factored::Good
                         } else {
-                            Err(())
+                            Factored::Singular
                         }
                     }
                 }
-                Err(FactorError::Singular { .. }) => Err(()),
+                Err(FactorError::Singular { .. }) => Factored::Singular,
                 Err(e) => return Err(KktFailure::Linalg(e)),
             };
             match class {
-                Ok(true) => {
+                Factored::Good => {
                     if main_step && self.jac_degenerate == Degeneracy::NotYetDetermined {
                         if dc == 0.0 {
                             self.jac_degenerate = Degeneracy::NotDegenerate;
@@ -287,7 +301,7 @@ impl Kkt {
                     }
                     return Ok(());
                 }
-                Err(()) if dc == 0.0 && self.m > 0 => {
+                Factored::Singular if dc == 0.0 && self.m > 0 => {
                     dc = opts.jacobian_regularization_value
                         * mu.powf(opts.jacobian_regularization_exponent);
                     continue;

@@ -36,6 +36,24 @@ impl Filter {
     }
 }
 
+/// The current point's quantities a line search judges its trial points against.
+struct Reference {
+    /// Constraint violation.
+    theta: f64,
+    /// Barrier function.
+    phi: f64,
+    /// Directional derivative of the barrier function along the step.
+    gphi_d: f64,
+    /// The fraction-to-the-boundary step for the primal variables.
+    alpha_max: f64,
+    /// The fraction-to-the-boundary step for the bound multipliers.
+    alpha_z: f64,
+    /// Below this step size the search gives up (paper (23)).
+    alpha_min: f64,
+    /// Max norm of the primal step.
+    d_norm: f64,
+}
+
 /// How a trial point fared.
 enum Trial {
     Accepted { h_type: bool },
@@ -104,17 +122,24 @@ impl Ipm<'_> {
     /// The backtracking filter line search; on success the iterate is updated.
     /// `Err(Outcome::Failed)` asks for the restoration phase.
     pub(crate) fn line_search(&mut self) -> Result<(), Outcome> {
-        let o = self.opts;
+        let r = self.reference();
+        if self.tiny_step(&r) {
+            return Ok(());
+        }
+        self.filter_reset_heuristic();
+        if self.soft_resto > 0 {
+            return self.continue_soft_restoration(&r);
+        }
+        self.backtrack(&r)
+    }
+
+    /// The current point's quantities every trial point is judged against.
+    fn reference(&self) -> Reference {
         let n = self.n;
         let tau = self.tau;
-        let alpha_max = fraction_to_boundary(&self.sl, &self.sol[..n], &self.b.has_l, tau).min(
-            fraction_to_boundary(
-                &self.su,
-                &self.sol[..n].iter().map(|v| -v).collect::<Vec<_>>(),
-                &self.b.has_u,
-                tau,
-            ),
-        );
+        let neg_dw: Vec<f64> = self.sol[..n].iter().map(|v| -v).collect();
+        let alpha_max = fraction_to_boundary(&self.sl, &self.sol[..n], &self.b.has_l, tau)
+            .min(fraction_to_boundary(&self.su, &neg_dw, &self.b.has_u, tau));
         let alpha_z = fraction_to_boundary(&self.it.zl, &self.dzl, &self.b.has_l, tau).min(
             fraction_to_boundary(&self.it.zu, &self.dzu, &self.b.has_u, tau),
         );
@@ -126,31 +151,72 @@ impl Ipm<'_> {
         self.barrier_gradient(&mut gphi);
         let gphi_d: f64 = gphi.iter().zip(&self.sol[..n]).map(|(a, b)| a * b).sum();
         let d_norm = super::nlp::max_abs(&self.sol[..n]);
+        let o = self.opts;
+        let alpha_min = o.alpha_min_frac
+            * if gphi_d < 0.0 {
+                let a = o.gamma_theta.min(o.gamma_phi * theta / (-gphi_d));
+                if theta <= self.theta_min {
+                    a.min(o.delta * theta.powf(o.s_theta) / (-gphi_d).powf(o.s_phi))
+                } else {
+                    a
+                }
+            } else {
+                o.gamma_theta
+            };
+        Reference {
+            theta,
+            phi,
+            gphi_d,
+            alpha_max,
+            alpha_z,
+            alpha_min,
+            d_norm,
+        }
+    }
 
-        // Tiny step: the direction is at the level of rounding; take it without a search.
+    /// Records an accepted step for the log; an h-type iterate augments the filter.
+    fn record(&mut self, r: &Reference, h_type: bool, alpha_pr: f64, ls: usize, tag: char) {
+        if h_type {
+            let o = self.opts;
+            self.filter.add(
+                (1.0 - o.gamma_theta) * r.theta,
+                r.phi - o.gamma_phi * r.theta,
+            );
+        }
+        self.last = super::StepInfo {
+            alpha_pr,
+            alpha_du: r.alpha_z,
+            d_norm: r.d_norm,
+            ls,
+            tag,
+            reg: self.kkt.delta_w,
+        };
+    }
+
+    /// A direction at the level of rounding is taken without a search (near a solution).
+    fn tiny_step(&mut self, r: &Reference) -> bool {
+        let n = self.n;
         let tiny =
             (0..n).all(|i| self.sol[i].abs() / (1.0 + self.it.w[i].abs()) < 10.0 * f64::EPSILON);
-        if tiny && self.errors(0.0).dual < 1e-2 {
-            self.w_trial.copy_from_slice(&self.it.w);
-            for i in 0..n {
-                self.w_trial[i] += alpha_max * self.sol[i];
-            }
-            if self.eval_trial().is_some() && self.accept(alpha_max, alpha_z).is_ok() {
-                self.tiny_step = true;
-                self.last = super::StepInfo {
-                    alpha_pr: alpha_max,
-                    alpha_du: alpha_z,
-                    d_norm,
-                    ls: 1,
-                    tag: 't',
-                    reg: self.kkt.delta_w,
-                };
-                return Ok(());
-            }
+        if !(tiny && self.errors(0.0).dual < 1e-2) {
+            return false;
         }
+        self.w_trial.copy_from_slice(&self.it.w);
+        for i in 0..n {
+            self.w_trial[i] += r.alpha_max * self.sol[i];
+        }
+        if self.eval_trial().is_some() && self.accept(r.alpha_max, r.alpha_z).is_ok() {
+            self.tiny_step = true;
+            self.record(r, false, r.alpha_max, 1, 't');
+            return true;
+        }
+        false
+    }
 
-        // Ipopt's filter reset heuristic: if the last rejected trial point of several
-        // consecutive line searches was blocked by the filter, the filter is outdated.
+    /// Ipopt's filter reset heuristic: if the last rejected trial point of several
+    /// consecutive line searches was blocked by the filter, the filter is outdated.
+    fn filter_reset_heuristic(&mut self) {
+        let o = self.opts;
         if self.filter_state.last_rejection_by_filter {
             self.filter_state.successive += 1;
             if self.filter_state.successive >= o.filter_reset_trigger
@@ -165,110 +231,74 @@ impl Ipm<'_> {
             self.filter_state.successive = 0;
         }
         self.filter_state.last_rejection_by_filter = false;
+    }
 
-        let alpha_min = o.alpha_min_frac
-            * if gphi_d < 0.0 {
-                let a = o.gamma_theta.min(o.gamma_phi * theta / (-gphi_d));
-                if theta <= self.theta_min {
-                    a.min(o.delta * theta.powf(o.s_theta) / (-gphi_d).powf(o.s_phi))
-                } else {
-                    a
-                }
-            } else {
-                o.gamma_theta
-            };
-        // In the soft restoration phase: leave it if the filter accepts the damped step, else
-        // continue it if the primal-dual error decreases, else go to the restoration phase.
-        if self.soft_resto > 0 {
-            let a = alpha_max.min(alpha_z);
-            for i in 0..n {
-                self.w_trial[i] = self.it.w[i] + a * self.sol[i];
-            }
-            if let Some((theta_t, phi_t)) = self.eval_trial() {
-                if let Trial::Accepted { h_type } =
-                    self.check_trial(theta, phi, gphi_d, theta_t, phi_t, a)
-                {
-                    if self.accept(a, alpha_z).is_ok() {
-                        if h_type {
-                            self.filter
-                                .add((1.0 - o.gamma_theta) * theta, phi - o.gamma_phi * theta);
-                        }
-                        self.soft_resto = 0;
-                        self.last = super::StepInfo {
-                            alpha_pr: a,
-                            alpha_du: alpha_z,
-                            d_norm,
-                            ls: 1,
-                            tag: if h_type { 'h' } else { 'f' },
-                            reg: self.kkt.delta_w,
-                        };
-                        return Ok(());
-                    }
-                }
-            }
-            return self.soft_restoration_step(alpha_max, alpha_z, d_norm);
+    /// In the soft restoration phase: leave it if the filter accepts the damped step, else
+    /// continue it if the primal-dual error decreases, else go to the restoration phase.
+    fn continue_soft_restoration(&mut self, r: &Reference) -> Result<(), Outcome> {
+        let a = r.alpha_max.min(r.alpha_z);
+        for i in 0..self.n {
+            self.w_trial[i] = self.it.w[i] + a * self.sol[i];
         }
-        let mut alpha = alpha_max;
+        if let Some((theta_t, phi_t)) = self.eval_trial() {
+            if let Trial::Accepted { h_type } =
+                self.check_trial(r.theta, r.phi, r.gphi_d, theta_t, phi_t, a)
+            {
+                if self.accept(a, r.alpha_z).is_ok() {
+                    self.soft_resto = 0;
+                    self.record(r, h_type, a, 1, if h_type { 'h' } else { 'f' });
+                    return Ok(());
+                }
+            }
+        }
+        self.soft_restoration_step(r.alpha_max, r.alpha_z, r.d_norm)
+    }
+
+    /// Backtracking from the fraction-to-the-boundary step, halving until a trial point is
+    /// accepted (with second-order corrections after a first rejection that did not reduce
+    /// theta); below `alpha_min`, soft restoration.
+    fn backtrack(&mut self, r: &Reference) -> Result<(), Outcome> {
+        let o = self.opts;
+        let n = self.n;
+        let mut alpha = r.alpha_max;
         let mut trials = 0;
         loop {
             trials += 1;
             for i in 0..n {
                 self.w_trial[i] = self.it.w[i] + alpha * self.sol[i];
             }
-            match self.eval_trial() {
-                None => {
-                    // Evaluation failed (or left the domain): cut the step.
-                    alpha *= 0.5;
-                    if alpha < alpha_min {
-                        return self.soft_restoration_step(alpha_max, alpha_z, d_norm);
-                    }
-                    continue;
-                }
-                Some((theta_t, phi_t)) => {
-                    let verdict = self.check_trial(theta, phi, gphi_d, theta_t, phi_t, alpha);
-                    if let Trial::Rejected { by_filter } = verdict {
-                        self.filter_state.last_rejection_by_filter = by_filter;
-                    }
-                    if let Trial::Accepted { h_type } = verdict {
-                        if self.accept(alpha, alpha_z).is_ok() {
-                            if h_type {
-                                self.filter
-                                    .add((1.0 - o.gamma_theta) * theta, phi - o.gamma_phi * theta);
-                            }
-                            self.last = super::StepInfo {
-                                alpha_pr: alpha,
-                                alpha_du: alpha_z,
-                                d_norm,
-                                ls: trials,
-                                tag: if h_type { 'h' } else { 'f' },
-                                reg: self.kkt.delta_w,
-                            };
+            // A failed evaluation (or a point outside the domain) just cuts the step.
+            if let Some((theta_t, phi_t)) = self.eval_trial() {
+                let verdict = self.check_trial(r.theta, r.phi, r.gphi_d, theta_t, phi_t, alpha);
+                match verdict {
+                    Trial::Accepted { h_type } => {
+                        if self.accept(alpha, r.alpha_z).is_ok() {
+                            self.record(r, h_type, alpha, trials, if h_type { 'h' } else { 'f' });
                             return Ok(());
                         }
-                    } else if trials == 1 && theta_t >= theta && o.max_soc > 0 {
-                        if let Some((a_soc, h_type)) =
-                            self.second_order_correction(theta, phi, gphi_d, alpha, theta_t)
-                        {
-                            if h_type {
-                                self.filter
-                                    .add((1.0 - o.gamma_theta) * theta, phi - o.gamma_phi * theta);
+                    }
+                    Trial::Rejected { by_filter } => {
+                        self.filter_state.last_rejection_by_filter = by_filter;
+                        if trials == 1 && theta_t >= r.theta && o.max_soc > 0 {
+                            if let Some((a_soc, h_type)) = self
+                                .second_order_correction(r.theta, r.phi, r.gphi_d, alpha, theta_t)
+                            {
+                                self.record(
+                                    r,
+                                    h_type,
+                                    a_soc,
+                                    trials,
+                                    if h_type { 'H' } else { 'F' },
+                                );
+                                return Ok(());
                             }
-                            self.last = super::StepInfo {
-                                alpha_pr: a_soc,
-                                alpha_du: alpha_z,
-                                d_norm,
-                                ls: trials,
-                                tag: if h_type { 'H' } else { 'F' },
-                                reg: self.kkt.delta_w,
-                            };
-                            return Ok(());
                         }
                     }
                 }
             }
             alpha *= 0.5;
-            if alpha < alpha_min {
-                return self.soft_restoration_step(alpha_max, alpha_z, d_norm);
+            if alpha < r.alpha_min {
+                return self.soft_restoration_step(r.alpha_max, r.alpha_z, r.d_norm);
             }
         }
     }

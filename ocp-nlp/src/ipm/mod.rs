@@ -26,7 +26,8 @@ use std::time::Instant;
 use crate::options::Options;
 use crate::problem::NlpProblem;
 use crate::result::{Solution, Statistics, Status};
-use crate::{NlpError, WarmStart};
+use crate::validated::ValidatedNlp;
+use crate::WarmStart;
 
 use barrier::MuState;
 use iterate::{Bounds, Iterate};
@@ -388,110 +389,36 @@ impl<'a> Ipm<'a> {
 /// Sets up the problem, runs the algorithm, and assembles the solution.
 pub(crate) fn solve<P: NlpProblem + ?Sized>(
     problem: &mut P,
+    nlp: ValidatedNlp,
     opts: &Options,
     warm: Option<&WarmStart>,
     cache: &mut KktCache,
-) -> Result<Solution, NlpError> {
+) -> Solution {
     let start = Instant::now();
-    let n = problem.n();
-    let m = problem.m();
-    let (mut x_l, mut x_u, mut g_l, mut g_u) =
-        (vec![0.0; n], vec![0.0; n], vec![0.0; m], vec![0.0; m]);
-    problem.bounds(&mut x_l, &mut x_u, &mut g_l, &mut g_u);
-    for j in 0..n {
-        if x_l[j].is_nan()
-            || x_u[j].is_nan()
-            || x_l[j] > x_u[j]
-            || x_l[j] == f64::INFINITY
-            || x_u[j] == f64::NEG_INFINITY
-        {
-            return Err(NlpError::InconsistentBounds {
-                kind: "variable",
-                index: j,
-                lower: x_l[j],
-                upper: x_u[j],
-            });
-        }
-    }
-    for i in 0..m {
-        if g_l[i].is_nan()
-            || g_u[i].is_nan()
-            || g_l[i] > g_u[i]
-            || g_l[i] == f64::INFINITY
-            || g_u[i] == f64::NEG_INFINITY
-        {
-            return Err(NlpError::InconsistentBounds {
-                kind: "constraint",
-                index: i,
-                lower: g_l[i],
-                upper: g_u[i],
-            });
-        }
-    }
-    let jac_s = problem.jacobian_structure();
-    for (k, &(r, c)) in jac_s.iter().enumerate() {
-        if r >= m || c >= n {
-            return Err(NlpError::BadPattern {
-                what: "jacobian",
-                index: k,
-                row: r,
-                col: c,
-            });
-        }
-    }
-    let hess_s = problem.hessian_structure();
-    for (k, &(r, c)) in hess_s.iter().enumerate() {
-        if r >= n || c >= n {
-            return Err(NlpError::BadPattern {
-                what: "hessian",
-                index: k,
-                row: r,
-                col: c,
-            });
-        }
-    }
-    let mut x0 = vec![0.0; n];
-    match warm {
-        Some(ws) => {
-            let check = |what, v: &Vec<f64>, len| {
-                if v.len() != len {
-                    return Err(NlpError::DimensionMismatch {
-                        what,
-                        expected: len,
-                        got: v.len(),
-                    });
-                }
-                if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                    return Err(NlpError::NonFiniteStart { what, index: i });
-                }
-                Ok(())
-            };
-            check("x", &ws.x, n)?;
-            check("lambda", &ws.lambda, m)?;
-            check("z_l", &ws.z_l, n)?;
-            check("z_u", &ws.z_u, n)?;
-            x0.copy_from_slice(&ws.x);
-        }
-        None => problem.initial_point(&mut x0),
-    }
-    if let Some(i) = x0.iter().position(|x| !x.is_finite()) {
-        return Err(NlpError::NonFiniteStart {
-            what: "x",
-            index: i,
-        });
-    }
-
-    let mut nlp = Reformulated::new(problem, x_l, x_u, g_l, g_u, jac_s, hess_s, opts);
+    let x0 = nlp.x0.clone();
+    let mut nlp = Reformulated::new(problem, nlp, opts);
     let scaling = nlp.compute_scaling(&x0, opts);
     nlp.set_scaling(scaling, opts);
+    let (b, it) = starting_point(&mut nlp, &x0, warm, opts);
+    let run = run_original(&mut nlp, b, it, opts, warm.is_none(), cache, start);
+    assemble_solution(&mut nlp, &run, start)
+}
 
-    // The starting point: x pushed inside its bounds, slacks = g(x0) pushed inside theirs.
+/// The starting iterate: x pushed inside its bounds, slacks = g(x0) pushed inside theirs,
+/// and the bound multipliers (`bound_mult_init_val`, or the warm start's).
+fn starting_point<P: NlpProblem + ?Sized>(
+    nlp: &mut Reformulated<'_, P>,
+    x0: &[f64],
+    warm: Option<&WarmStart>,
+    opts: &Options,
+) -> (Bounds, Iterate) {
+    let m = nlp.nlp.m;
     let nw = nlp.n();
     let nf = nlp.free.len();
     let mut g0 = vec![0.0; m];
-    let g_ok = nlp.eval_g_full(&x0, &mut g0).is_ok();
+    let g_ok = nlp.eval_g_full(x0, &mut g0).is_ok();
     let mut w = vec![0.0; nw];
-    nlp.w_from_x(&x0, g_ok.then_some(&g0[..]), &mut w);
+    nlp.w_from_x(x0, g_ok.then_some(&g0[..]), &mut w);
     let b = Bounds::new(nlp.lower(), nlp.upper());
     let (k1, k2) = if warm.is_some() {
         (opts.warm_start_bound_push, opts.warm_start_bound_push)
@@ -511,7 +438,6 @@ pub(crate) fn solve<P: NlpProblem + ?Sized>(
         zl: vec![0.0; nw],
         zu: vec![0.0; nw],
     };
-    let sf = nlp.scaling.f;
     for i in 0..nw {
         if b.has_l[i] {
             it.zl[i] = opts.bound_mult_init_val;
@@ -521,73 +447,111 @@ pub(crate) fn solve<P: NlpProblem + ?Sized>(
         }
     }
     if let Some(ws) = warm {
-        let floor = opts.warm_start_mult_bound_push;
-        for (k, &j) in nlp.free.iter().enumerate() {
-            it.zl[k] = if b.has_l[k] {
-                (ws.z_l[j] * sf).max(floor)
-            } else {
-                0.0
-            };
-            it.zu[k] = if b.has_u[k] {
-                (ws.z_u[j] * sf).max(floor)
-            } else {
-                0.0
-            };
-        }
-        for i in 0..m {
-            let y = ws.lambda[i] * sf / nlp.scaling.g[i];
-            it.y[i] = y;
-            if let Some(k) = nlp.slack_of_row[i] {
-                // dL/ds = -y - v_L + v_U = 0.
-                it.zl[k] = if b.has_l[k] { (-y).max(floor) } else { 0.0 };
-                it.zu[k] = if b.has_u[k] { y.max(floor) } else { 0.0 };
-            }
+        warm_multipliers(nlp, &b, ws, opts, &mut it);
+    }
+    (b, it)
+}
+
+/// The warm start's multipliers in the scaled interior-point form, the bound multipliers
+/// kept above `warm_start_mult_bound_push`.
+fn warm_multipliers<P: NlpProblem + ?Sized>(
+    nlp: &Reformulated<'_, P>,
+    b: &Bounds,
+    ws: &WarmStart,
+    opts: &Options,
+    it: &mut Iterate,
+) {
+    let sf = nlp.scaling.f;
+    let floor = opts.warm_start_mult_bound_push;
+    for (k, &j) in nlp.free.iter().enumerate() {
+        it.zl[k] = if b.has_l[k] {
+            (ws.z_l[j] * sf).max(floor)
+        } else {
+            0.0
+        };
+        it.zu[k] = if b.has_u[k] {
+            (ws.z_u[j] * sf).max(floor)
+        } else {
+            0.0
+        };
+    }
+    for i in 0..nlp.nlp.m {
+        let y = ws.lambda[i] * sf / nlp.scaling.g[i];
+        it.y[i] = y;
+        if let Some(k) = nlp.slack_of_row[i] {
+            // dL/ds = -y - v_L + v_U = 0.
+            it.zl[k] = if b.has_l[k] { (-y).max(floor) } else { 0.0 };
+            it.zu[k] = if b.has_u[k] { y.max(floor) } else { 0.0 };
         }
     }
+}
 
-    let (outcome, it_final, iters, kkt_time, dual_unscaled) = {
-        let inner: &mut dyn Inner = &mut nlp;
-        let reuse = cache.0.take();
-        match Ipm::new(
-            inner,
-            opts,
-            b,
-            it.clone(),
-            opts.mu_init,
-            false,
-            0,
-            start,
-            reuse,
-        ) {
-            Ok(mut ipm) => {
-                if warm.is_none() {
-                    ipm.least_squares_multipliers();
-                }
-                ipm.log.header(
-                    ipm.n,
-                    ipm.m,
-                    ipm.prob.jac_pattern().len(),
-                    ipm.prob.hess_pattern().len(),
-                );
-                let o = ipm.run(None);
-                let e = ipm.errors(0.0);
-                ipm.log.footer(o, ipm.iter);
-                let r = (o, ipm.it.clone(), ipm.iter, ipm.kkt.time, e.unscaled_du);
-                cache.0 = Some(ipm.kkt);
-                r
-            }
-            Err(o) => (o, it, 0, 0.0, f64::NAN),
-        }
-    };
-    Ok(assemble_solution(
-        &mut nlp,
-        outcome,
-        &it_final,
-        iters,
-        kkt_time,
-        dual_unscaled,
+/// How the run on the original problem ended.
+struct RunResult {
+    outcome: Outcome,
+    it: Iterate,
+    iters: usize,
+    kkt_time: f64,
+    dual_unscaled: f64,
+}
+
+/// Runs the interior-point method on the original problem from `it` (least-squares
+/// constraint multipliers first if `ls_multipliers`), with the KKT analysis from `cache`
+/// and left there.
+#[allow(clippy::too_many_arguments)]
+fn run_original<P: NlpProblem + ?Sized>(
+    nlp: &mut Reformulated<'_, P>,
+    b: Bounds,
+    it: Iterate,
+    opts: &Options,
+    ls_multipliers: bool,
+    cache: &mut KktCache,
+    start: Instant,
+) -> RunResult {
+    let inner: &mut dyn Inner = nlp;
+    let reuse = cache.0.take();
+    match Ipm::new(
+        inner,
+        opts,
+        b,
+        it.clone(),
+        opts.mu_init,
+        false,
+        0,
         start,
-    ))
+        reuse,
+    ) {
+        Ok(mut ipm) => {
+            if ls_multipliers {
+                ipm.least_squares_multipliers();
+            }
+            ipm.log.header(
+                ipm.n,
+                ipm.m,
+                ipm.prob.jac_pattern().len(),
+                ipm.prob.hess_pattern().len(),
+            );
+            let outcome = ipm.run(None);
+            let e = ipm.errors(0.0);
+            ipm.log.footer(outcome, ipm.iter);
+            let r = RunResult {
+                outcome,
+                it: ipm.it.clone(),
+                iters: ipm.iter,
+                kkt_time: ipm.kkt.time,
+                dual_unscaled: e.unscaled_du,
+            };
+            cache.0 = Some(ipm.kkt);
+            r
+        }
+        Err(outcome) => RunResult {
+            outcome,
+            it,
+            iters: 0,
+            kkt_time: 0.0,
+            dual_unscaled: f64::NAN,
+        },
+    }
 }
 
 /// The KKT analysis (ordering, symbolic factorisation) of the last interior-point solve,
@@ -598,18 +562,15 @@ pub struct KktCache(Option<Kkt>);
 /// Unscales the final iterate into a [`Solution`].
 fn assemble_solution<P: NlpProblem + ?Sized>(
     nlp: &mut Reformulated<'_, P>,
-    outcome: Outcome,
-    it: &Iterate,
-    iters: usize,
-    kkt_time: f64,
-    dual_unscaled: f64,
+    run: &RunResult,
     start: Instant,
 ) -> Solution {
-    let (n, m) = (nlp.n_x, nlp.m_g);
+    let (n, m) = (nlp.nlp.n, nlp.nlp.m);
+    let it = &run.it;
     let mut x = nlp.x_of_w(&it.w);
     // Ipopt's honor_original_bounds: undo the bound relaxation.
     for j in 0..n {
-        x[j] = x[j].clamp(nlp.x_l[j], nlp.x_u[j]);
+        x[j] = x[j].clamp(nlp.nlp.x_l[j], nlp.nlp.x_u[j]);
     }
     let sf = nlp.scaling.f;
     let mut g = vec![f64::NAN; m];
@@ -624,7 +585,7 @@ fn assemble_solution<P: NlpProblem + ?Sized>(
     }
     // Fixed variables: multipliers from the gradient of the Lagrangian.
     if nlp.free.len() < n {
-        let pattern = nlp.problem.jacobian_structure();
+        let pattern = nlp.nlp.jac.clone();
         let mut grad = vec![0.0; n];
         let mut jv = vec![0.0; pattern.len()];
         if nlp.eval_grad_jac_full(&x, &mut grad, &mut jv).is_ok() {
@@ -641,21 +602,21 @@ fn assemble_solution<P: NlpProblem + ?Sized>(
     }
     let mut viol = 0.0f64;
     for j in 0..n {
-        viol = viol.max(nlp.x_l[j] - x[j]).max(x[j] - nlp.x_u[j]);
+        viol = viol.max(nlp.nlp.x_l[j] - x[j]).max(x[j] - nlp.nlp.x_u[j]);
     }
     if g_ok {
         for i in 0..m {
-            viol = viol.max(nlp.g_l[i] - g[i]).max(g[i] - nlp.g_u[i]);
+            viol = viol.max(nlp.nlp.g_l[i] - g[i]).max(g[i] - nlp.nlp.g_u[i]);
         }
     } else {
         viol = f64::NAN;
     }
     let mut stats: Statistics = nlp.stats.clone();
-    stats.iterations = iters;
-    stats.time_linalg_s = kkt_time;
+    stats.iterations = run.iters;
+    stats.time_linalg_s = run.kkt_time;
     stats.time_total_s = start.elapsed().as_secs_f64();
     Solution {
-        status: outcome.status(),
+        status: run.outcome.status(),
         x,
         g,
         objective,
@@ -663,7 +624,7 @@ fn assemble_solution<P: NlpProblem + ?Sized>(
         z_l,
         z_u,
         constraint_violation: viol.max(0.0),
-        dual_infeasibility: dual_unscaled,
+        dual_infeasibility: run.dual_unscaled,
         stats,
     }
 }

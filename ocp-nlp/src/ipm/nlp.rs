@@ -15,6 +15,7 @@ use crate::ipm::scaling::{self, Scaling};
 use crate::options::Options;
 use crate::problem::{EvalError, EvalResult, NlpProblem};
 use crate::result::Statistics;
+use crate::validated::{BoundKind, ValidatedNlp};
 
 /// The interior-point view of an NLP (see the module doc).
 pub(crate) trait Inner {
@@ -71,6 +72,16 @@ pub(crate) fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |a, x| a.max(x.abs()))
 }
 
+/// A bound relaxed outwards (`sign` -1 for a lower, +1 for an upper bound) by
+/// `bound_relax_factor`, relative to its size; an absent (infinite) bound stays absent.
+fn relax(v: f64, sign: f64, opts: &Options) -> f64 {
+    if v.is_finite() {
+        v + sign * opts.bound_relax_factor * v.abs().max(1.0)
+    } else {
+        v
+    }
+}
+
 fn finite(v: &[f64], what: &str) -> EvalResult {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
@@ -82,14 +93,8 @@ fn finite(v: &[f64], what: &str) -> EvalResult {
 /// An [`NlpProblem`] in the interior-point form, scaled.
 pub(crate) struct Reformulated<'p, P: NlpProblem + ?Sized> {
     pub problem: &'p mut P,
-    /// Original sizes.
-    pub n_x: usize,
-    pub m_g: usize,
-    /// Original bounds (unrelaxed).
-    pub x_l: Vec<f64>,
-    pub x_u: Vec<f64>,
-    pub g_l: Vec<f64>,
-    pub g_u: Vec<f64>,
+    /// The problem's validated data: original sizes, (unrelaxed) bounds and patterns.
+    pub nlp: ValidatedNlp,
     /// Free variable indices (`x_L < x_U`) and, for each original variable, its index in `w`.
     pub free: Vec<usize>,
     pub w_of_x: Vec<Option<usize>>,
@@ -113,26 +118,15 @@ pub(crate) struct Reformulated<'p, P: NlpProblem + ?Sized> {
 }
 
 impl<'p, P: NlpProblem + ?Sized> Reformulated<'p, P> {
-    /// Builds the reformulation; bounds must have been validated.
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        problem: &'p mut P,
-        x_l: Vec<f64>,
-        x_u: Vec<f64>,
-        g_l: Vec<f64>,
-        g_u: Vec<f64>,
-        jac_structure: Vec<(usize, usize)>,
-        hess_structure: Vec<(usize, usize)>,
-        opts: &Options,
-    ) -> Self {
-        let n_x = x_l.len();
-        let m_g = g_l.len();
+    /// Builds the reformulation of a validated problem.
+    pub fn new(problem: &'p mut P, nlp: ValidatedNlp, opts: &Options) -> Self {
+        let (n_x, m_g) = (nlp.n, nlp.m);
         let mut free = Vec::new();
         let mut w_of_x = vec![None; n_x];
         let mut x_full = vec![0.0; n_x];
         for j in 0..n_x {
-            if x_l[j] == x_u[j] {
-                x_full[j] = x_l[j];
+            if nlp.x_kind[j] == BoundKind::Fixed {
+                x_full[j] = nlp.x_l[j];
             } else {
                 w_of_x[j] = Some(free.len());
                 free.push(j);
@@ -142,30 +136,23 @@ impl<'p, P: NlpProblem + ?Sized> Reformulated<'p, P> {
         let mut slack_of_row = vec![None; m_g];
         let mut n_s = 0;
         for i in 0..m_g {
-            if g_l[i] != g_u[i] {
+            if nlp.g_kind[i] != BoundKind::Fixed {
                 slack_of_row[i] = Some(nf + n_s);
                 n_s += 1;
             }
         }
-        let relax = |v: f64, sign: f64| {
-            if v.is_finite() {
-                v + sign * opts.bound_relax_factor * v.abs().max(1.0)
-            } else {
-                v
-            }
-        };
         let mut lower = Vec::with_capacity(nf + n_s);
         let mut upper = Vec::with_capacity(nf + n_s);
         for &j in &free {
-            lower.push(relax(x_l[j], -1.0));
-            upper.push(relax(x_u[j], 1.0));
+            lower.push(relax(nlp.x_l[j], -1.0, opts));
+            upper.push(relax(nlp.x_u[j], 1.0, opts));
         }
         // Slack bounds are filled by `set_scaling` (they are scaled).
         lower.resize(nf + n_s, f64::NEG_INFINITY);
         upper.resize(nf + n_s, f64::INFINITY);
         let mut jac = Vec::new();
         let mut jac_src = Vec::new();
-        for (k, &(r, c)) in jac_structure.iter().enumerate() {
+        for (k, &(r, c)) in nlp.jac.iter().enumerate() {
             if let Some(wc) = w_of_x[c] {
                 jac.push((r, wc));
                 jac_src.push(Some(k));
@@ -177,24 +164,20 @@ impl<'p, P: NlpProblem + ?Sized> Reformulated<'p, P> {
                 jac_src.push(None);
             }
         }
+        // The pattern is a lower triangle and `w_of_x` is increasing: so is this one.
         let mut hess = Vec::new();
         let mut hess_src = Vec::new();
-        for (k, &(r, c)) in hess_structure.iter().enumerate() {
+        for (k, &(r, c)) in nlp.hess.iter().enumerate() {
             if let (Some(wr), Some(wc)) = (w_of_x[r], w_of_x[c]) {
-                hess.push((wr.max(wc), wr.min(wc)));
+                hess.push((wr, wc));
                 hess_src.push(k);
             }
         }
-        let jac_len = jac_structure.len();
-        let hess_len = hess_structure.len();
+        let jac_len = nlp.jac.len();
+        let hess_len = nlp.hess.len();
         let mut me = Reformulated {
             problem,
-            n_x,
-            m_g,
-            x_l,
-            x_u,
-            g_l,
-            g_u,
+            nlp,
             free,
             w_of_x,
             slack_of_row,
@@ -218,17 +201,10 @@ impl<'p, P: NlpProblem + ?Sized> Reformulated<'p, P> {
 
     /// Installs scaling factors and the (scaled, relaxed) slack bounds.
     pub fn set_scaling(&mut self, s: Scaling, opts: &Options) {
-        let relax = |v: f64, sign: f64| {
-            if v.is_finite() {
-                v + sign * opts.bound_relax_factor * v.abs().max(1.0)
-            } else {
-                v
-            }
-        };
-        for i in 0..self.m_g {
+        for i in 0..self.nlp.m {
             if let Some(k) = self.slack_of_row[i] {
-                self.lower[k] = relax(s.g[i] * self.g_l[i], -1.0);
-                self.upper[k] = relax(s.g[i] * self.g_u[i], 1.0);
+                self.lower[k] = relax(s.g[i] * self.nlp.g_l[i], -1.0, opts);
+                self.upper[k] = relax(s.g[i] * self.nlp.g_u[i], 1.0, opts);
             }
         }
         self.scaling = s;
@@ -237,7 +213,7 @@ impl<'p, P: NlpProblem + ?Sized> Reformulated<'p, P> {
     /// Computes gradient-based scaling at the user point `x` (unscaled problem).
     pub fn compute_scaling(&mut self, x: &[f64], opts: &Options) -> Scaling {
         let t = Instant::now();
-        let mut grad = vec![0.0; self.n_x];
+        let mut grad = vec![0.0; self.nlp.n];
         let gok = self.problem.gradient(x, &mut grad).is_ok() && grad.iter().all(|v| v.is_finite());
         let jok = self.problem.jacobian_values(x, &mut self.jac_buf).is_ok()
             && self.jac_buf.iter().all(|v| v.is_finite());
@@ -245,13 +221,12 @@ impl<'p, P: NlpProblem + ?Sized> Reformulated<'p, P> {
         self.stats.n_jac += 1;
         self.stats.time_eval_s += t.elapsed().as_secs_f64();
         // Fixed variables do not count: their columns are not part of the problem solved.
-        let pattern: Vec<(usize, usize)> = self.problem.jacobian_structure();
         scaling::gradient_based(
             opts,
             gok.then_some(&grad[..]),
-            jok.then_some((&pattern[..], &self.jac_buf[..])),
+            jok.then_some((&self.nlp.jac[..], &self.jac_buf[..])),
             &self.w_of_x,
-            self.m_g,
+            self.nlp.m,
         )
     }
 
@@ -260,7 +235,7 @@ impl<'p, P: NlpProblem + ?Sized> Reformulated<'p, P> {
         for (k, &j) in self.free.iter().enumerate() {
             w[k] = x[j];
         }
-        for i in 0..self.m_g {
+        for i in 0..self.nlp.m {
             if let Some(k) = self.slack_of_row[i] {
                 w[k] = g.map_or(0.0, |g| g[i] * self.scaling.g[i]);
             }
@@ -325,7 +300,7 @@ impl<P: NlpProblem + ?Sized> Inner for Reformulated<'_, P> {
         self.lower.len()
     }
     fn m(&self) -> usize {
-        self.m_g
+        self.nlp.m
     }
     fn lower(&self) -> &[f64] {
         &self.lower
@@ -355,7 +330,7 @@ impl<P: NlpProblem + ?Sized> Inner for Reformulated<'_, P> {
         let r = self.problem.gradient(&self.x_full, &mut full);
         self.stats.time_eval_s += t.elapsed().as_secs_f64();
         let res = r.and_then(|_| {
-            finite(&full[..self.n_x], "gradient")?;
+            finite(&full[..self.nlp.n], "gradient")?;
             for (k, &j) in self.free.iter().enumerate() {
                 out[k] = self.scaling.f * full[j];
             }
@@ -375,11 +350,11 @@ impl<P: NlpProblem + ?Sized> Inner for Reformulated<'_, P> {
         self.stats.time_eval_s += t.elapsed().as_secs_f64();
         r?;
         finite(out, "constraints")?;
-        for i in 0..self.m_g {
+        for i in 0..self.nlp.m {
             let gi = self.scaling.g[i] * out[i];
             out[i] = match self.slack_of_row[i] {
                 Some(k) => gi - w[k],
-                None => gi - self.scaling.g[i] * self.g_l[i],
+                None => gi - self.scaling.g[i] * self.nlp.g_l[i],
             };
         }
         Ok(())
@@ -416,7 +391,7 @@ impl<P: NlpProblem + ?Sized> Inner for Reformulated<'_, P> {
         out: &mut [f64],
     ) -> EvalResult {
         self.load(w);
-        for i in 0..self.m_g {
+        for i in 0..self.nlp.m {
             self.lambda_buf[i] = y[i] * self.scaling.g[i];
         }
         let t = Instant::now();
@@ -446,7 +421,7 @@ impl<P: NlpProblem + ?Sized> Inner for Reformulated<'_, P> {
         let nf = self.free.len();
         let mut du = max_abs(&r_d[..nf]) / sf;
         let mut pr = 0.0f64;
-        for i in 0..self.m_g {
+        for i in 0..self.nlp.m {
             let sg = self.scaling.g[i];
             match self.slack_of_row[i] {
                 Some(k) => {

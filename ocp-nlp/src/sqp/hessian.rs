@@ -6,6 +6,8 @@
 use faer::sparse::{SparseColMat, Triplet};
 use faer::Side as FaerSide;
 
+use super::oracle::Point;
+
 /// True if the symmetric matrix `M` whose lower triangle is `lower` is positive definite with
 /// a margin: `M - tau I` with `tau = 1e-10 max(1, max |M_ij|)` has a Cholesky factor (a
 /// singular `M` can pass an exact test by rounding, and would make the QP unbounded).
@@ -26,6 +28,21 @@ pub(crate) fn is_positive_definite(n: usize, lower: &[(usize, usize, f64)]) -> b
         return false;
     };
     mat.as_ref().sp_cholesky(FaerSide::Lower).is_ok()
+}
+
+/// BFGS's `y`: the change of the Lagrangian's gradient `grad f + J' lambda` from `old` to
+/// `new` at the same `lambda`.
+pub(crate) fn lagrangian_gradient_change(
+    jac: &[(usize, usize)],
+    old: &Point,
+    new: &Point,
+    lambda: &[f64],
+) -> Vec<f64> {
+    let mut y: Vec<f64> = new.grad.iter().zip(&old.grad).map(|(a, b)| a - b).collect();
+    for (k, &(i, j)) in jac.iter().enumerate() {
+        y[j] += (new.jac[k] - old.jac[k]) * lambda[i];
+    }
+    y
 }
 
 /// The Ipopt-style shift `delta` of the diagonal (Wächter & Biegler 2006, Alg. IC), kept

@@ -15,8 +15,7 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
-/// Bounds beyond this magnitude are infinite (Ipopt's `nlp_upper_bound_inf`).
-pub(crate) const INF_BOUND: f64 = 1e19;
+use crate::validated::INFINITE_BOUND;
 
 /// Which side of a row or a variable bound is active.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -81,7 +80,7 @@ pub(crate) enum QpOutcome {
 }
 
 fn finite(v: f64) -> bool {
-    v.abs() < INF_BOUND
+    v.abs() < INFINITE_BOUND
 }
 
 /// The target of an active row or bound: the value `J_r d` (or `d_j`) takes on its face.
@@ -167,7 +166,7 @@ enum RowKind {
 /// The factor of each row of `A` (given as triplets) that gives it unit max-norm; empty
 /// rows keep 1.
 fn row_scaling(nrows: usize, a_trip: &[(usize, usize, f64)]) -> Vec<f64> {
-    super::row_max_abs(nrows, a_trip.iter().map(|&(r, _, v)| (r, v)))
+    super::merit::row_max_abs(nrows, a_trip.iter().map(|&(r, _, v)| (r, v)))
         .iter()
         .map(|&v| if v > 0.0 { 1.0 / v } else { 1.0 })
         .collect()
