@@ -7,6 +7,15 @@ use std::sync::{Arc, Mutex};
 
 use crate::NlpError;
 
+/// The error for option `name` with value `value`, which `reason` says is invalid.
+fn invalid(name: &'static str, value: f64, reason: &'static str) -> Result<(), NlpError> {
+    Err(NlpError::InvalidOption {
+        name,
+        value: value.to_string(),
+        reason,
+    })
+}
+
 /// Which NLP algorithm `solve` runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -349,14 +358,28 @@ impl Options {
 
     /// Checks every field (the SQP's too); the error names the first offending option.
     pub fn validate(&self) -> Result<(), NlpError> {
-        let bad = |name: &'static str, value: f64, need: &'static str| {
-            Err(NlpError::InvalidOption {
-                name,
-                value: value.to_string(),
-                reason: need,
-            })
-        };
-        let pos = [
+        for (name, v) in self.positive_fields() {
+            if v.is_nan() || v <= 0.0 {
+                return invalid(name, v, "must be positive");
+            }
+        }
+        for (name, v) in self.nonnegative_fields() {
+            if v.is_nan() || v < 0.0 {
+                return invalid(name, v, "must be non-negative");
+            }
+        }
+        for (name, v) in self.unit_interval_fields() {
+            if !(v > 0.0 && v < 1.0) {
+                return invalid(name, v, "must lie in (0, 1)");
+            }
+        }
+        self.validate_ranges()?;
+        self.sqp.validate()
+    }
+
+    /// The fields that must be positive.
+    fn positive_fields(&self) -> [(&'static str, f64); 35] {
+        [
             ("tol", self.tol),
             ("max_wall_time", self.max_wall_time),
             ("dual_inf_tol", self.dual_inf_tol),
@@ -401,13 +424,12 @@ impl Options {
             ("nlp_scaling_min_value", self.nlp_scaling_min_value),
             ("obj_scaling_factor", self.obj_scaling_factor),
             ("residual_ratio_max", self.residual_ratio_max),
-        ];
-        for (name, v) in pos {
-            if v.is_nan() || v <= 0.0 {
-                return bad(name, v, "must be positive");
-            }
-        }
-        let nonneg = [
+        ]
+    }
+
+    /// The fields that must be non-negative.
+    fn nonnegative_fields(&self) -> [(&'static str, f64); 9] {
+        [
             ("bound_relax_factor", self.bound_relax_factor),
             (
                 "soft_resto_pderror_reduction_factor",
@@ -426,13 +448,12 @@ impl Options {
             ("gamma_theta", self.gamma_theta),
             ("gamma_phi", self.gamma_phi),
             ("alpha_min_frac", self.alpha_min_frac),
-        ];
-        for (name, v) in nonneg {
-            if v.is_nan() || v < 0.0 {
-                return bad(name, v, "must be non-negative");
-            }
-        }
-        let open_unit = [
+        ]
+    }
+
+    /// The fields that must lie in the open interval (0, 1).
+    fn unit_interval_fields(&self) -> [(&'static str, f64); 8] {
+        [
             ("mu_linear_decrease_factor", self.mu_linear_decrease_factor),
             ("tau_min", self.tau_min),
             ("kappa_soc", self.kappa_soc),
@@ -450,56 +471,55 @@ impl Options {
                 self.adaptive_mu_monotone_init_factor,
             ),
             ("eta_phi", self.eta_phi),
-        ];
-        for (name, v) in open_unit {
-            if !(v > 0.0 && v < 1.0) {
-                return bad(name, v, "must lie in (0, 1)");
-            }
-        }
+        ]
+    }
+
+    /// The fields with their own ranges, and the relations between fields.
+    fn validate_ranges(&self) -> Result<(), NlpError> {
         if !(self.bound_frac > 0.0 && self.bound_frac <= 0.5) {
-            return bad("bound_frac", self.bound_frac, "must lie in (0, 0.5]");
+            return invalid("bound_frac", self.bound_frac, "must lie in (0, 0.5]");
         }
         if !(self.slack_bound_frac > 0.0 && self.slack_bound_frac <= 0.5) {
-            return bad(
+            return invalid(
                 "slack_bound_frac",
                 self.slack_bound_frac,
                 "must lie in (0, 0.5]",
             );
         }
         if !(self.mu_superlinear_decrease_power > 1.0 && self.mu_superlinear_decrease_power < 2.0) {
-            return bad(
+            return invalid(
                 "mu_superlinear_decrease_power",
                 self.mu_superlinear_decrease_power,
                 "must lie in (1, 2)",
             );
         }
         if self.perturb_inc_fact.is_nan() || self.perturb_inc_fact <= 1.0 {
-            return bad("perturb_inc_fact", self.perturb_inc_fact, "must exceed 1");
+            return invalid("perturb_inc_fact", self.perturb_inc_fact, "must exceed 1");
         }
         if self.perturb_inc_fact_first.is_nan() || self.perturb_inc_fact_first <= 1.0 {
-            return bad(
+            return invalid(
                 "perturb_inc_fact_first",
                 self.perturb_inc_fact_first,
                 "must exceed 1",
             );
         }
         if self.acceptable_tol < self.tol {
-            return bad("acceptable_tol", self.acceptable_tol, "must be >= tol");
+            return invalid("acceptable_tol", self.acceptable_tol, "must be >= tol");
         }
         if self.mu_min > self.mu_init {
-            return bad("mu_min", self.mu_min, "must be <= mu_init");
+            return invalid("mu_min", self.mu_min, "must be <= mu_init");
         }
         if self.min_hessian_perturbation > self.max_hessian_perturbation {
-            return bad(
+            return invalid(
                 "min_hessian_perturbation",
                 self.min_hessian_perturbation,
                 "must be <= max_hessian_perturbation",
             );
         }
         if self.adaptive_mu_kkterror_red_iters == 0 {
-            return bad("adaptive_mu_kkterror_red_iters", 0.0, "must be >= 1");
+            return invalid("adaptive_mu_kkterror_red_iters", 0.0, "must be >= 1");
         }
-        self.sqp.validate()
+        Ok(())
     }
 }
 
@@ -551,24 +571,17 @@ impl Default for SqpOptions {
 impl SqpOptions {
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), NlpError> {
-        let bad = |name: &'static str, value: f64, reason: &'static str| {
-            Err(NlpError::InvalidOption {
-                name,
-                value: value.to_string(),
-                reason,
-            })
-        };
         for (name, v) in [
             ("sqp.qp_tol", self.qp_tol),
             ("sqp.penalty_init", self.penalty_init),
             ("sqp.penalty_max", self.penalty_max),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return bad(name, v, "must be finite and > 0");
+                return invalid(name, v, "must be finite and > 0");
             }
         }
         if !(self.armijo > 0.0 && self.armijo < 0.5) {
-            return bad("sqp.armijo", self.armijo, "must be in (0, 0.5)");
+            return invalid("sqp.armijo", self.armijo, "must be in (0, 0.5)");
         }
         Ok(())
     }

@@ -428,11 +428,33 @@ fn power(a: &Expr, b: &Expr) -> Expr {
     }
 }
 
-/// Reads an `.nl` file (text or binary) from its bytes.
+/// Reads an `.nl` file (text or binary) from its bytes: the header, then the segments in
+/// any order, then the cross-checks of the segments against the header.
 pub fn read_nl(data: &[u8], opts: &ReadOptions) -> Result<NlModel, NlError> {
     let mut lx = Lexer::new(data);
     let h = read_header(&mut lx)?;
+    check_supported(&lx, &h, opts)?;
+    check_counts(&h, data.len())?;
+    let x: Vec<Expr> = (0..h.n_vars)
+        .map(|i| Expr::symbol(&format!("x{i}")))
+        .collect();
+    let mut p = Parser {
+        lx,
+        defined: vec![None; h.n_defined()],
+        h,
+        x,
+        depth: 0,
+    };
+    let mut seg = Segments::new(&p.h);
+    while !p.lx.at_end() {
+        p.segment(&mut seg)?;
+    }
+    seg.into_model(p, data.len())
+}
 
+/// Refuses what this reader does not solve (complementarity, logical constraints, imported
+/// functions, and integers unless relaxed).
+fn check_supported(lx: &Lexer<'_>, h: &NlHeader, opts: &ReadOptions) -> Result<(), NlError> {
     if h.n_cc > 0 {
         return Err(lx.unsupported(
             0,
@@ -458,9 +480,13 @@ pub fn read_nl(data: &[u8], opts: &ReadOptions) -> Result<NlModel, NlError> {
             ),
         ));
     }
+    Ok(())
+}
+
+/// The header's counts fit in a file of `len` bytes (they size the allocations).
+fn check_counts(h: &NlHeader, len: usize) -> Result<(), NlError> {
     let (n, m) = (h.n_vars, h.n_cons);
-    // Cap pre-allocation by what the file could possibly hold.
-    if n > data.len() || m > data.len() || h.n_objs > data.len() || h.n_defined() > data.len() {
+    if n > len || m > len || h.n_objs > len || h.n_defined() > len {
         return Err(NlError::Syntax {
             offset: 0,
             construct: "header".into(),
@@ -470,37 +496,131 @@ pub fn read_nl(data: &[u8], opts: &ReadOptions) -> Result<NlModel, NlError> {
             ),
         });
     }
-    let x: Vec<Expr> = (0..n).map(|i| Expr::symbol(&format!("x{i}"))).collect();
-    let mut p = Parser {
-        lx,
-        defined: vec![None; h.n_defined()],
-        h,
-        x,
-        depth: 0,
-    };
-    let inf = f64::INFINITY;
-    let mut model = NlModel {
-        x_lower: vec![-inf; n],
-        x_upper: vec![inf; n],
-        g_lower: vec![-inf; m],
-        g_upper: vec![inf; m],
-        x0: vec![0.0; n],
-        lambda0: vec![0.0; m],
-        duals_given: false,
-        objectives: Vec::new(),
-        constraints: Vec::new(),
-        defined: Vec::new(),
-        x: Vec::new(),
-        header: NlHeader::default(),
-    };
-    let mut con_nl: Vec<Option<Expr>> = vec![None; m];
-    let mut con_lin: Vec<Vec<(usize, f64)>> = vec![Vec::new(); m];
-    let mut obj_nl: Vec<Option<(ObjectiveSense, Expr)>> = vec![None; p.h.n_objs];
-    let mut obj_lin: Vec<Vec<(usize, f64)>> = vec![Vec::new(); p.h.n_objs];
-    let mut col_counts: Option<Vec<usize>> = None;
-    let (mut seen_b, mut seen_r) = (false, false);
+    Ok(())
+}
 
-    while !p.lx.at_end() {
+/// What the segments have given so far.
+struct Segments {
+    model: NlModel,
+    con_nl: Vec<Option<Expr>>,
+    con_lin: Vec<Vec<(usize, f64)>>,
+    obj_nl: Vec<Option<(ObjectiveSense, Expr)>>,
+    obj_lin: Vec<Vec<(usize, f64)>>,
+    col_counts: Option<Vec<usize>>,
+    seen_b: bool,
+    seen_r: bool,
+}
+
+impl Segments {
+    fn new(h: &NlHeader) -> Self {
+        let (n, m) = (h.n_vars, h.n_cons);
+        let inf = f64::INFINITY;
+        Segments {
+            model: NlModel {
+                x_lower: vec![-inf; n],
+                x_upper: vec![inf; n],
+                g_lower: vec![-inf; m],
+                g_upper: vec![inf; m],
+                x0: vec![0.0; n],
+                lambda0: vec![0.0; m],
+                duals_given: false,
+                objectives: Vec::new(),
+                constraints: Vec::new(),
+                defined: Vec::new(),
+                x: Vec::new(),
+                header: NlHeader::default(),
+            },
+            con_nl: vec![None; m],
+            con_lin: vec![Vec::new(); m],
+            obj_nl: vec![None; h.n_objs],
+            obj_lin: vec![Vec::new(); h.n_objs],
+            col_counts: None,
+            seen_b: false,
+            seen_r: false,
+        }
+    }
+
+    /// Checks the segments against each other and the header (`end`: the file length, the
+    /// offset of these errors) and assembles the model.
+    fn into_model(self, p: Parser<'_>, end: usize) -> Result<NlModel, NlError> {
+        let (n, m) = (p.h.n_vars, p.h.n_cons);
+        let Segments {
+            mut model,
+            con_nl,
+            con_lin,
+            obj_nl,
+            obj_lin,
+            col_counts,
+            seen_b,
+            seen_r,
+        } = self;
+        let missing = |what: String| NlError::Syntax {
+            offset: end,
+            construct: "end of file".into(),
+            message: format!("{what} (truncated file?)"),
+        };
+        if n > 0 && !seen_b {
+            return Err(missing("no b segment (variable bounds)".into()));
+        }
+        if m > 0 && !seen_r {
+            return Err(missing("no r segment (constraint bounds)".into()));
+        }
+        // Cross-check the linear parts against the header counts and the `k` column counts.
+        let nz_j: usize = con_lin.iter().map(Vec::len).sum();
+        if nz_j != p.h.nzc {
+            return Err(missing(format!(
+                "J segments hold {nz_j} Jacobian nonzeros, the header says {}",
+                p.h.nzc
+            )));
+        }
+        if let Some(counts) = &col_counts {
+            let mut per_col = vec![0usize; n];
+            for &(j, _) in con_lin.iter().flatten() {
+                per_col[j] += 1;
+            }
+            if let Some(j) = (0..n).find(|&j| per_col[j] != counts[j]) {
+                return Err(missing(format!(
+                    "column {j} has {} Jacobian nonzeros in J segments, the k segment says {}",
+                    per_col[j], counts[j]
+                )));
+            }
+        }
+        let nz_g: usize = obj_lin.iter().map(Vec::len).sum();
+        if nz_g != p.h.nzo {
+            return Err(missing(format!(
+                "G segments hold {nz_g} gradient nonzeros, the header says {}",
+                p.h.nzo
+            )));
+        }
+
+        let mut constraints = Vec::with_capacity(m);
+        for (i, (nl, lin)) in con_nl.into_iter().zip(con_lin).enumerate() {
+            let nl = nl.ok_or_else(|| missing(format!("no C segment for constraint {i}")))?;
+            constraints.push(add_linear(nl, &lin, &p.x));
+        }
+        let mut objectives = Vec::with_capacity(p.h.n_objs);
+        for (i, (nl, lin)) in obj_nl.into_iter().zip(obj_lin).enumerate() {
+            let (sense, nl) =
+                nl.ok_or_else(|| missing(format!("no O segment for objective {i}")))?;
+            objectives.push(NlObjective {
+                sense,
+                expr: add_linear(nl, &lin, &p.x),
+            });
+        }
+        model.constraints = constraints;
+        model.objectives = objectives;
+        model.defined = p.defined.into_iter().flatten().collect();
+        model.x = p.x;
+        model.header = p.h;
+        Ok(model)
+    }
+}
+
+impl Parser<'_> {
+    /// Reads one segment into `seg`.
+    fn segment(&mut self, seg: &mut Segments) -> Result<(), NlError> {
+        let p = self;
+        let (n, m) = (p.h.n_vars, p.h.n_cons);
         p.lx.ctx = Ctx::new("segment");
         let at = p.lx.pos();
         let key = p.lx.read_char()?;
@@ -510,10 +630,10 @@ pub fn read_nl(data: &[u8], opts: &ReadOptions) -> Result<NlModel, NlError> {
                 let i = p.lx.read_index(m, "constraint")?;
                 p.lx.ctx = Ctx::at("segment C, constraint", i);
                 p.lx.end_line();
-                if con_nl[i].is_some() {
+                if seg.con_nl[i].is_some() {
                     return Err(p.lx.err("second C segment for this constraint"));
                 }
-                con_nl[i] = Some(p.expr()?);
+                seg.con_nl[i] = Some(p.expr()?);
             }
             b'O' => {
                 p.lx.ctx = Ctx::new("segment O (objective)");
@@ -525,155 +645,40 @@ pub fn read_nl(data: &[u8], opts: &ReadOptions) -> Result<NlModel, NlError> {
                     s => return Err(p.lx.err(format!("objective sense {s} (0 or 1 expected)"))),
                 };
                 p.lx.end_line();
-                if obj_nl[i].is_some() {
+                if seg.obj_nl[i].is_some() {
                     return Err(p.lx.err("second O segment for this objective"));
                 }
-                obj_nl[i] = Some((sense, p.expr()?));
+                seg.obj_nl[i] = Some((sense, p.expr()?));
             }
-            b'V' => {
-                p.lx.ctx = Ctx::new("segment V (defined variable)");
-                let n_def = p.defined.len();
-                let i = p.lx.read_index(n + n_def, "defined variable")?;
-                p.lx.ctx = Ctx::at("segment V, defined variable", i);
-                if i < n {
-                    return Err(p
-                        .lx
-                        .err(format!("index {i} is an ordinary variable (< {n})")));
-                }
-                let k = p.lx.read_uint()?;
-                if k > n {
-                    return Err(p.lx.err(format!("{k} linear terms for {n} variables")));
-                }
-                let _position = p.lx.read_uint()?;
-                p.lx.end_line();
-                let terms = p.linear_terms(k)?;
-                let nl = p.expr()?;
-                let e = add_linear(nl, &terms, &p.x);
-                if p.defined[i - n].is_some() {
-                    return Err(p.lx.err("defined twice"));
-                }
-                p.defined[i - n] = Some(e);
-            }
-            b'J' | b'G' => {
-                let is_j = key == b'J';
-                p.lx.ctx = Ctx::new(if is_j {
-                    "segment J (constraint linear part)"
-                } else {
-                    "segment G (objective linear part)"
-                });
-                let bound = if is_j { m } else { p.h.n_objs };
-                let i =
-                    p.lx.read_index(bound, if is_j { "constraint" } else { "objective" })?;
-                p.lx.ctx = Ctx::at(
-                    if is_j {
-                        "segment J, constraint"
-                    } else {
-                        "segment G, objective"
-                    },
-                    i,
-                );
-                let k = p.lx.read_uint()?;
-                if k == 0 || k > n {
-                    return Err(p.lx.err(format!("{k} linear terms (1 to {n} allowed)")));
-                }
-                p.lx.end_line();
-                let terms = p.linear_terms(k)?;
-                let dst = if is_j {
-                    &mut con_lin[i]
-                } else {
-                    &mut obj_lin[i]
-                };
-                if !dst.is_empty() {
-                    return Err(p.lx.err("second segment for this row"));
-                }
-                *dst = terms;
-            }
+            b'V' => p.defined_variable()?,
+            b'J' | b'G' => p.linear_part(key == b'J', seg)?,
             b'b' => {
                 p.lx.ctx = Ctx::new("segment b (variable bounds)");
-                if seen_b {
+                if seg.seen_b {
                     return Err(p.lx.err("second b segment"));
                 }
-                seen_b = true;
-                p.bounds(n, &mut model.x_lower, &mut model.x_upper)?;
+                seg.seen_b = true;
+                p.bounds(n, &mut seg.model.x_lower, &mut seg.model.x_upper)?;
             }
             b'r' => {
                 p.lx.ctx = Ctx::new("segment r (constraint bounds)");
-                if seen_r {
+                if seg.seen_r {
                     return Err(p.lx.err("second r segment"));
                 }
-                seen_r = true;
-                p.bounds(m, &mut model.g_lower, &mut model.g_upper)?;
+                seg.seen_r = true;
+                p.bounds(m, &mut seg.model.g_lower, &mut seg.model.g_upper)?;
             }
-            b'k' | b'K' => {
-                p.lx.ctx = Ctx::new("segment k (Jacobian column counts)");
-                let k = p.lx.read_uint()?;
-                if k + 1 != n.max(1) {
-                    return Err(p.lx.err(format!("{k} column counts for {n} variables")));
-                }
-                p.lx.end_line();
-                let mut counts = Vec::with_capacity(n);
-                let mut prev = 0;
-                for _ in 0..k {
-                    let c = p.lx.read_uint()?;
-                    p.lx.end_line();
-                    let per_col = if key == b'k' {
-                        if c < prev {
-                            return Err(p.lx.err("cumulative column counts decrease"));
-                        }
-                        let d = c - prev;
-                        prev = c;
-                        d
-                    } else {
-                        prev += c;
-                        c
-                    };
-                    counts.push(per_col);
-                }
-                if prev > p.h.nzc {
-                    return Err(p.lx.err(format!(
-                        "{prev} Jacobian nonzeros in the first columns, header says {}",
-                        p.h.nzc
-                    )));
-                }
-                if n > 0 {
-                    counts.push(p.h.nzc - prev);
-                }
-                col_counts = Some(counts);
-            }
+            b'k' | b'K' => seg.col_counts = Some(p.column_counts(key == b'k')?),
             b'x' => {
                 p.lx.ctx = Ctx::new("segment x (initial primal values)");
-                p.initial_values(n, "variable", &mut model.x0)?;
+                p.initial_values(n, "variable", &mut seg.model.x0)?;
             }
             b'd' => {
                 p.lx.ctx = Ctx::new("segment d (initial dual values)");
-                p.initial_values(m, "constraint", &mut model.lambda0)?;
-                model.duals_given = true;
+                p.initial_values(m, "constraint", &mut seg.model.lambda0)?;
+                seg.model.duals_given = true;
             }
-            b'S' => {
-                p.lx.ctx = Ctx::new("segment S (suffix)");
-                let kind = p.lx.read_uint()?;
-                let items = match kind & 3 {
-                    0 => n,
-                    1 => m,
-                    2 => p.h.n_objs,
-                    _ => 1,
-                };
-                let k = p.lx.read_uint()?;
-                if k > items {
-                    return Err(p.lx.err(format!("{k} values for {items} items")));
-                }
-                let _name = p.lx.read_name()?;
-                p.lx.end_line();
-                for _ in 0..k {
-                    p.lx.read_index(items, "item")?;
-                    if kind & 4 != 0 {
-                        p.lx.read_double()?;
-                    } else {
-                        p.lx.read_int()?;
-                    }
-                    p.lx.end_line();
-                }
-            }
+            b'S' => p.suffix()?,
             b'F' => {
                 return Err(p.lx.unsupported(at, "imported function (segment F)"));
             }
@@ -688,67 +693,145 @@ pub fn read_nl(data: &[u8], opts: &ReadOptions) -> Result<NlModel, NlError> {
                 })
             }
         }
+        Ok(())
     }
 
-    let end = data.len();
-    let missing = |what: String| NlError::Syntax {
-        offset: end,
-        construct: "end of file".into(),
-        message: format!("{what} (truncated file?)"),
-    };
-    if n > 0 && !seen_b {
-        return Err(missing("no b segment (variable bounds)".into()));
-    }
-    if m > 0 && !seen_r {
-        return Err(missing("no r segment (constraint bounds)".into()));
-    }
-    // Cross-check the linear parts against the header counts and the `k` column counts.
-    let nz_j: usize = con_lin.iter().map(Vec::len).sum();
-    if nz_j != p.h.nzc {
-        return Err(missing(format!(
-            "J segments hold {nz_j} Jacobian nonzeros, the header says {}",
-            p.h.nzc
-        )));
-    }
-    if let Some(counts) = &col_counts {
-        let mut per_col = vec![0usize; n];
-        for &(j, _) in con_lin.iter().flatten() {
-            per_col[j] += 1;
+    /// A `V` segment: a defined variable, its linear terms and its expression.
+    fn defined_variable(&mut self) -> Result<(), NlError> {
+        let p = self;
+        let n = p.h.n_vars;
+        p.lx.ctx = Ctx::new("segment V (defined variable)");
+        let n_def = p.defined.len();
+        let i = p.lx.read_index(n + n_def, "defined variable")?;
+        p.lx.ctx = Ctx::at("segment V, defined variable", i);
+        if i < n {
+            return Err(p
+                .lx
+                .err(format!("index {i} is an ordinary variable (< {n})")));
         }
-        if let Some(j) = (0..n).find(|&j| per_col[j] != counts[j]) {
-            return Err(missing(format!(
-                "column {j} has {} Jacobian nonzeros in J segments, the k segment says {}",
-                per_col[j], counts[j]
+        let k = p.lx.read_uint()?;
+        if k > n {
+            return Err(p.lx.err(format!("{k} linear terms for {n} variables")));
+        }
+        let _position = p.lx.read_uint()?;
+        p.lx.end_line();
+        let terms = p.linear_terms(k)?;
+        let nl = p.expr()?;
+        let e = add_linear(nl, &terms, &p.x);
+        if p.defined[i - n].is_some() {
+            return Err(p.lx.err("defined twice"));
+        }
+        p.defined[i - n] = Some(e);
+        Ok(())
+    }
+
+    /// A `J` (`is_j`, constraint) or `G` (objective) segment: the linear part of a row.
+    fn linear_part(&mut self, is_j: bool, seg: &mut Segments) -> Result<(), NlError> {
+        let p = self;
+        let (n, m) = (p.h.n_vars, p.h.n_cons);
+        p.lx.ctx = Ctx::new(if is_j {
+            "segment J (constraint linear part)"
+        } else {
+            "segment G (objective linear part)"
+        });
+        let bound = if is_j { m } else { p.h.n_objs };
+        let i =
+            p.lx.read_index(bound, if is_j { "constraint" } else { "objective" })?;
+        p.lx.ctx = Ctx::at(
+            if is_j {
+                "segment J, constraint"
+            } else {
+                "segment G, objective"
+            },
+            i,
+        );
+        let k = p.lx.read_uint()?;
+        if k == 0 || k > n {
+            return Err(p.lx.err(format!("{k} linear terms (1 to {n} allowed)")));
+        }
+        p.lx.end_line();
+        let terms = p.linear_terms(k)?;
+        let dst = if is_j {
+            &mut seg.con_lin[i]
+        } else {
+            &mut seg.obj_lin[i]
+        };
+        if !dst.is_empty() {
+            return Err(p.lx.err("second segment for this row"));
+        }
+        *dst = terms;
+        Ok(())
+    }
+
+    /// A `k` (cumulative, `cumulative`) or `K` segment: the Jacobian's column counts.
+    fn column_counts(&mut self, cumulative: bool) -> Result<Vec<usize>, NlError> {
+        let p = self;
+        let n = p.h.n_vars;
+        p.lx.ctx = Ctx::new("segment k (Jacobian column counts)");
+        let k = p.lx.read_uint()?;
+        if k + 1 != n.max(1) {
+            return Err(p.lx.err(format!("{k} column counts for {n} variables")));
+        }
+        p.lx.end_line();
+        let mut counts = Vec::with_capacity(n);
+        let mut prev = 0;
+        for _ in 0..k {
+            let c = p.lx.read_uint()?;
+            p.lx.end_line();
+            let per_col = if cumulative {
+                if c < prev {
+                    return Err(p.lx.err("cumulative column counts decrease"));
+                }
+                let d = c - prev;
+                prev = c;
+                d
+            } else {
+                prev += c;
+                c
+            };
+            counts.push(per_col);
+        }
+        if prev > p.h.nzc {
+            return Err(p.lx.err(format!(
+                "{prev} Jacobian nonzeros in the first columns, header says {}",
+                p.h.nzc
             )));
         }
-    }
-    let nz_g: usize = obj_lin.iter().map(Vec::len).sum();
-    if nz_g != p.h.nzo {
-        return Err(missing(format!(
-            "G segments hold {nz_g} gradient nonzeros, the header says {}",
-            p.h.nzo
-        )));
+        if n > 0 {
+            counts.push(p.h.nzc - prev);
+        }
+        Ok(counts)
     }
 
-    let mut constraints = Vec::with_capacity(m);
-    for (i, (nl, lin)) in con_nl.into_iter().zip(con_lin).enumerate() {
-        let nl = nl.ok_or_else(|| missing(format!("no C segment for constraint {i}")))?;
-        constraints.push(add_linear(nl, &lin, &p.x));
+    /// An `S` segment: a suffix, read and ignored.
+    fn suffix(&mut self) -> Result<(), NlError> {
+        let p = self;
+        let (n, m) = (p.h.n_vars, p.h.n_cons);
+        p.lx.ctx = Ctx::new("segment S (suffix)");
+        let kind = p.lx.read_uint()?;
+        let items = match kind & 3 {
+            0 => n,
+            1 => m,
+            2 => p.h.n_objs,
+            _ => 1,
+        };
+        let k = p.lx.read_uint()?;
+        if k > items {
+            return Err(p.lx.err(format!("{k} values for {items} items")));
+        }
+        let _name = p.lx.read_name()?;
+        p.lx.end_line();
+        for _ in 0..k {
+            p.lx.read_index(items, "item")?;
+            if kind & 4 != 0 {
+                p.lx.read_double()?;
+            } else {
+                p.lx.read_int()?;
+            }
+            p.lx.end_line();
+        }
+        Ok(())
     }
-    let mut objectives = Vec::with_capacity(p.h.n_objs);
-    for (i, (nl, lin)) in obj_nl.into_iter().zip(obj_lin).enumerate() {
-        let (sense, nl) = nl.ok_or_else(|| missing(format!("no O segment for objective {i}")))?;
-        objectives.push(NlObjective {
-            sense,
-            expr: add_linear(nl, &lin, &p.x),
-        });
-    }
-    model.constraints = constraints;
-    model.objectives = objectives;
-    model.defined = p.defined.into_iter().flatten().collect();
-    model.x = p.x;
-    model.header = p.h;
-    Ok(model)
 }
 
 /// `nl + sum_j c_j x_j`, the linear part summed as a balanced tree.

@@ -19,12 +19,55 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use ocp_nlp::ampl::{read_nl_file, solve_result_num, write_sol, NlModel, ReadOptions, SolFile};
-use ocp_nlp::{Algorithm, Options, Solution, Status};
+use ocp_nlp::ampl::{
+    read_nl_file, solve_result_num, write_sol, NlError, NlModel, ReadOptions, SolFile,
+};
+use ocp_nlp::{Algorithm, NlpError, Options, Solution, Status};
 use serde_json::{json, Map, Value};
+use thiserror::Error;
 
 const USAGE: &str = "usage: ocp-nlp STUB[.nl] [-AMPL] [key=value ...] [--solver ipm|sqp] \
                      [--json OUT.json]\n       ocp-nlp -v | --version | -h | --help";
+
+/// Why the driver stopped: a bad command line (exit code 2) or a failed run (exit code 1).
+#[derive(Debug, Error)]
+enum CliError {
+    #[error("option {key}={value}: expected yes or no")]
+    NotABool { key: String, value: String },
+    #[error("solver {0}: expected ipm or sqp")]
+    UnknownSolver(String),
+    #[error("option `{0}`: expected key=value")]
+    NotKeyValue(String),
+    #[error("objno={0}: expected an integer >= 0")]
+    BadObjno(String),
+    #[error("unknown option `{key}`; known options: {known}")]
+    UnknownOption { key: String, known: String },
+    #[error("option {key}={value}: expected a number")]
+    NotANumber { key: String, value: String },
+    #[error("invalid option value: {0}")]
+    OptionValue(serde_json::Error),
+    #[error("{0}")]
+    MissingValue(&'static str),
+    #[error("unknown flag `{0}`\n{USAGE}")]
+    UnknownFlag(String),
+    #[error("unexpected argument `{0}`\n{USAGE}")]
+    UnexpectedArgument(String),
+    #[error("{USAGE}")]
+    NoFile,
+    #[error("{}: {source}", path.display())]
+    Read { path: PathBuf, source: NlError },
+    #[error(transparent)]
+    Model(#[from] NlError),
+    #[error(transparent)]
+    Solve(#[from] NlpError),
+    #[error("{}: {source}", path.display())]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
+}
 
 /// Everything the command line and the environment ask for.
 struct Invocation {
@@ -44,32 +87,34 @@ fn version() -> String {
     )
 }
 
-fn parse_bool(key: &str, v: &str) -> Result<bool, String> {
+fn parse_bool(key: &str, v: &str) -> Result<bool, CliError> {
     match v.to_ascii_lowercase().as_str() {
         "yes" | "true" | "1" | "on" => Ok(true),
         "no" | "false" | "0" | "off" => Ok(false),
-        _ => Err(format!("option {key}={v}: expected yes or no")),
+        _ => Err(CliError::NotABool {
+            key: key.into(),
+            value: v.into(),
+        }),
     }
 }
 
-fn algorithm(v: &str) -> Result<Algorithm, String> {
+fn algorithm(v: &str) -> Result<Algorithm, CliError> {
     match v {
         "ipm" | "interior_point" => Ok(Algorithm::InteriorPoint),
         "sqp" => Ok(Algorithm::Sqp),
-        _ => Err(format!("solver {v}: expected ipm or sqp")),
+        _ => Err(CliError::UnknownSolver(v.into())),
     }
 }
 
 /// Applies `key=value` words to the options (by their serde names) and the driver settings.
-fn apply_options(words: &[String], inv: &mut Invocation) -> Result<(), String> {
-    let mut fields = match serde_json::to_value(&inv.options) {
-        Ok(Value::Object(m)) => m,
-        _ => return Err("internal: options do not serialise to an object".into()),
+fn apply_options(words: &[String], inv: &mut Invocation) -> Result<(), CliError> {
+    let Value::Object(mut fields) = serde_json::to_value(&inv.options)? else {
+        unreachable!("Options serialises to a JSON object (a struct)")
     };
     for w in words {
         let (key, value) = w
             .split_once('=')
-            .ok_or_else(|| format!("option `{w}`: expected key=value"))?;
+            .ok_or_else(|| CliError::NotKeyValue(w.clone()))?;
         let key = match key {
             "outlev" => "print_level",
             "maxit" => "max_iter",
@@ -81,30 +126,29 @@ fn apply_options(words: &[String], inv: &mut Invocation) -> Result<(), String> {
                 inv.objno = Some(
                     value
                         .parse()
-                        .map_err(|_| format!("objno={value}: expected an integer >= 0"))?,
+                        .map_err(|_| CliError::BadObjno(value.into()))?,
                 )
             }
             "relax_integrality" => inv.read.relax_integrality = parse_bool(key, value)?,
             "solver" | "algorithm" => {
-                fields.insert(
-                    "algorithm".into(),
-                    serde_json::to_value(algorithm(value)?).map_err(|e| e.to_string())?,
-                );
+                fields.insert("algorithm".into(), serde_json::to_value(algorithm(value)?)?);
             }
             _ => set_field(&mut fields, key, value)?,
         }
     }
-    inv.options = serde_json::from_value(Value::Object(fields))
-        .map_err(|e| format!("invalid option value: {e}"))?;
+    inv.options = serde_json::from_value(Value::Object(fields)).map_err(CliError::OptionValue)?;
     Ok(())
 }
 
 /// Sets one option field, parsing `value` as the type the field already has.
-fn set_field(fields: &mut Map<String, Value>, key: &str, value: &str) -> Result<(), String> {
+fn set_field(fields: &mut Map<String, Value>, key: &str, value: &str) -> Result<(), CliError> {
     let old = fields.get(key).ok_or_else(|| {
         let mut known: Vec<&str> = fields.keys().map(String::as_str).collect();
         known.extend(["objno", "relax_integrality", "solver", "outlev", "maxit"]);
-        format!("unknown option `{key}`; known options: {}", known.join(" "))
+        CliError::UnknownOption {
+            key: key.into(),
+            known: known.join(" "),
+        }
     })?;
     let new = match old {
         Value::Bool(_) => Value::Bool(parse_bool(key, value)?),
@@ -112,9 +156,10 @@ fn set_field(fields: &mut Map<String, Value>, key: &str, value: &str) -> Result<
             if let Ok(i) = value.parse::<i64>() {
                 json!(i)
             } else {
-                let f: f64 = value
-                    .parse()
-                    .map_err(|_| format!("option {key}={value}: expected a number"))?;
+                let f: f64 = value.parse().map_err(|_| CliError::NotANumber {
+                    key: key.into(),
+                    value: value.into(),
+                })?;
                 json!(f)
             }
         }
@@ -124,7 +169,7 @@ fn set_field(fields: &mut Map<String, Value>, key: &str, value: &str) -> Result<
     Ok(())
 }
 
-fn parse_args(args: &[String]) -> Result<Option<Invocation>, String> {
+fn parse_args(args: &[String]) -> Result<Option<Invocation>, CliError> {
     let mut file = None;
     let mut ampl = false;
     let mut json = None;
@@ -139,15 +184,25 @@ fn parse_args(args: &[String]) -> Result<Option<Invocation>, String> {
         match a.as_str() {
             "-v" | "--version" | "-h" | "--help" => return Ok(None),
             "-AMPL" => ampl = true,
-            "--json" => json = Some(PathBuf::from(it.next().ok_or("--json needs a file")?)),
-            "--solver" => solver = Some(algorithm(it.next().ok_or("--solver needs ipm or sqp")?)?),
+            "--json" => {
+                let path = it
+                    .next()
+                    .ok_or(CliError::MissingValue("--json needs a file"))?;
+                json = Some(PathBuf::from(path));
+            }
+            "--solver" => {
+                let name = it
+                    .next()
+                    .ok_or(CliError::MissingValue("--solver needs ipm or sqp"))?;
+                solver = Some(algorithm(name)?);
+            }
             s if s.contains('=') && !s.starts_with('-') => words.push(s.to_string()),
-            s if s.starts_with('-') => return Err(format!("unknown flag `{s}`\n{USAGE}")),
+            s if s.starts_with('-') => return Err(CliError::UnknownFlag(s.into())),
             s if file.is_none() => file = Some(s.to_string()),
-            s => return Err(format!("unexpected argument `{s}`\n{USAGE}")),
+            s => return Err(CliError::UnexpectedArgument(s.into())),
         }
     }
-    let file = file.ok_or_else(|| USAGE.to_string())?;
+    let file = file.ok_or(CliError::NoFile)?;
     let (nl, stub) = match file.strip_suffix(".nl") {
         Some(stub) => (PathBuf::from(&file), PathBuf::from(stub)),
         None => {
@@ -212,7 +267,7 @@ fn write_outputs(
     objno: usize,
     sol: &Solution,
     solve_s: f64,
-) -> Result<(), String> {
+) -> Result<(), CliError> {
     let objective = model.ampl_objective(objno, sol);
     let message = format!(
         "ocp-nlp {}: {}\n{} iterations, objective {objective:.16e}",
@@ -240,8 +295,14 @@ fn write_outputs(
                 solve_result_num: solve_result_num(sol.status),
             },
         )
-        .map_err(|e| e.to_string())?;
-        std::fs::write(&sol_path, buf).map_err(|e| format!("{}: {e}", sol_path.display()))?;
+        .map_err(|source| CliError::Write {
+            path: sol_path.clone(),
+            source,
+        })?;
+        std::fs::write(&sol_path, buf).map_err(|source| CliError::Write {
+            path: sol_path,
+            source,
+        })?;
     }
     if let Some(path) = &inv.json {
         let v = json!({
@@ -251,19 +312,24 @@ fn write_outputs(
             "solve_time_s": solve_s,
             "x": sol.x,
         });
-        let text = serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?;
-        std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = serde_json::to_string_pretty(&v)?;
+        std::fs::write(path, text).map_err(|source| CliError::Write {
+            path: path.clone(),
+            source,
+        })?;
     }
     Ok(())
 }
 
-fn run(inv: &Invocation) -> Result<(), String> {
+fn run(inv: &Invocation) -> Result<(), CliError> {
     let t0 = Instant::now();
-    let model =
-        read_nl_file(&inv.nl, &inv.read).map_err(|e| format!("{}: {e}", inv.nl.display()))?;
+    let model = read_nl_file(&inv.nl, &inv.read).map_err(|source| CliError::Read {
+        path: inv.nl.clone(),
+        source,
+    })?;
     let objno = inv.objno.unwrap_or_else(|| model.default_objno());
     let t_read = t0.elapsed().as_secs_f64();
-    let mut nlp = model.to_nlp(objno).map_err(|e| e.to_string())?;
+    let mut nlp = model.to_nlp(objno)?;
     let t_setup = t0.elapsed().as_secs_f64() - t_read;
     if inv.options.print_level > 0 {
         eprintln!(
@@ -273,7 +339,7 @@ fn run(inv: &Invocation) -> Result<(), String> {
         );
     }
     let t1 = Instant::now();
-    let sol = ocp_nlp::solve(&mut nlp, &inv.options).map_err(|e| e.to_string())?;
+    let sol = ocp_nlp::solve(&mut nlp, &inv.options)?;
     let solve_s = t1.elapsed().as_secs_f64();
     write_outputs(inv, &model, objno, &sol, solve_s)
 }

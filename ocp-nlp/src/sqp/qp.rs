@@ -12,8 +12,9 @@
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+    DefaultSettingsBuilder, DefaultSolution, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
+use thiserror::Error;
 
 use crate::validated::INFINITE_BOUND;
 
@@ -76,7 +77,8 @@ pub(crate) enum QpOutcome {
     /// Clarabel found a ray of unboundedness (possible only numerically, as `B` is positive
     /// definite: a tiny shift makes the model nearly linear).
     Unbounded,
-    Failed(#[allow(dead_code)] String),
+    /// Clarabel failed; the reason is shown in the log (through `Debug`).
+    Failed(#[allow(dead_code)] QpFailure),
 }
 
 fn finite(v: f64) -> bool {
@@ -172,58 +174,118 @@ fn row_scaling(nrows: usize, a_trip: &[(usize, usize, f64)]) -> Vec<f64> {
         .collect()
 }
 
-/// Solves the QP with clarabel.
+/// Solves the QP with clarabel: rows classified, `A` and `b` assembled and row-scaled,
+/// clarabel run, and its solution mapped back to the NLP's multipliers and active set.
 pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
     let n = qp.grad.len();
-    let m = qp.jac_rows.len();
     let mut grad = qp.grad.to_vec();
     let mut hess = qp.hess.to_vec();
     convexify_terms(qp, &mut hess, &mut grad);
+    let rows = Rows::of(qp);
+    let (mut a_trip, mut b, el_w) = constraint_matrix(qp, &rows);
+    // Each row of A scaled to unit max-norm (b with it). Clarabel's own equilibration is
+    // bounded and iterates only a few times; rows like HS106's (coefficients 5e3, right-hand
+    // sides 1e5, next to rows of 2.5e-3) leave its KKT system so badly scaled that the
+    // static regularisation dominates and the solve stalls (`InsufficientProgress`).
+    let row_scale = row_scaling(rows.kinds.len(), &a_trip);
+    for t in &mut a_trip {
+        t.2 *= row_scale[t.0];
+    }
+    for (b, s) in b.iter_mut().zip(&row_scale) {
+        *b *= s;
+    }
+    let nv = n + rows.n_elastic;
+    // Upper triangle of P from the lower triangle of B.
+    let p_trip: Vec<(usize, usize, f64)> = hess.iter().map(|&(i, j, v)| (j, i, v)).collect();
+    let p = csc(nv, nv, p_trip);
+    let a = csc(rows.kinds.len(), nv, a_trip);
+    let mut q = grad;
+    let nu = qp.elastic.unwrap_or(0.0);
+    q.extend(el_w.iter().map(|w| nu * w));
+    match run_clarabel(&p, &q, &a, &b, rows.cones(), tol) {
+        Ok(sol) => QpOutcome::Solved(unpack(qp, &rows, &row_scale, &el_w, &sol)),
+        Err(QpFailure::Status(
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible,
+        )) => QpOutcome::Infeasible,
+        Err(QpFailure::Status(
+            SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible,
+        )) => QpOutcome::Unbounded,
+        Err(failure) => QpOutcome::Failed(failure),
+    }
+}
 
-    // Rows: the zero cone first, then the nonnegative cone.
-    let mut kinds: Vec<RowKind> = Vec::new();
-    for i in 0..m {
-        if finite(qp.c_lo[i]) && qp.c_lo[i] == qp.c_hi[i] {
-            kinds.push(RowKind::Eq(i));
-        }
-    }
-    let n_eq = kinds.len();
-    for i in 0..m {
-        if finite(qp.c_lo[i]) && qp.c_lo[i] == qp.c_hi[i] {
-            continue;
-        }
-        if finite(qp.c_hi[i]) {
-            kinds.push(RowKind::Hi(i));
-        }
-        if finite(qp.c_lo[i]) {
-            kinds.push(RowKind::Lo(i));
-        }
-    }
-    let n_general = kinds.len();
-    for j in 0..n {
-        if finite(qp.d_hi[j]) {
-            kinds.push(RowKind::BoundHi(j));
-        }
-        if finite(qp.d_lo[j]) {
-            kinds.push(RowKind::BoundLo(j));
-        }
-    }
-    // Elastic variables: two per equality row, one per inequality row.
-    let n_el = if qp.elastic.is_some() {
-        n_eq * 2 + (n_general - n_eq)
-    } else {
-        0
-    };
-    for _ in 0..n_el {
-        kinds.push(RowKind::Elastic);
-    }
-    let nv = n + n_el;
+/// The rows of clarabel's `A`: the zero cone first, then the nonnegative cone.
+struct Rows {
+    kinds: Vec<RowKind>,
+    /// Equality rows (the zero cone).
+    n_eq: usize,
+    /// Elastic variables (and their `-t <= 0` rows): two per equality row, one per
+    /// inequality row, in elastic mode.
+    n_elastic: usize,
+}
 
+impl Rows {
+    fn of(qp: &Qp<'_>) -> Rows {
+        let (n, m) = (qp.grad.len(), qp.jac_rows.len());
+        let is_eq = |i: usize| finite(qp.c_lo[i]) && qp.c_lo[i] == qp.c_hi[i];
+        let mut kinds: Vec<RowKind> = (0..m).filter(|&i| is_eq(i)).map(RowKind::Eq).collect();
+        let n_eq = kinds.len();
+        for i in (0..m).filter(|&i| !is_eq(i)) {
+            if finite(qp.c_hi[i]) {
+                kinds.push(RowKind::Hi(i));
+            }
+            if finite(qp.c_lo[i]) {
+                kinds.push(RowKind::Lo(i));
+            }
+        }
+        let n_general = kinds.len();
+        for j in 0..n {
+            if finite(qp.d_hi[j]) {
+                kinds.push(RowKind::BoundHi(j));
+            }
+            if finite(qp.d_lo[j]) {
+                kinds.push(RowKind::BoundLo(j));
+            }
+        }
+        let n_elastic = if qp.elastic.is_some() {
+            n_eq * 2 + (n_general - n_eq)
+        } else {
+            0
+        };
+        kinds.extend(std::iter::repeat_n(RowKind::Elastic, n_elastic));
+        Rows {
+            kinds,
+            n_eq,
+            n_elastic,
+        }
+    }
+
+    fn cones(&self) -> Vec<SupportedConeT<f64>> {
+        let mut cones = Vec::new();
+        if self.n_eq > 0 {
+            cones.push(SupportedConeT::ZeroConeT(self.n_eq));
+        }
+        if self.kinds.len() > self.n_eq {
+            cones.push(SupportedConeT::NonnegativeConeT(
+                self.kinds.len() - self.n_eq,
+            ));
+        }
+        cones
+    }
+}
+
+/// `A` (triplets), `b`, and the weight of each elastic column.
+type Constraints = (Vec<(usize, usize, f64)>, Vec<f64>, Vec<f64>);
+
+/// Assembles `A d (+ elastic) + s = b` row by row.
+fn constraint_matrix(qp: &Qp<'_>, rows: &Rows) -> Constraints {
+    let n = qp.grad.len();
+    let kinds = &rows.kinds;
     let mut a_trip: Vec<(usize, usize, f64)> = Vec::new();
     let mut b = Vec::with_capacity(kinds.len());
     // The next elastic column, and the weight of each elastic column.
     let mut el = n;
-    let mut el_w: Vec<f64> = Vec::with_capacity(n_el);
+    let mut el_w: Vec<f64> = Vec::with_capacity(rows.n_elastic);
     for (r, kind) in kinds.iter().enumerate() {
         match *kind {
             RowKind::Eq(i) => {
@@ -263,39 +325,42 @@ pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
                 b.push(-qp.d_lo[j]);
             }
             RowKind::Elastic => {
-                let col = n + (r - (kinds.len() - n_el));
+                let col = n + (r - (kinds.len() - rows.n_elastic));
                 a_trip.push((r, col, -1.0));
                 b.push(0.0);
             }
         }
     }
-    // Each row of A scaled to unit max-norm (b with it). Clarabel's own equilibration is
-    // bounded and iterates only a few times; rows like HS106's (coefficients 5e3, right-hand
-    // sides 1e5, next to rows of 2.5e-3) leave its KKT system so badly scaled that the
-    // static regularisation dominates and the solve stalls (`InsufficientProgress`).
-    let row_scale = row_scaling(kinds.len(), &a_trip);
-    for t in &mut a_trip {
-        t.2 *= row_scale[t.0];
-    }
-    for (b, s) in b.iter_mut().zip(&row_scale) {
-        *b *= s;
-    }
-    // Upper triangle of P from the lower triangle of B.
-    let p_trip: Vec<(usize, usize, f64)> = hess.iter().map(|&(i, j, v)| (j, i, v)).collect();
-    let p = csc(nv, nv, p_trip);
-    let a = csc(kinds.len(), nv, a_trip);
-    let mut q = grad;
-    let nu = qp.elastic.unwrap_or(0.0);
-    q.extend(el_w.iter().map(|w| nu * w));
+    (a_trip, b, el_w)
+}
 
-    let mut cones = Vec::new();
-    if n_eq > 0 {
-        cones.push(SupportedConeT::ZeroConeT(n_eq));
-    }
-    if kinds.len() > n_eq {
-        cones.push(SupportedConeT::NonnegativeConeT(kinds.len() - n_eq));
-    }
-    let settings = match DefaultSettingsBuilder::default()
+/// Why clarabel gave no usable solution.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub(crate) enum QpFailure {
+    /// The settings were rejected.
+    #[error("clarabel rejected its settings: {0}")]
+    Settings(String),
+    /// The problem data were rejected.
+    #[error("clarabel rejected the QP data: {0}")]
+    Setup(String),
+    /// The solve ended without a solution.
+    #[error("clarabel stopped with status {0:?}")]
+    Status(SolverStatus),
+    /// The solution holds a NaN or an infinity.
+    #[error("clarabel returned a non-finite solution")]
+    NonFinite,
+}
+
+/// Runs clarabel on `min 1/2 x'Px + q'x s.t. Ax + s = b, s in cones`.
+fn run_clarabel(
+    p: &CscMatrix<f64>,
+    q: &[f64],
+    a: &CscMatrix<f64>,
+    b: &[f64],
+    cones: Vec<SupportedConeT<f64>>,
+    tol: f64,
+) -> Result<DefaultSolution<f64>, QpFailure> {
+    let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(200)
         .tol_gap_abs(tol)
@@ -303,30 +368,33 @@ pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
         .tol_feas(tol)
         .presolve_enable(false)
         .build()
-    {
-        Ok(s) => s,
-        Err(e) => return QpOutcome::Failed(format!("clarabel settings: {e}")),
-    };
-    let mut solver = match DefaultSolver::new(&p, &q, &a, &b, &cones, settings) {
-        Ok(s) => s,
-        Err(e) => return QpOutcome::Failed(format!("clarabel setup: {e:?}")),
-    };
+        .map_err(|e| QpFailure::Settings(e.to_string()))?;
+    let mut solver = DefaultSolver::new(p, q, a, b, &cones, settings)
+        .map_err(|e| QpFailure::Setup(format!("{e:?}")))?;
     solver.solve();
-    let sol = &solver.solution;
-    match sol.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-            return QpOutcome::Infeasible
-        }
-        SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
-            return QpOutcome::Unbounded
-        }
-        s => return QpOutcome::Failed(format!("clarabel status {s:?}")),
+    let sol = solver.solution;
+    if !matches!(
+        sol.status,
+        SolverStatus::Solved | SolverStatus::AlmostSolved
+    ) {
+        return Err(QpFailure::Status(sol.status));
     }
     if sol.x.iter().any(|v| !v.is_finite()) || sol.z.iter().any(|v| !v.is_finite()) {
-        return QpOutcome::Failed("clarabel returned a non-finite solution".into());
+        return Err(QpFailure::NonFinite);
     }
+    Ok(sol)
+}
 
+/// Clarabel's solution in the SQP's terms: the step (clamped into its bounds), the
+/// multipliers with Ipopt's signs, the linearised violation and the active set.
+fn unpack(
+    qp: &Qp<'_>,
+    rows: &Rows,
+    row_scale: &[f64],
+    el_w: &[f64],
+    sol: &DefaultSolution<f64>,
+) -> QpSolution {
+    let (n, m) = (qp.grad.len(), qp.jac_rows.len());
     let mut out = QpSolution {
         d: sol.x[..n].to_vec(),
         lambda: vec![0.0; m],
@@ -334,13 +402,13 @@ pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
         z_u: vec![0.0; n],
         lin_viol: sol.x[n..]
             .iter()
-            .zip(&el_w)
+            .zip(el_w)
             .map(|(t, w)| w * t.max(0.0))
             .sum(),
         active_rows: Vec::new(),
         active_bounds: Vec::new(),
     };
-    for (r, kind) in kinds.iter().enumerate() {
+    for (r, kind) in rows.kinds.iter().enumerate() {
         // Back to the unscaled row: `z_r = e_r z~_r`, `s_r = s~_r / e_r`.
         let (z, s) = (sol.z[r] * row_scale[r], sol.s[r] / row_scale[r]);
         let active = z > s;
@@ -380,7 +448,7 @@ pub(crate) fn solve(qp: &Qp<'_>, tol: f64) -> QpOutcome {
     for j in 0..n {
         out.d[j] = out.d[j].clamp(qp.d_lo[j], qp.d_hi[j]);
     }
-    QpOutcome::Solved(out)
+    out
 }
 
 #[cfg(test)]
