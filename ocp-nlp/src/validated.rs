@@ -66,9 +66,8 @@ pub fn classify_bounds(
     upper: f64,
 ) -> Result<BoundKind, BoundError> {
     let (l, u) = (normalize_bound(lower), normalize_bound(upper));
-    let err = |make: fn(BoundOn, usize, f64, f64) -> BoundError| Err(make(on, index, lower, upper));
     if l.is_nan() || u.is_nan() {
-        return err(|on, index, lower, upper| BoundError::NaN {
+        return Err(BoundError::NaN {
             on,
             index,
             lower,
@@ -76,7 +75,7 @@ pub fn classify_bounds(
         });
     }
     if l > u {
-        return err(|on, index, lower, upper| BoundError::LowerAboveUpper {
+        return Err(BoundError::LowerAboveUpper {
             on,
             index,
             lower,
@@ -84,7 +83,7 @@ pub fn classify_bounds(
         });
     }
     if l == f64::INFINITY || u == f64::NEG_INFINITY {
-        return err(|on, index, lower, upper| BoundError::NoFiniteValue {
+        return Err(BoundError::NoFiniteValue {
             on,
             index,
             lower,

@@ -412,7 +412,7 @@ fn starting_point<P: NlpProblem + ?Sized>(
     warm: Option<&WarmStart>,
     opts: &Options,
 ) -> (Bounds, Iterate) {
-    let m = nlp.nlp.m;
+    let m = nlp.data.m;
     let nw = nlp.n();
     let nf = nlp.free.len();
     let mut g0 = vec![0.0; m];
@@ -475,7 +475,7 @@ fn warm_multipliers<P: NlpProblem + ?Sized>(
             0.0
         };
     }
-    for i in 0..nlp.nlp.m {
+    for i in 0..nlp.data.m {
         let y = ws.lambda[i] * sf / nlp.scaling.g[i];
         it.y[i] = y;
         if let Some(k) = nlp.slack_of_row[i] {
@@ -565,12 +565,12 @@ fn assemble_solution<P: NlpProblem + ?Sized>(
     run: &RunResult,
     start: Instant,
 ) -> Solution {
-    let (n, m) = (nlp.nlp.n, nlp.nlp.m);
+    let (n, m) = (nlp.data.n, nlp.data.m);
     let it = &run.it;
     let mut x = nlp.x_of_w(&it.w);
     // Ipopt's honor_original_bounds: undo the bound relaxation.
     for j in 0..n {
-        x[j] = x[j].clamp(nlp.nlp.x_l[j], nlp.nlp.x_u[j]);
+        x[j] = x[j].clamp(nlp.data.x_l[j], nlp.data.x_u[j]);
     }
     let sf = nlp.scaling.f;
     let mut g = vec![f64::NAN; m];
@@ -585,7 +585,7 @@ fn assemble_solution<P: NlpProblem + ?Sized>(
     }
     // Fixed variables: multipliers from the gradient of the Lagrangian.
     if nlp.free.len() < n {
-        let pattern = nlp.nlp.jac.clone();
+        let pattern = nlp.data.jac.clone();
         let mut grad = vec![0.0; n];
         let mut jv = vec![0.0; pattern.len()];
         if nlp.eval_grad_jac_full(&x, &mut grad, &mut jv).is_ok() {
@@ -602,11 +602,11 @@ fn assemble_solution<P: NlpProblem + ?Sized>(
     }
     let mut viol = 0.0f64;
     for j in 0..n {
-        viol = viol.max(nlp.nlp.x_l[j] - x[j]).max(x[j] - nlp.nlp.x_u[j]);
+        viol = viol.max(nlp.data.x_l[j] - x[j]).max(x[j] - nlp.data.x_u[j]);
     }
     if g_ok {
         for i in 0..m {
-            viol = viol.max(nlp.nlp.g_l[i] - g[i]).max(g[i] - nlp.nlp.g_u[i]);
+            viol = viol.max(nlp.data.g_l[i] - g[i]).max(g[i] - nlp.data.g_u[i]);
         }
     } else {
         viol = f64::NAN;

@@ -94,7 +94,7 @@ fn finite(v: &[f64], what: &str) -> EvalResult {
 pub(crate) struct Reformulated<'p, P: NlpProblem + ?Sized> {
     pub problem: &'p mut P,
     /// The problem's validated data: original sizes, (unrelaxed) bounds and patterns.
-    pub nlp: ValidatedNlp,
+    pub data: ValidatedNlp,
     /// Free variable indices (`x_L < x_U`) and, for each original variable, its index in `w`.
     pub free: Vec<usize>,
     pub w_of_x: Vec<Option<usize>>,
@@ -177,7 +177,7 @@ impl<'p, P: NlpProblem + ?Sized> Reformulated<'p, P> {
         let hess_len = nlp.hess.len();
         let mut me = Reformulated {
             problem,
-            nlp,
+            data: nlp,
             free,
             w_of_x,
             slack_of_row,
@@ -201,10 +201,10 @@ impl<'p, P: NlpProblem + ?Sized> Reformulated<'p, P> {
 
     /// Installs scaling factors and the (scaled, relaxed) slack bounds.
     pub fn set_scaling(&mut self, s: Scaling, opts: &Options) {
-        for i in 0..self.nlp.m {
+        for i in 0..self.data.m {
             if let Some(k) = self.slack_of_row[i] {
-                self.lower[k] = relax(s.g[i] * self.nlp.g_l[i], -1.0, opts);
-                self.upper[k] = relax(s.g[i] * self.nlp.g_u[i], 1.0, opts);
+                self.lower[k] = relax(s.g[i] * self.data.g_l[i], -1.0, opts);
+                self.upper[k] = relax(s.g[i] * self.data.g_u[i], 1.0, opts);
             }
         }
         self.scaling = s;
@@ -213,7 +213,7 @@ impl<'p, P: NlpProblem + ?Sized> Reformulated<'p, P> {
     /// Computes gradient-based scaling at the user point `x` (unscaled problem).
     pub fn compute_scaling(&mut self, x: &[f64], opts: &Options) -> Scaling {
         let t = Instant::now();
-        let mut grad = vec![0.0; self.nlp.n];
+        let mut grad = vec![0.0; self.data.n];
         let gok = self.problem.gradient(x, &mut grad).is_ok() && grad.iter().all(|v| v.is_finite());
         let jok = self.problem.jacobian_values(x, &mut self.jac_buf).is_ok()
             && self.jac_buf.iter().all(|v| v.is_finite());
@@ -224,9 +224,9 @@ impl<'p, P: NlpProblem + ?Sized> Reformulated<'p, P> {
         scaling::gradient_based(
             opts,
             gok.then_some(&grad[..]),
-            jok.then_some((&self.nlp.jac[..], &self.jac_buf[..])),
+            jok.then_some((&self.data.jac[..], &self.jac_buf[..])),
             &self.w_of_x,
-            self.nlp.m,
+            self.data.m,
         )
     }
 
@@ -235,7 +235,7 @@ impl<'p, P: NlpProblem + ?Sized> Reformulated<'p, P> {
         for (k, &j) in self.free.iter().enumerate() {
             w[k] = x[j];
         }
-        for i in 0..self.nlp.m {
+        for i in 0..self.data.m {
             if let Some(k) = self.slack_of_row[i] {
                 w[k] = g.map_or(0.0, |g| g[i] * self.scaling.g[i]);
             }
@@ -300,7 +300,7 @@ impl<P: NlpProblem + ?Sized> Inner for Reformulated<'_, P> {
         self.lower.len()
     }
     fn m(&self) -> usize {
-        self.nlp.m
+        self.data.m
     }
     fn lower(&self) -> &[f64] {
         &self.lower
@@ -330,7 +330,7 @@ impl<P: NlpProblem + ?Sized> Inner for Reformulated<'_, P> {
         let r = self.problem.gradient(&self.x_full, &mut full);
         self.stats.time_eval_s += t.elapsed().as_secs_f64();
         let res = r.and_then(|_| {
-            finite(&full[..self.nlp.n], "gradient")?;
+            finite(&full[..self.data.n], "gradient")?;
             for (k, &j) in self.free.iter().enumerate() {
                 out[k] = self.scaling.f * full[j];
             }
@@ -350,11 +350,11 @@ impl<P: NlpProblem + ?Sized> Inner for Reformulated<'_, P> {
         self.stats.time_eval_s += t.elapsed().as_secs_f64();
         r?;
         finite(out, "constraints")?;
-        for i in 0..self.nlp.m {
+        for i in 0..self.data.m {
             let gi = self.scaling.g[i] * out[i];
             out[i] = match self.slack_of_row[i] {
                 Some(k) => gi - w[k],
-                None => gi - self.scaling.g[i] * self.nlp.g_l[i],
+                None => gi - self.scaling.g[i] * self.data.g_l[i],
             };
         }
         Ok(())
@@ -391,7 +391,7 @@ impl<P: NlpProblem + ?Sized> Inner for Reformulated<'_, P> {
         out: &mut [f64],
     ) -> EvalResult {
         self.load(w);
-        for i in 0..self.nlp.m {
+        for i in 0..self.data.m {
             self.lambda_buf[i] = y[i] * self.scaling.g[i];
         }
         let t = Instant::now();
@@ -421,7 +421,7 @@ impl<P: NlpProblem + ?Sized> Inner for Reformulated<'_, P> {
         let nf = self.free.len();
         let mut du = max_abs(&r_d[..nf]) / sf;
         let mut pr = 0.0f64;
-        for i in 0..self.nlp.m {
+        for i in 0..self.data.m {
             let sg = self.scaling.g[i];
             match self.slack_of_row[i] {
                 Some(k) => {
