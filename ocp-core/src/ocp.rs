@@ -398,14 +398,6 @@ impl Ocp {
         }
     }
 
-    /// Renames the last path constraint (for reports); `ocp.path(..).named(..)` says the same
-    /// in one call.
-    pub fn name_last_path(&mut self, name: &str) {
-        if let Some(c) = self.path.last_mut() {
-            c.name = name.to_string();
-        }
-    }
-
     /// A boundary constraint in endpoint values ([`Ocp::initial_value`], [`Ocp::final_value`]),
     /// `t0`, `tf` and parameters.
     pub fn boundary(&mut self, expr: &Expr, bounds: impl IntoBounds) -> Constraint<'_> {

@@ -99,8 +99,7 @@ impl ConstraintSet<ocp_ad::Expr> {
             .zip(&self.upper)
             .zip(&self.labels)
         {
-            ocp.path(e, (*lo, *hi));
-            ocp.name_last_path(label);
+            ocp.path(e, (*lo, *hi)).named(label);
         }
     }
 }

@@ -280,21 +280,21 @@ pub fn itee_ocp(
     let torque = drives.scaled_motor_torque(&chain, &q, &qd, &qdd)?;
     let torque_rate = drives.scaled_torque_rate_expr(&chain, &q, &qd, &qdd, &jerk)?;
     for i in 0..6 {
-        ocp.path(&torque[i], (-tmax[i], tmax[i]));
-        ocp.name_last_path(&format!("motor torque {}", i + 1));
-        ocp.path(&torque_rate[i], (-rmax[i], rmax[i]));
-        ocp.name_last_path(&format!("motor torque rate {}", i + 1));
+        ocp.path(&torque[i], (-tmax[i], tmax[i]))
+            .named(&format!("motor torque {}", i + 1));
+        ocp.path(&torque_rate[i], (-rmax[i], rmax[i]))
+            .named(&format!("motor torque rate {}", i + 1));
     }
     for (i, w) in [&tool.omega.x, &tool.omega.y, &tool.omega.z]
         .iter()
         .enumerate()
     {
-        ocp.path(w, (-s.omega_max, s.omega_max));
-        ocp.name_last_path(&format!("tool angular velocity {}", i + 1));
+        ocp.path(w, (-s.omega_max, s.omega_max))
+            .named(&format!("tool angular velocity {}", i + 1));
     }
     for (name, e) in [("y", &tool.velocity.y), ("z", &tool.velocity.z)] {
-        ocp.path(e, (-s.off_speed_max, s.off_speed_max));
-        ocp.name_last_path(&format!("TCP speed {name}"));
+        ocp.path(e, (-s.off_speed_max, s.off_speed_max))
+            .named(&format!("TCP speed {name}"));
     }
     Ok(IteeOcp {
         ocp,

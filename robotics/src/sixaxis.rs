@@ -264,10 +264,10 @@ pub fn sixaxis_ocp(s: &SixAxisSettings) -> Result<SixAxisOcp, RoboticsError> {
     // tolerance of 1e-3 would ask for 1e-7 of a torque-rate limit), and the NLP rows are O(1).
     let bound = s.torque_fraction * scale;
     for i in 0..6 {
-        ocp.path(&(&torque[i] / tmax[i]), (-bound, bound));
-        ocp.name_last_path(&format!("motor torque {}", i + 1));
-        ocp.path(&(&torque_rate[i] / rmax[i]), (-bound, bound));
-        ocp.name_last_path(&format!("motor torque rate {}", i + 1));
+        ocp.path(&(&torque[i] / tmax[i]), (-bound, bound))
+            .named(&format!("motor torque {}", i + 1));
+        ocp.path(&(&torque_rate[i] / rmax[i]), (-bound, bound))
+            .named(&format!("motor torque rate {}", i + 1));
     }
     add_sphere_rows(&mut ocp, &q)?;
     Ok(SixAxisOcp {

@@ -87,8 +87,8 @@ pub fn wafer_ocp(q0: [f64; 3], qf: [f64; 3], margin: f64) -> Result<WaferOcp, Ro
     let acc = wafer_acceleration(&q, &qd, &qdd)?;
     let aw = lim.wafer_acceleration * scale;
     for (axis, e) in [("x", &acc.x), ("y", &acc.y)] {
-        ocp.path(e, (-aw, aw));
-        ocp.name_last_path(&format!("wafer acceleration {axis}"));
+        ocp.path(e, (-aw, aw))
+            .named(&format!("wafer acceleration {axis}"));
     }
     let chain = wafer_robot();
     wafer_spheres()
