@@ -6,6 +6,14 @@ pub enum RoboticsError {
     /// The URDF text could not be parsed.
     #[error("URDF parse error: {0}")]
     Urdf(#[from] urdf_rs::UrdfError),
+    /// A URDF element (link or joint, by name) with data no robot has.
+    #[error("URDF {item}: {problem}")]
+    InvalidUrdf {
+        /// The element, e.g. ``link `link_3` ``.
+        item: String,
+        /// What is wrong and what is expected.
+        problem: crate::urdf_check::UrdfProblem,
+    },
     /// The drive-data TOML could not be parsed.
     #[error("drive data: {0}")]
     DrivesToml(#[from] toml::de::Error),

@@ -17,7 +17,8 @@
 //! `thesis` app's part), so it depends on `ocp-ad`, `ocp-core` and `ocp-nlp` only.
 //!
 //! - [`model`], [`urdf`]: serial chains from URDF (via `urdf-rs`; fixed links lumped) or from
-//!   standard DH tables (per-joint sign and offset); [`spatial`]: rigid transforms over
+//!   standard DH tables (per-joint sign and offset); [`urdf_check`]: the URDF's names, numbers
+//!   and tree checked before a chain is built; [`spatial`]: rigid transforms over
 //!   `ocp_ad::linalg`'s `Vec3` and `Mat3`;
 //! - [`kinematics`]: link poses, point velocities and accelerations (5.36d), (6.17), geometric
 //!   Jacobians, the tool-frame angular velocity; [`ik`]: numerical inverse kinematics;
@@ -78,6 +79,7 @@ pub mod shaping;
 pub mod sixaxis;
 pub mod spatial;
 pub mod urdf;
+pub mod urdf_check;
 pub mod wafer;
 
 pub use error::RoboticsError;
