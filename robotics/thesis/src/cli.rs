@@ -9,6 +9,7 @@ use crate::ch6::{itee_methods_text, itee_options_tol, itee_plots, run_itee_with,
 use crate::ch6::{ITEE_NLP_TOL, ROBUST_KNOTS};
 use crate::error::Result;
 use crate::files::write_json;
+use crate::robot::{inspect_robot, robot_text};
 use crate::sixaxis::{
     init_by_name, run_poses, run_sixaxis, six_summary, sixaxis_plots, solve_sixaxis,
 };
@@ -123,6 +124,18 @@ pub enum Command {
         #[arg(long)]
         plot: Option<PathBuf>,
     },
+    /// Loads and checks a URDF and prints its serial chain (joints, axes, limits, masses);
+    /// exit code 2 for an unreadable or invalid file.
+    Robot {
+        /// The URDF file.
+        file: PathBuf,
+        /// Tip link of the chain (default: the leaf link with the most moving joints above it).
+        #[arg(long)]
+        tip: Option<String>,
+        /// Write the chain as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
     /// Every example; writes OUT/index.md with tables and plots.
     All {
         /// Output directory.
@@ -233,6 +246,16 @@ pub fn run(command: Command) -> Result<()> {
                 for f in itee_plots(&run, &dir)? {
                     println!("wrote {}", dir.join(f).display());
                 }
+            }
+        }
+        Command::Robot { file, tip, json } => {
+            let s = inspect_robot(&file, tip.as_deref())?;
+            print!("{}", robot_text(&s));
+            for w in &s.warnings {
+                eprintln!("warning: {w}");
+            }
+            if let Some(p) = json {
+                write_json(&p, &s)?;
             }
         }
         Command::All { out } => crate::report::write_report(&out)?,

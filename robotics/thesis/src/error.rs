@@ -26,6 +26,22 @@ pub enum ThesisError {
         /// The cause.
         source: std::io::Error,
     },
+    /// A file that cannot be read.
+    #[error("reading {path}: {source}; check the path")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A URDF that does not describe a valid robot (`thesis robot`).
+    #[error("{path}: {source}")]
+    InvalidRobot {
+        /// The URDF file.
+        path: PathBuf,
+        /// What is wrong with it.
+        source: robotics::RoboticsError,
+    },
     /// A solution without a trajectory the run needs (not a solution of the expected model).
     #[error("the solution has no trajectory `{0}`; pass a solution of the matching model")]
     MissingTrajectory(String),
@@ -47,6 +63,17 @@ pub enum ThesisError {
         /// Its smallest clearance (m).
         clearance: f64,
     },
+}
+
+impl ThesisError {
+    /// The process exit code for this error: 2 for an input file that cannot be read or is
+    /// not a valid robot, 1 for everything else.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            ThesisError::Read { .. } | ThesisError::InvalidRobot { .. } => 2,
+            _ => 1,
+        }
+    }
 }
 
 /// The result of a thesis run.

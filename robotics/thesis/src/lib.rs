@@ -16,9 +16,9 @@
 //! Each command of the `thesis` binary is a function here, so tests and benches call the runs
 //! directly: [`wafer`] (Section 5.4, wafer robot), [`sixaxis`] (Section 5.4, 6-axis robot, and
 //! the solver settings every 6-axis run uses), [`table53`] (the grid of Table 5.3, in parallel),
-//! [`ch6`] (Chapters 3, 4 and 6: shapers, the ITEE problem and the robustness study) and
-//! [`report`] (`thesis all`). [`cli`] parses the command line; [`svg`] and [`files`] write the
-//! outputs; [`motion`] reads a solved model's joint motion for the library's checks.
+//! [`ch6`] (Chapters 3, 4 and 6: shapers, the ITEE problem and the robustness study),
+//! [`report`] (`thesis all`) and [`robot`] (`thesis robot`: a URDF checked and described).
+//! [`cli`] parses the command line; [`svg`] and [`files`] write the outputs; [`motion`] reads a solved model's joint motion for the library's checks.
 //!
 //! The wafer robot's test case 2, raw (the thesis's 20 knots, no refinement):
 //!
@@ -36,6 +36,7 @@ pub mod error;
 pub mod files;
 pub mod motion;
 pub mod report;
+pub mod robot;
 pub mod sixaxis;
 pub mod svg;
 pub mod table53;

@@ -192,3 +192,68 @@ fn thesis_itee_writes_the_issue_json() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_file(&json);
 }
+
+/// Runs `thesis robot ARGS`: (exit code, stdout, stderr).
+fn thesis_robot(args: &[&str]) -> (Option<i32>, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_thesis"))
+        .arg("robot")
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn thesis_robot_describes_a_urdf_and_refuses_an_invalid_one() {
+    let dir = std::env::temp_dir().join(format!("thesis_robot_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/m16ib20.urdf");
+    let json = dir.join("robot.json");
+    let (code, out, err) = thesis_robot(&[urdf, "--json", json.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        out.contains("6 moving joints from `base_link` to `tool0`"),
+        "{out}"
+    );
+    assert!(
+        out.contains("joint_6") && out.contains("total mass"),
+        "{out}"
+    );
+    assert!(err.is_empty(), "{err}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["joints"].as_array().unwrap().len(), 6);
+    assert_eq!(v["joints"][0]["upper"].as_f64(), Some(2.9671));
+    // Links 1..6 with the 10 kg payload lumped into link 6: 90 + 35 + 25 + 17 + 2.7 + 0.6 + 10.
+    let total = v["total_mass_kg"].as_f64().unwrap();
+    assert!((total - 180.3).abs() < 1e-9, "{total}");
+
+    // A tip part-way: the links past it are named in warnings on stderr.
+    let (code, out, err) = thesis_robot(&[urdf, "--tip", "link_3"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains("3 moving joints"), "{out}");
+    assert!(
+        err.contains("warning: link `link_4`") && err.contains("payload"),
+        "{err}"
+    );
+
+    // A misspelt child link: exit 2, the joint and the link named.
+    let text = std::fs::read_to_string(urdf)
+        .unwrap()
+        .replace(r#"<child link="link_4"/>"#, r#"<child link="link4"/>"#);
+    let bad = dir.join("bad.urdf");
+    std::fs::write(&bad, text).unwrap();
+    let (code, _, err) = thesis_robot(&[bad.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("joint `joint_4`") && err.contains("link4"),
+        "{err}"
+    );
+    let (code, _, err) = thesis_robot(&[dir.join("missing.urdf").to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
