@@ -8,7 +8,7 @@ use robotics::sixaxis::SixAxisSettings;
 use crate::ch6::{itee_methods_text, itee_options_tol, itee_plots, run_itee_with, run_shapers};
 use crate::ch6::{ITEE_NLP_TOL, ROBUST_KNOTS};
 use crate::error::Result;
-use crate::files::write_json;
+use crate::files::{check_output, check_output_dir, write_json};
 use crate::robot::{inspect_robot, robot_text};
 use crate::sixaxis::{
     init_by_name, run_poses, run_sixaxis, six_summary, sixaxis_plots, solve_sixaxis,
@@ -144,8 +144,26 @@ pub enum Command {
     },
 }
 
-/// Runs one subcommand.
+/// Checks the output paths of `command` (JSON files, plot directories) before any solve, so a
+/// typo costs no solve.
+pub fn check_outputs(command: &Command) -> Result<()> {
+    let (json, plot) = match command {
+        Command::Wafer { json, plot, .. }
+        | Command::Sixaxis { json, plot, .. }
+        | Command::Poses { json, plot }
+        | Command::Itee { json, plot, .. } => (json, plot),
+        Command::Table53 { json, .. } | Command::Shapers { json } | Command::Robot { json, .. } => {
+            (json, &None)
+        }
+        Command::All { .. } => (&None, &None),
+    };
+    check_output(json.as_deref())?;
+    plot.as_deref().map_or(Ok(()), check_output_dir)
+}
+
+/// Runs one subcommand, its output paths checked first ([`check_outputs`]).
 pub fn run(command: Command) -> Result<()> {
+    check_outputs(&command)?;
     match command {
         Command::Wafer {
             case,

@@ -8,20 +8,26 @@ use robotics::sixaxis::SixAxisSettings;
 
 use crate::ch6::{itee_plots, run_itee, run_shapers, ROBUST_KNOTS};
 use crate::error::Result;
-use crate::files::{create_dir, write_json, write_text};
+use crate::files::{replace_dir, write_json, write_text};
 use crate::sixaxis::{max6, run_sixaxis, six_summary, sixaxis_plots, solve_sixaxis};
 use crate::wafer::{run_wafer, summary_line, wafer_plots};
 
-/// Runs every example and writes `out/index.md` beside the JSON results and plots.
+/// Runs every example and writes `out/index.md` beside the JSON results and plots. The report
+/// is built in a temporary directory beside `out` and swapped in at the end
+/// ([`replace_dir`]), so a failed or killed run leaves the old report whole.
 pub fn write_report(out: &Path) -> Result<()> {
-    create_dir(out)?;
+    replace_dir(out, build_report)?;
+    println!("wrote {}", out.join("index.md").display());
+    Ok(())
+}
+
+/// Runs every example and writes the report into `out`.
+fn build_report(out: &Path) -> Result<()> {
     let mut md = String::from("# Thesis examples (Zhao 2018), solved with ocp\n\n");
     md.push_str(&wafer_section(out)?);
     md.push_str(&sixaxis_section(out)?);
     md.push_str(&chapter6_section(out)?);
-    write_text(&out.join("index.md"), &md)?;
-    println!("wrote {}", out.join("index.md").display());
-    Ok(())
+    write_text(&out.join("index.md"), &md)
 }
 
 /// `![p](p)` for each plot file.

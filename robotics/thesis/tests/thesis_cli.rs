@@ -257,3 +257,62 @@ fn thesis_robot_describes_a_urdf_and_refuses_an_invalid_one() {
     assert_eq!(code, Some(2), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn bad_output_paths_fail_before_the_solve() {
+    let dir = std::env::temp_dir().join(format!("thesis_outputs_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("a_file");
+    std::fs::write(&file, "x").unwrap();
+    let missing = dir.join("no_such_dir").join("w.json");
+    let under_file = file.join("plots");
+    for args in [
+        vec!["wafer", "--no-refine", "--json", missing.to_str().unwrap()],
+        vec!["wafer", "--no-refine", "--json", dir.to_str().unwrap()],
+        vec![
+            "wafer",
+            "--no-refine",
+            "--plot",
+            under_file.to_str().unwrap(),
+        ],
+        vec![
+            "sixaxis",
+            "--no-refine",
+            "--json",
+            missing.to_str().unwrap(),
+        ],
+        vec![
+            "table53",
+            "--knots",
+            "8",
+            "--mu",
+            "0.3",
+            "--json",
+            missing.to_str().unwrap(),
+        ],
+        vec!["all", "--out", file.to_str().unwrap()],
+    ] {
+        let t = std::time::Instant::now();
+        let out = Command::new(env!("CARGO_BIN_EXE_thesis"))
+            .args(&args)
+            .output()
+            .unwrap();
+        let (stdout, stderr) = (
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr),
+        );
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        // Nothing solved: no summary line, and the error names the path.
+        assert!(stdout.is_empty(), "{args:?} solved first: {stdout}");
+        assert!(stderr.contains(dir.to_str().unwrap()), "{args:?}: {stderr}");
+        assert!(t.elapsed().as_secs_f64() < 5.0, "{args:?}");
+    }
+    // The file given as `--out` is untouched, and no temporary file is left beside it.
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, [std::ffi::OsString::from("a_file")]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
