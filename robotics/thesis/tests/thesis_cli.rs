@@ -192,3 +192,127 @@ fn thesis_itee_writes_the_issue_json() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_file(&json);
 }
+
+/// Runs `thesis robot ARGS`: (exit code, stdout, stderr).
+fn thesis_robot(args: &[&str]) -> (Option<i32>, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_thesis"))
+        .arg("robot")
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn thesis_robot_describes_a_urdf_and_refuses_an_invalid_one() {
+    let dir = std::env::temp_dir().join(format!("thesis_robot_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/m16ib20.urdf");
+    let json = dir.join("robot.json");
+    let (code, out, err) = thesis_robot(&[urdf, "--json", json.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        out.contains("6 moving joints from `base_link` to `tool0`"),
+        "{out}"
+    );
+    assert!(
+        out.contains("joint_6") && out.contains("total mass"),
+        "{out}"
+    );
+    assert!(err.is_empty(), "{err}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["joints"].as_array().unwrap().len(), 6);
+    assert_eq!(v["joints"][0]["upper"].as_f64(), Some(2.9671));
+    // Links 1..6 with the 10 kg payload lumped into link 6: 90 + 35 + 25 + 17 + 2.7 + 0.6 + 10.
+    let total = v["total_mass_kg"].as_f64().unwrap();
+    assert!((total - 180.3).abs() < 1e-9, "{total}");
+
+    // A tip part-way: the links past it are named in warnings on stderr.
+    let (code, out, err) = thesis_robot(&[urdf, "--tip", "link_3"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains("3 moving joints"), "{out}");
+    assert!(
+        err.contains("warning: link `link_4`") && err.contains("payload"),
+        "{err}"
+    );
+
+    // A misspelt child link: exit 2, the joint and the link named.
+    let text = std::fs::read_to_string(urdf)
+        .unwrap()
+        .replace(r#"<child link="link_4"/>"#, r#"<child link="link4"/>"#);
+    let bad = dir.join("bad.urdf");
+    std::fs::write(&bad, text).unwrap();
+    let (code, _, err) = thesis_robot(&[bad.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("joint `joint_4`") && err.contains("link4"),
+        "{err}"
+    );
+    let (code, _, err) = thesis_robot(&[dir.join("missing.urdf").to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_output_paths_fail_before_the_solve() {
+    let dir = std::env::temp_dir().join(format!("thesis_outputs_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("a_file");
+    std::fs::write(&file, "x").unwrap();
+    let missing = dir.join("no_such_dir").join("w.json");
+    let under_file = file.join("plots");
+    for args in [
+        vec!["wafer", "--no-refine", "--json", missing.to_str().unwrap()],
+        vec!["wafer", "--no-refine", "--json", dir.to_str().unwrap()],
+        vec![
+            "wafer",
+            "--no-refine",
+            "--plot",
+            under_file.to_str().unwrap(),
+        ],
+        vec![
+            "sixaxis",
+            "--no-refine",
+            "--json",
+            missing.to_str().unwrap(),
+        ],
+        vec![
+            "table53",
+            "--knots",
+            "8",
+            "--mu",
+            "0.3",
+            "--json",
+            missing.to_str().unwrap(),
+        ],
+        vec!["all", "--out", file.to_str().unwrap()],
+    ] {
+        let t = std::time::Instant::now();
+        let out = Command::new(env!("CARGO_BIN_EXE_thesis"))
+            .args(&args)
+            .output()
+            .unwrap();
+        let (stdout, stderr) = (
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr),
+        );
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        // Nothing solved: no summary line, and the error names the path.
+        assert!(stdout.is_empty(), "{args:?} solved first: {stdout}");
+        assert!(stderr.contains(dir.to_str().unwrap()), "{args:?}: {stderr}");
+        assert!(t.elapsed().as_secs_f64() < 5.0, "{args:?}");
+    }
+    // The file given as `--out` is untouched, and no temporary file is left beside it.
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, [std::ffi::OsString::from("a_file")]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
