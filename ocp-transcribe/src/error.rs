@@ -101,6 +101,37 @@ pub enum TranscribeError {
         /// The fixed parameters.
         fixed: Vec<String>,
     },
+    /// The transcription would need more memory than [`crate::SolverOptions::max_memory`].
+    #[error(
+        "{method} with {knots} knots and {check_points} check points needs about {} (estimated \
+         before allocating), over the limit of {} (`max_memory`, `--max-memory`): reduce the \
+         knots or the check points, or raise the limit",
+        crate::memory::human_bytes(*.estimate), crate::memory::human_bytes(*.limit)
+    )]
+    TooLarge {
+        /// Method name.
+        method: &'static str,
+        /// Knots of the transcription.
+        knots: usize,
+        /// Check points it would impose.
+        check_points: u64,
+        /// The estimate, in bytes.
+        estimate: u64,
+        /// The limit, in bytes.
+        limit: u64,
+    },
+    /// An allocation of a transcription buffer failed.
+    #[error(
+        "out of memory allocating {what} ({}): reduce the knots or the check points, or lower \
+         `max_memory` (`--max-memory`) below what the machine can give",
+        crate::memory::human_bytes(*.bytes)
+    )]
+    OutOfMemory {
+        /// The buffer.
+        what: &'static str,
+        /// Its size in bytes.
+        bytes: u64,
+    },
     /// The NLP solver rejected the problem.
     #[error("NLP solver: {0}")]
     Nlp(#[from] ocp_nlp::NlpError),

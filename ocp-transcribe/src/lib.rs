@@ -69,6 +69,7 @@ pub mod chebyshev;
 pub mod error;
 mod extract;
 pub mod grid;
+pub mod memory;
 pub mod nlp;
 pub mod options;
 mod refine;

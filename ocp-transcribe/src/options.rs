@@ -120,6 +120,11 @@ pub struct SolverOptions {
     pub dense_factor: usize,
     /// How the running cost `int L dt` is discretised.
     pub running_cost: RunningCost,
+    /// Most memory, in bytes, a transcription may need: its estimate (from the model's sizes,
+    /// the knots and the check points, before anything is allocated) above this is refused
+    /// with [`TranscribeError::TooLarge`]. Default: half the machine's memory (`MemTotal` of
+    /// `/proc/meminfo`), else 4 GiB.
+    pub max_memory: u64,
 }
 
 /// Discretisation of the running (Lagrange) cost.
@@ -153,6 +158,7 @@ impl Default for SolverOptions {
             max_knots: 200,
             dense_factor: 20,
             running_cost: RunningCost::Quadrature,
+            max_memory: crate::memory::default_max_memory(),
         }
     }
 }
@@ -186,6 +192,12 @@ pub enum OptionsError {
         /// Its tolerance.
         value: f64,
     },
+    /// A memory size that is not a positive number of bytes with an optional suffix.
+    #[error("`max_memory`: `{value}` is no size: give bytes, or a number with K, M, G or T (e.g. `2G`, `500M`)")]
+    Size {
+        /// The text given.
+        value: String,
+    },
     /// An invalid option of the NLP solver (`SolverOptions::nlp`).
     #[error("`nlp`: {0}")]
     Nlp(#[from] ocp_nlp::NlpError),
@@ -199,6 +211,7 @@ impl OptionsError {
                 option
             }
             OptionsError::PathTolerance { .. } => "path_tolerances",
+            OptionsError::Size { .. } => "max_memory",
             OptionsError::Nlp(_) => "nlp",
         }
     }
@@ -251,6 +264,12 @@ impl SolverOptions {
             self.dense_factor as f64,
             self.dense_factor >= 1,
             "1, 2, ...",
+        )?;
+        within(
+            "max_memory",
+            self.max_memory as f64,
+            self.max_memory > 0,
+            "1, 2, ... bytes",
         )?;
         for (prefix, value) in &self.path_tolerances {
             if !(value.is_finite() && *value > 0.0) {

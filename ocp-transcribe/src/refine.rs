@@ -57,6 +57,10 @@ impl<'m> Compiled<'m> {
         } = self;
         let model: &Model = model;
         let mut tr = *tr;
+        let previous_points = previous.map_or(0, |p| p.check_points.len() as u128);
+        let first =
+            crate::memory::uniform_check_points(model, opts).saturating_add(previous_points);
+        crate::memory::check(model, &tr, first, opts)?;
         let mut check_points = first_check_points(model, &tr, opts, previous)?;
         let mut rounds = Vec::new();
         let mut iterations = 0;
@@ -74,6 +78,7 @@ impl<'m> Compiled<'m> {
             let mut nlp = match polish_nlp.take() {
                 Some(nlp) => nlp,
                 None => {
+                    crate::memory::check(model, &tr, check_points.len() as u128, opts)?;
                     let grid = tr.grid()?;
                     let start = prev.as_ref().map(|p| start_from(model, &grid, p));
                     let nlp = TranscribedNlp::with_functions(

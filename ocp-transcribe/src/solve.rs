@@ -82,8 +82,14 @@ impl PreparedSolve {
     ) -> Result<PreparedSolve, TranscribeError> {
         let started = Instant::now();
         opts.validate()?;
-        tr.grid()?;
         let model = Cow::Owned(opts.costed(model).into_owned());
+        crate::memory::check(
+            &model,
+            tr,
+            crate::memory::uniform_check_points(&model, opts),
+            opts,
+        )?;
+        tr.grid()?;
         let compiled = Compiled::from_costed(model)?;
         let setup = Timings {
             build_s: compiled.kf.build_s,

@@ -281,3 +281,62 @@ fn bound_peak_fraction_checks_the_lesser_overshoots_together() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--bound-peak-fraction"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `ocp solve FILE ARGS..` that must fail at once: its exit status and stderr, and the time.
+fn refused(file: &str, args: &[&str]) -> (Option<i32>, String, std::time::Duration) {
+    let started = std::time::Instant::now();
+    let out = ocp_solve(&problems().join(file), args);
+    let elapsed = started.elapsed();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+        elapsed,
+    )
+}
+
+#[test]
+fn ten_million_knots_are_refused_within_a_second() {
+    for method in ["chebyshev-lobatto", "trapezoidal", "hermite-simpson"] {
+        let (code, err, elapsed) = refused(
+            "double_integrator_vlimit.toml",
+            &["--method", method, "--knots", "10000000"],
+        );
+        assert_eq!(code, Some(1), "{method}: {err}");
+        assert!(err.contains("10000000 knots"), "{err}");
+        assert!(
+            err.contains("--max-memory") && err.contains("reduce"),
+            "{err}"
+        );
+        assert!(elapsed.as_secs_f64() < 1.0, "{method}: {elapsed:?}");
+    }
+}
+
+#[test]
+fn a_billion_check_points_are_refused_within_a_second() {
+    let (code, err, elapsed) = refused("double_integrator_vlimit.toml", &["--check-points", "1e9"]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("1000000000 check points"), "{err}");
+    assert!(elapsed.as_secs_f64() < 1.0, "{elapsed:?}");
+}
+
+#[test]
+fn max_memory_takes_a_size_and_rejects_a_bad_one() {
+    let (code, err, _) = refused("double_integrator.toml", &["--max-memory", "100K"]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("over the limit of 100.0 KiB"), "{err}");
+    let (code, err, _) = refused("double_integrator.toml", &["--max-memory", "lots"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("--max-memory") && err.contains("500M"),
+        "{err}"
+    );
+    let ok = ocp_solve(
+        &problems().join("double_integrator.toml"),
+        &["--max-memory", "2G"],
+    );
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+}

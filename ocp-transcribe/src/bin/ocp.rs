@@ -4,16 +4,18 @@
 //! ocp solve FILE.toml [--knots N] [--method chebyshev-lobatto|trapezoidal|hermite-simpson]
 //!     [--check-points K] [--refine] [--tolerance TOL] [--round-tol TOL] [--json OUT.json]
 //!     [--csv OUT.csv]
-//!     [--plot DIR] [--cost-state] [--verbose]
+//!     [--plot DIR] [--cost-state] [--verbose] [--max-memory SIZE]
 //! ```
 //!
-//! Exit status: 0 solved (or solved to the acceptable level), 1 the solver did not succeed,
-//! 2 bad input (problem file, options, files).
+//! Exit status: 0 solved (or solved to the acceptable level), 1 the solver did not succeed
+//! or the transcription needs more memory than `--max-memory`, 2 bad input (problem file,
+//! options, files).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use ocp_transcribe::memory::parse_bytes;
 use ocp_transcribe::report::{csv, summary_json, svg_plot};
 use ocp_transcribe::{
     solve, Method, OptionsError, RunningCost, SolverOptions, TranscribeError, Transcription,
@@ -43,8 +45,9 @@ enum Command {
         /// chebyshev-lobatto (default), trapezoidal or hermite-simpson.
         #[arg(long)]
         method: Option<String>,
-        /// Check points per path constraint, equally spaced, imposed from the first solve.
-        #[arg(long)]
+        /// Check points per path constraint, equally spaced, imposed from the first solve
+        /// (a count such as `64` or `1e3`).
+        #[arg(long, value_parser = parse_count)]
         check_points: Option<usize>,
         /// Refinement loop: check points at the worst dense samples, then more knots.
         #[arg(long)]
@@ -76,7 +79,22 @@ enum Command {
         /// Print the solver's iteration log.
         #[arg(long)]
         verbose: bool,
+        /// Most memory the transcription may need, e.g. `2G`, `500M` (default: half the
+        /// machine's memory); a larger estimate is refused before allocating, with exit 1.
+        #[arg(long)]
+        max_memory: Option<String>,
     },
+}
+
+/// A count: a non-negative integer, also in exponent notation (`1e3`).
+fn parse_count(s: &str) -> Result<usize, String> {
+    if let Ok(n) = s.parse::<usize>() {
+        return Ok(n);
+    }
+    match s.parse::<f64>() {
+        Ok(x) if x >= 0.0 && x.fract() == 0.0 && x < usize::MAX as f64 => Ok(x as usize),
+        _ => Err(format!("`{s}` is not a count (0, 1, 2, ... or e.g. 1e3)")),
+    }
 }
 
 /// Why the command could not solve and report: all exit with status 2.
@@ -114,13 +132,26 @@ enum CliError {
     Json(#[from] serde_json::Error),
 }
 
+impl CliError {
+    /// 1 for a problem too large for the memory (the input is valid, the machine too
+    /// small), 2 for bad input.
+    fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Transcribe(
+                TranscribeError::TooLarge { .. } | TranscribeError::OutOfMemory { .. },
+            ) => 1,
+            _ => 2,
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e}");
-            ExitCode::from(2)
+            ExitCode::from(e.exit_code())
         }
     }
 }
@@ -148,6 +179,7 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
         plot,
         cost_state,
         verbose,
+        max_memory,
     } = cli.command;
     let problem = ocp_core::load(&file)?;
     let model = problem.ocp.build()?;
@@ -180,6 +212,9 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
     }
     if cost_state {
         opts.running_cost = RunningCost::State;
+    }
+    if let Some(m) = max_memory {
+        opts.max_memory = parse_bytes(&m)?;
     }
     opts.validate()?;
     let sol = solve(&model, &tr, &opts)?;

@@ -75,8 +75,8 @@ impl Layout {
 
     /// The scale of each NLP variable (physical = scale * NLP value): the variables'
     /// `scale`, 1 for the pseudo-states and the times.
-    pub(crate) fn scales(&self, model: &Model) -> Vec<f64> {
-        let mut scale = vec![1.0; self.n()];
+    pub(crate) fn scales(&self, model: &Model) -> Result<Vec<f64>, TranscribeError> {
+        let mut scale = filled(self.n(), 1.0, "the variable scales")?;
         for j in 0..self.n_points {
             for (v, var) in model.grid().enumerate() {
                 scale[self.col(j, v)] = var.scale;
@@ -85,7 +85,7 @@ impl Layout {
         for (i, p) in model.parameters.iter().enumerate() {
             scale[self.p_col(i)] = p.scale;
         }
-        scale
+        Ok(scale)
     }
 
     /// The bounds of the NLP variables (scaled): a grid variable's bounds, intersected with
@@ -96,8 +96,8 @@ impl Layout {
         scale: &[f64],
     ) -> Result<(Vec<f64>, Vec<f64>), TranscribeError> {
         let n = self.n();
-        let mut x_l = vec![f64::NEG_INFINITY; n];
-        let mut x_u = vec![f64::INFINITY; n];
+        let mut x_l = filled(n, f64::NEG_INFINITY, "the variable bounds")?;
+        let mut x_u = filled(n, f64::INFINITY, "the variable bounds")?;
         for j in 0..self.n_points {
             for (v, var) in model.grid().enumerate() {
                 let mut b = var.bounds;
@@ -131,6 +131,13 @@ impl Layout {
         }
         Ok((x_l, x_u))
     }
+}
+
+/// `n` copies of `value`, an error instead of an abort when the memory is not there.
+fn filled(n: usize, value: f64, what: &'static str) -> Result<Vec<f64>, TranscribeError> {
+    let mut v = crate::memory::try_zeros(n, what)?;
+    v.fill(value);
+    Ok(v)
 }
 
 /// An affine input `offset + sum_k c_k x[col_k]`.

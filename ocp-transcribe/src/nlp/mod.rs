@@ -16,6 +16,7 @@ use ocp_core::Model;
 
 use crate::error::TranscribeError;
 use crate::grid::Grid;
+use crate::memory::try_zeros;
 
 mod assemble;
 mod eval;
@@ -116,7 +117,7 @@ impl TranscribedNlp {
         let (check_fns, derivatives_s) = kf.check_functions(model, check_points)?;
         let t_build = Instant::now();
         let layout = Layout::new(model, grid.len());
-        let scale = layout.scales(model);
+        let scale = layout.scales(model)?;
         let inputs = Inputs::new(model, layout, &scale, &grid);
         let rows = Rows::new(
             model,
@@ -153,7 +154,7 @@ impl TranscribedNlp {
             x_u,
             g_l: rows.g_l,
             g_u: rows.g_u,
-            x0: vec![0.0; layout.n()],
+            x0: try_zeros(layout.n(), "the starting point")?,
             instances: p.instances,
             dynamics_at: rows.dynamics_at,
             path_at: rows.path_at,
@@ -162,9 +163,9 @@ impl TranscribedNlp {
             jac_pattern: p.jac_pattern,
             hess_pattern: p.hess_pattern,
             hess_scatter: p.hess_scatter,
-            val_cache: vec![0.0; p.n_vals],
+            val_cache: try_zeros(p.n_vals, "the function values")?,
             val_x: None,
-            jac_cache: vec![0.0; p.n_jac],
+            jac_cache: try_zeros(p.n_jac, "the Jacobian values")?,
             jac_x: None,
             in_buf: vec![0.0; max_in],
             out_buf: vec![0.0; max_out],
@@ -189,7 +190,7 @@ impl TranscribedNlp {
     ) -> Result<Vec<f64>, TranscribeError> {
         let n = self.layout.n();
         let l = self.layout;
-        let mut x = vec![0.0; n];
+        let mut x = try_zeros(n, "the starting point")?;
         let (mut t0, mut tf) = (model.t0_kind.guess(), model.tf_kind.guess());
         let given = match start {
             Some(s) if s.len() == n => {
