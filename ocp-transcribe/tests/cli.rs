@@ -340,3 +340,101 @@ fn max_memory_takes_a_size_and_rejects_a_bad_one() {
         String::from_utf8_lossy(&ok.stderr)
     );
 }
+
+/// The files in `dir` whose name starts with a dot (temporary copies and probes).
+fn hidden_files(dir: &std::path::Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect()
+}
+
+#[test]
+fn a_bad_output_path_is_refused_before_the_solve() {
+    let dir = out_dir("badpath");
+    let missing = dir.join("no-such-dir").join("out.json");
+    let plot_file = dir.join("plots-is-a-file");
+    std::fs::write(&plot_file, "x").unwrap();
+    let cases: [(&[&str], &str); 4] = [
+        (&["--json", path(&missing)], "--json"),
+        (&["--csv", path(&missing)], "--csv"),
+        (&["--json", path(&dir)], "is a directory"),
+        (&["--plot", path(&plot_file)], "--plot"),
+    ];
+    for (args, expect) in cases {
+        // Ten million trapezoidal knots would take minutes: the path is checked first.
+        let mut all = vec!["--method", "trapezoidal", "--knots", "2000000"];
+        all.extend_from_slice(args);
+        let (code, err, elapsed) = refused("double_integrator.toml", &all);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(expect) && err.contains("nothing was solved"),
+            "{err}"
+        );
+        assert!(elapsed.as_secs_f64() < 1.0, "{args:?}: {elapsed:?}");
+    }
+    assert!(!dir.join("no-such-dir").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_write_failure_after_a_good_solve_exits_3_and_keeps_the_other_outputs() {
+    let dir = out_dir("writefail");
+    let json = dir.join("out.json");
+    let plots = dir.join("plots");
+    // A directory where the plot of `x` goes: its rename fails after the solve.
+    std::fs::create_dir_all(plots.join("x.svg")).unwrap();
+    let out = ocp_solve(
+        &problems().join("double_integrator.toml"),
+        &[
+            "--knots",
+            "12",
+            "--json",
+            path(&json),
+            "--plot",
+            path(&plots),
+        ],
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert!(String::from_utf8_lossy(&out.stdout).contains("status             Solved"));
+    assert!(
+        err.contains("x.svg") && err.contains("the solve finished"),
+        "{err}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["status"], "solved");
+    assert!(
+        hidden_files(&plots).is_empty(),
+        "{:?}",
+        hidden_files(&plots)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn outputs_replace_earlier_files_whole_and_leave_no_temporary_files() {
+    let dir = out_dir("rename");
+    let json = dir.join("out.json");
+    let csv = dir.join("out.csv");
+    std::fs::write(&json, "an earlier, longer file ".repeat(1000)).unwrap();
+    let out = ocp_solve(
+        &problems().join("double_integrator.toml"),
+        &["--knots", "12", "--json", path(&json), "--csv", path(&csv)],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["knots"], 12);
+    assert!(std::fs::read_to_string(&csv)
+        .unwrap()
+        .starts_with("t,x,v,u\n"));
+    assert!(hidden_files(&dir).is_empty(), "{:?}", hidden_files(&dir));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -9,7 +9,8 @@
 //!
 //! Exit status: 0 solved (or solved to the acceptable level), 1 the solver did not succeed
 //! or the transcription needs more memory than `--max-memory`, 2 bad input (problem file,
-//! options, files).
+//! options, output paths, checked before the solve), 3 an output could not be written after
+//! the solve. Every output is written to a temporary file beside it and renamed into place.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -97,7 +98,7 @@ fn parse_count(s: &str) -> Result<usize, String> {
     }
 }
 
-/// Why the command could not solve and report: all exit with status 2.
+/// Why the command could not solve and report (exit status: [`CliError::exit_code`]).
 #[derive(Debug, Error)]
 enum CliError {
     /// The problem file (its message locates the error).
@@ -119,30 +120,121 @@ enum CliError {
     /// Transcription or solve.
     #[error(transparent)]
     Transcribe(#[from] TranscribeError),
-    /// Writing an output.
-    #[error("{}: {source}", .path.display())]
-    Io {
+    /// An output path that cannot be written, found before the solve.
+    #[error("--{flag} {}: {reason}; nothing was solved", .path.display())]
+    OutputPath {
+        /// The flag (`json`, `csv`, `plot`).
+        flag: &'static str,
         /// The file or directory.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// Writing an output after the solve (exit 3).
+    #[error("writing {}: {source} (the solve finished: its summary is above)", .path.display())]
+    Write {
+        /// The file.
         path: PathBuf,
         /// What went wrong.
         source: std::io::Error,
     },
-    /// Encoding the JSON summary.
+    /// Encoding the JSON summary (exit 3).
     #[error("writing the JSON summary: {0}")]
     Json(#[from] serde_json::Error),
 }
 
 impl CliError {
     /// 1 for a problem too large for the memory (the input is valid, the machine too
-    /// small), 2 for bad input.
+    /// small), 3 for an output that could not be written after the solve, 2 for bad input.
     fn exit_code(&self) -> u8 {
         match self {
             CliError::Transcribe(
                 TranscribeError::TooLarge { .. } | TranscribeError::OutOfMemory { .. },
             ) => 1,
+            CliError::Write { .. } | CliError::Json(_) => 3,
             _ => 2,
         }
     }
+}
+
+/// The directory a file path is in (`.` for a bare name).
+fn parent_dir(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+/// A hidden file beside `path` named after it, for a temporary copy.
+fn beside(path: &Path, what: &str) -> Option<PathBuf> {
+    let name = path.file_name()?.to_string_lossy().into_owned();
+    Some(parent_dir(path).join(format!(".{name}.{}.{what}", std::process::id())))
+}
+
+/// Whether a file can be created in `dir` (a probe file, removed again).
+fn probe_dir(dir: &Path) -> Result<(), String> {
+    let probe = dir.join(format!(".ocp-probe.{}", std::process::id()));
+    std::fs::File::create(&probe).map_err(|e| format!("cannot create a file in it: {e}"))?;
+    std::fs::remove_file(&probe).ok();
+    Ok(())
+}
+
+/// Checks, before the solve, that the output file `path` can be written.
+fn check_output_file(flag: &'static str, path: &Path) -> Result<(), CliError> {
+    let fail = |reason: String| CliError::OutputPath {
+        flag,
+        path: path.to_path_buf(),
+        reason,
+    };
+    if path.file_name().is_none() {
+        return Err(fail("names no file".into()));
+    }
+    if path.is_dir() {
+        return Err(fail("is a directory: give a file name".into()));
+    }
+    let dir = parent_dir(path);
+    if !dir.is_dir() {
+        return Err(fail(format!(
+            "its directory {} does not exist: create it first",
+            dir.display()
+        )));
+    }
+    probe_dir(dir).map_err(|r| fail(format!("its directory {}: {r}", dir.display())))
+}
+
+/// Creates the plot directory `dir` if needed, before the solve, and checks it can be written.
+fn check_output_dir(dir: &Path) -> Result<(), CliError> {
+    let fail = |reason: String| CliError::OutputPath {
+        flag: "plot",
+        path: dir.to_path_buf(),
+        reason,
+    };
+    if dir.exists() && !dir.is_dir() {
+        return Err(fail("is a file, not a directory".into()));
+    }
+    std::fs::create_dir_all(dir).map_err(|e| fail(format!("cannot be created: {e}")))?;
+    probe_dir(dir).map_err(fail)
+}
+
+/// Writes `contents` to `path` whole or not at all: into a temporary file beside it, then
+/// renamed over it (an earlier file stays whole until then).
+fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<(), CliError> {
+    let fail = |source| CliError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    let tmp = beside(path, "tmp").ok_or_else(|| fail(std::io::ErrorKind::InvalidInput.into()))?;
+    let written = (|| {
+        use std::io::Write as _;
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(contents.as_ref())?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if written.is_err() {
+        std::fs::remove_file(&tmp).ok();
+    }
+    written.map_err(fail)
 }
 
 fn main() -> ExitCode {
@@ -154,14 +246,6 @@ fn main() -> ExitCode {
             ExitCode::from(e.exit_code())
         }
     }
-}
-
-/// `std::fs::write` with the path in the error.
-fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<(), CliError> {
-    std::fs::write(path, contents).map_err(|source| CliError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
 }
 
 fn run(cli: Cli) -> Result<ExitCode, CliError> {
@@ -182,6 +266,15 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
         max_memory,
     } = cli.command;
     let problem = ocp_core::load(&file)?;
+    // The outputs are checked before the solve: a typo costs no solve.
+    for (flag, path) in [("json", &json), ("csv", &csv_out)] {
+        if let Some(p) = path {
+            check_output_file(flag, p)?;
+        }
+    }
+    if let Some(dir) = &plot {
+        check_output_dir(dir)?;
+    }
     let model = problem.ocp.build()?;
     let hints = &problem.solve;
     let method_name = method
@@ -271,10 +364,6 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
         write(&path, csv(&sol))?;
     }
     if let Some(dir) = plot {
-        std::fs::create_dir_all(&dir).map_err(|source| CliError::Io {
-            path: dir.clone(),
-            source,
-        })?;
         for t in sol.states.iter().chain(&sol.controls) {
             if let Some(svg) = svg_plot(&sol, &t.name, 400) {
                 write(&dir.join(format!("{}.svg", t.name)), svg)?;
