@@ -118,6 +118,9 @@ pub(crate) struct Ipm<'a> {
     f_trial: f64,
     /// Consecutive soft restoration steps (0: not in the soft restoration phase).
     soft_resto: usize,
+    /// The last step computation failed because no perturbation of the Hessian made it
+    /// positive definite on the null space (curvature unbounded below).
+    unbounded_curvature: bool,
     last: StepInfo,
     log: Log,
     // work vectors
@@ -190,6 +193,7 @@ impl<'a> Ipm<'a> {
             last_resto_end: None,
             f_trial: 0.0,
             soft_resto: 0,
+            unbounded_curvature: false,
             last: StepInfo {
                 tag: ' ',
                 ..Default::default()
@@ -305,6 +309,7 @@ impl<'a> Ipm<'a> {
             &mut self.sol,
         );
         self.hess = hess;
+        self.unbounded_curvature = matches!(r, Err(kkt::KktFailure::PerturbationTooLarge));
         if let Err(e) = r {
             self.log.message(&format!(
                 "  (no search direction: {e:?}, last residual ratio {:e})",

@@ -187,6 +187,21 @@ impl Ipm<'_> {
             && exit.filter.acceptable(theta, phi))
     }
 
+    /// The outcome when the method cannot move from a feasible point: `Diverging` if the
+    /// curvature of the Lagrangian is unbounded below there (the objective falls without
+    /// bound, e.g. `ln(x)` as `x -> 0`), `Failed` otherwise.
+    fn stuck_outcome(&mut self) -> Outcome {
+        if self.unbounded_curvature {
+            self.log
+                .message("  (negative curvature beyond any perturbation: objective unbounded)");
+            Outcome::Diverging
+        } else {
+            self.log
+                .message("  (no progress from a feasible point after restoration)");
+            Outcome::Failed
+        }
+    }
+
     /// Runs the restoration phase from the current iterate. `Ok` means the main loop can go on
     /// from the restored point; `Err` carries the final outcome.
     pub(crate) fn restoration(&mut self) -> Result<(), Outcome> {
@@ -194,6 +209,7 @@ impl Ipm<'_> {
             return Err(Outcome::Failed);
         }
         let strict = self.last_resto_end == Some(self.iter);
+        let entry_iter = self.iter;
         let o = self.opts;
         let theta_r = self.theta();
         if let Some(phi) = self.barrier_value(self.f, &self.it.w) {
@@ -289,6 +305,10 @@ impl Ipm<'_> {
                         .unscaled_errors(&self.it.w, &vec![0.0; n0], &self.c, 0.0);
                 if pr > o.constr_viol_tol {
                     Err(Outcome::Infeasible)
+                } else if strict && self.iter == entry_iter {
+                    // Twice at the same point without one restoration iteration: the main
+                    // loop would repeat itself forever.
+                    Err(self.stuck_outcome())
                 } else {
                     // Feasible but blocked by the filter: start afresh from here.
                     self.filter.reset();
