@@ -53,13 +53,54 @@ fn every_truncation_is_an_error() {
             "text prefix {k}"
         );
     }
-    assert!(read_nl(&t[..t.len() - 1], &ReadOptions::default()).is_ok());
+    assert!(read_nl(&t[..t.len() - 1], &ReadOptions::default()).is_err());
     // Binary: every proper prefix.
     let b = fixture("hs071.bin.nl");
     for k in 0..b.len() {
         let e = read_nl(&b[..k], &ReadOptions::default()).expect_err("binary prefix");
         assert!(e.offset().unwrap() <= k, "prefix {k}: {e}");
     }
+}
+
+#[test]
+fn text_cut_inside_its_last_number_is_truncated() {
+    // Cut inside the last number, the file used to read as another problem.
+    let mut t = fixture("hs071.nl");
+    assert!(t.ends_with(b"3 0\n"));
+    t.truncate(t.len() - 2);
+    t.extend_from_slice(b"0.25\n");
+    assert!(read_nl(&t, &ReadOptions::default()).is_ok());
+    let cut = &t[..t.len() - 2];
+    let lines = cut.iter().filter(|&&c| c == b'\n').count() + 1;
+    match read_nl(cut, &ReadOptions::default()) {
+        Err(e @ NlError::Truncated { line, offset }) => {
+            assert_eq!(line, lines);
+            assert!(offset <= cut.len());
+            assert!(e.to_string().contains(&format!("line {lines}")), "{e}");
+        }
+        other => panic!("expected a truncation error, got {other:?}"),
+    }
+    // Only the final newline missing: refused too (the last record is not known complete).
+    let e = read_nl(&t[..t.len() - 1], &ReadOptions::default()).unwrap_err();
+    assert!(matches!(e, NlError::Truncated { .. }), "{e}");
+    assert!(read_nl(&t, &ReadOptions::default()).is_ok());
+}
+
+#[test]
+fn a_header_larger_than_its_file_is_refused_before_allocating() {
+    // 9M variables declared in a 9 MB file (a long comment): the b segment alone would need
+    // 18 MB. Refused from the header, before the per-variable allocations (about 1.3 GB).
+    let t = text("hs071.nl");
+    let pad = "x".repeat(9_100_000);
+    let big = t.replacen(" 4 2 1 0 1", &format!(" 9000000 2 1 0 1 #{pad}"), 1);
+    let started = std::time::Instant::now();
+    let (offset, construct, msg) = syntax(&big);
+    assert_eq!((offset, construct.as_str()), (0, "header"));
+    assert!(
+        msg.contains("9000000 variables") && msg.contains("bytes"),
+        "{msg}"
+    );
+    assert!(started.elapsed().as_secs_f64() < 2.0);
 }
 
 #[test]

@@ -23,6 +23,18 @@ pub enum NlError {
         /// What is wrong.
         message: String,
     },
+    /// A text file whose last line has no final newline: it was cut short (a number cut
+    /// inside its digits would otherwise read as a different number).
+    #[error(
+        "line {line} (byte {offset}): the file ends inside a line (no final newline): \
+         truncated file? Write it again, complete."
+    )]
+    Truncated {
+        /// The 1-based line the file ends in.
+        line: usize,
+        /// Byte offset of the start of that line.
+        offset: usize,
+    },
     /// A well-formed construct this solver does not handle (complementarity, logical
     /// constraints, integer variables, imported functions, non-smooth rounding operators, ...).
     #[error("byte {offset}: unsupported {construct}: {message}")]
@@ -54,7 +66,9 @@ impl NlError {
     pub fn offset(&self) -> Option<usize> {
         match self {
             NlError::Io { .. } | NlError::Model { .. } => None,
-            NlError::Syntax { offset, .. } | NlError::Unsupported { offset, .. } => Some(*offset),
+            NlError::Syntax { offset, .. }
+            | NlError::Unsupported { offset, .. }
+            | NlError::Truncated { offset, .. } => Some(*offset),
         }
     }
 }

@@ -434,7 +434,10 @@ pub fn read_nl(data: &[u8], opts: &ReadOptions) -> Result<NlModel, NlError> {
     let mut lx = Lexer::new(data);
     let h = read_header(&mut lx)?;
     check_supported(&lx, &h, opts)?;
-    check_counts(&h, data.len())?;
+    if !lx.is_binary() {
+        check_complete_text(data)?;
+    }
+    check_counts(&h, data.len(), lx.is_binary())?;
     let x: Vec<Expr> = (0..h.n_vars)
         .map(|i| Expr::symbol(&format!("x{i}")))
         .collect();
@@ -450,6 +453,17 @@ pub fn read_nl(data: &[u8], opts: &ReadOptions) -> Result<NlModel, NlError> {
         p.segment(&mut seg)?;
     }
     seg.into_model(p, data.len())
+}
+
+/// A text file ends with a newline (AMPL and Pyomo write one): otherwise its last record may
+/// have been cut, and a number cut inside its digits would read as another number.
+fn check_complete_text(data: &[u8]) -> Result<(), NlError> {
+    if data.ends_with(b"\n") {
+        return Ok(());
+    }
+    let offset = data.iter().rposition(|&c| c == b'\n').map_or(0, |i| i + 1);
+    let line = data.iter().filter(|&&c| c == b'\n').count() + 1;
+    Err(NlError::Truncated { line, offset })
 }
 
 /// Refuses what this reader does not solve (complementarity, logical constraints, imported
@@ -483,8 +497,11 @@ fn check_supported(lx: &Lexer<'_>, h: &NlHeader, opts: &ReadOptions) -> Result<(
     Ok(())
 }
 
-/// The header's counts fit in a file of `len` bytes (they size the allocations).
-fn check_counts(h: &NlHeader, len: usize) -> Result<(), NlError> {
+/// The header's counts fit in a file of `len` bytes (they size the allocations): besides
+/// the coarse bound on every count, the b and r segments hold one entry per variable and per
+/// constraint, each at least 2 bytes in a text file (a bound type and a line end) and 1 byte
+/// in a binary one; a header declaring more is refused before anything is allocated.
+fn check_counts(h: &NlHeader, len: usize, binary: bool) -> Result<(), NlError> {
     let (n, m) = (h.n_vars, h.n_cons);
     if n > len || m > len || h.n_objs > len || h.n_defined() > len {
         return Err(NlError::Syntax {
@@ -493,6 +510,18 @@ fn check_counts(h: &NlHeader, len: usize) -> Result<(), NlError> {
             message: format!(
                 "counts ({n} variables, {m} constraints, {} objectives) larger than the file",
                 h.n_objs
+            ),
+        });
+    }
+    let per_entry = if binary { 1 } else { 2 };
+    let need = n.saturating_add(m).saturating_mul(per_entry);
+    if need > len {
+        return Err(NlError::Syntax {
+            offset: 0,
+            construct: "header".into(),
+            message: format!(
+                "{n} variables and {m} constraints need at least {need} bytes of bounds \
+                 (b and r segments), the file has {len}: a wrong header or a truncated file"
             ),
         });
     }
