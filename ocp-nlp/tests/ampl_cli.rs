@@ -143,3 +143,60 @@ fn errors_exit_nonzero_with_a_message() {
     assert!(out.status.success());
     assert!(String::from_utf8_lossy(&out.stdout).contains(env!("CARGO_PKG_VERSION")));
 }
+
+#[test]
+fn a_failed_read_leaves_no_stale_sol_file() {
+    let dir = scratch("stale");
+    let nl = dir.join("p.nl");
+    std::fs::copy(fixture("hs071.nl"), &nl).unwrap();
+    let sol = dir.join("p.sol");
+    let out = ocp_nlp().arg(&nl).arg("-AMPL").output().unwrap();
+    assert!(out.status.success());
+    assert!(sol.exists());
+    // The next run's file is cut short: it fails, and the old answer is gone.
+    let text = std::fs::read(fixture("hs071.nl")).unwrap();
+    std::fs::write(&nl, &text[..text.len() - 3]).unwrap();
+    let out = ocp_nlp().arg(&nl).arg("-AMPL").output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(!sol.exists(), "a stale p.sol survived a failed run");
+    // No temporary file is left beside the outputs.
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
+}
+
+#[test]
+fn exit_status_flag_gives_the_status_as_the_exit_code() {
+    let dir = scratch("exit_status");
+    std::fs::copy(fixture("hs113.nl"), dir.join("hs113.nl")).unwrap();
+    let stub = dir.join("hs113");
+    // AMPL's convention by default: exit 0 at the iteration limit, the status in the .sol.
+    let out = ocp_nlp()
+        .arg(&stub)
+        .args(["-AMPL", "max_iter=2"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(
+        sol_lines(&dir.join("hs113.sol")).last().unwrap(),
+        "objno 1 400"
+    );
+    let out = ocp_nlp()
+        .arg(&stub)
+        .args(["-AMPL", "max_iter=2", "--exit-status"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(11));
+    assert_eq!(
+        sol_lines(&dir.join("hs113.sol")).last().unwrap(),
+        "objno 1 400"
+    );
+    let out = ocp_nlp()
+        .arg(&stub)
+        .args(["-AMPL", "--exit-status"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+}

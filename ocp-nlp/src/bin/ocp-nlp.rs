@@ -1,7 +1,7 @@
 //! `ocp-nlp`: the AMPL solver executable of ocp-nlp.
 //!
 //! ```text
-//! ocp-nlp STUB[.nl] [-AMPL] [key=value ...] [--solver ipm|sqp] [--json OUT.json]
+//! ocp-nlp STUB[.nl] [-AMPL] [key=value ...] [--solver ipm|sqp] [--json OUT.json] [--exit-status]
 //! ```
 //!
 //! Reads `STUB.nl` (text or binary), solves it, prints a summary and, with `-AMPL` (as AMPL
@@ -13,6 +13,18 @@
 //! `objno` (1-based objective, 0 for none), `relax_integrality` (yes/no) and `solver` or
 //! `algorithm` (ipm/sqp; Pyomo does not pass an option named `solver`, so use `algorithm`
 //! there).
+//!
+//! Outputs are written whole or not at all (a temporary file beside the target, renamed into
+//! place). With `-AMPL`, a `STUB.sol` left by an earlier run is removed before the file is
+//! read, so a run that fails before solving (unreadable file, bad model) never leaves an old
+//! `.sol` to be taken for its answer; a solve that ends in any status, failures included,
+//! writes its `.sol` with that status (AMPL's convention).
+//!
+//! Exit codes: 0 after a solve whatever its status (AMPL's convention), 1 when the run failed
+//! (file not read, model not built, output not written), 2 for a bad command line. With
+//! `--exit-status` the status of the solve is the exit code instead of 0:
+//! 0 solved (or solved to the acceptable level), 10 locally infeasible, 11 iteration limit,
+//! 12 time limit, 13 diverging, 14 evaluation error, 15 stopped by the user, 16 other failure.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -27,7 +39,7 @@ use serde_json::{json, Map, Value};
 use thiserror::Error;
 
 const USAGE: &str = "usage: ocp-nlp STUB[.nl] [-AMPL] [key=value ...] [--solver ipm|sqp] \
-                     [--json OUT.json]\n       ocp-nlp -v | --version | -h | --help";
+                     [--json OUT.json] [--exit-status]\n       ocp-nlp -v | --version | -h | --help";
 
 /// Why the driver stopped: a bad command line (exit code 2) or a failed run (exit code 1).
 #[derive(Debug, Error)]
@@ -60,6 +72,11 @@ enum CliError {
     Model(#[from] NlError),
     #[error(transparent)]
     Solve(#[from] NlpError),
+    #[error("{}: cannot remove the .sol file of an earlier run: {source}", path.display())]
+    StaleSol {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{}: {source}", path.display())]
     Write {
         path: PathBuf,
@@ -75,6 +92,8 @@ struct Invocation {
     stub: PathBuf,
     ampl: bool,
     json: Option<PathBuf>,
+    /// `--exit-status`: the solve's status as the exit code.
+    exit_status: bool,
     options: Options,
     read: ReadOptions,
     objno: Option<usize>,
@@ -173,6 +192,7 @@ fn parse_args(args: &[String]) -> Result<Option<Invocation>, CliError> {
     let mut file = None;
     let mut ampl = false;
     let mut json = None;
+    let mut exit_status = false;
     let mut solver = None;
     let mut words = Vec::new();
     if let Ok(env) = std::env::var("ocp_nlp_options").or_else(|_| std::env::var("ocp-nlp_options"))
@@ -184,6 +204,7 @@ fn parse_args(args: &[String]) -> Result<Option<Invocation>, CliError> {
         match a.as_str() {
             "-v" | "--version" | "-h" | "--help" => return Ok(None),
             "-AMPL" => ampl = true,
+            "--exit-status" => exit_status = true,
             "--json" => {
                 let path = it
                     .next()
@@ -219,6 +240,7 @@ fn parse_args(args: &[String]) -> Result<Option<Invocation>, CliError> {
         stub,
         ampl,
         json,
+        exit_status,
         options: Options::default(),
         read: ReadOptions::default(),
         objno: None,
@@ -261,6 +283,44 @@ fn status_message(s: Status) -> &'static str {
     }
 }
 
+/// The exit code `--exit-status` gives a solve that ended with `s`.
+fn status_exit_code(s: Status) -> u8 {
+    match s {
+        Status::Solved | Status::SolvedToAcceptableLevel => 0,
+        Status::LocallyInfeasible => 10,
+        Status::MaxIterations => 11,
+        Status::MaxTime => 12,
+        Status::Diverging => 13,
+        Status::EvaluationError => 14,
+        Status::UserStop => 15,
+        Status::Failed => 16,
+    }
+}
+
+/// The path of `STUB.sol`.
+fn sol_path(inv: &Invocation) -> PathBuf {
+    PathBuf::from(format!("{}.sol", inv.stub.display()))
+}
+
+/// Writes `bytes` to `path` whole or not at all: into a temporary file in the same directory,
+/// then renamed over `path` (the temporary file is removed if anything fails).
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    let name = path
+        .file_name()
+        .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    let r = std::fs::File::create(&tmp)
+        .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_all()))
+        .and_then(|()| std::fs::rename(&tmp, path));
+    r.map_err(|source| {
+        let _ = std::fs::remove_file(&tmp);
+        CliError::Write {
+            path: path.to_path_buf(),
+            source,
+        }
+    })
+}
+
 fn write_outputs(
     inv: &Invocation,
     model: &NlModel,
@@ -279,7 +339,7 @@ fn write_outputs(
     let _ = writeln!(std::io::stdout(), "{message}");
     if inv.ampl {
         let duals = model.ampl_duals(objno, sol);
-        let sol_path = PathBuf::from(format!("{}.sol", inv.stub.display()));
+        let sol_path = sol_path(inv);
         let mut buf = Vec::new();
         write_sol(
             &mut buf,
@@ -299,10 +359,7 @@ fn write_outputs(
             path: sol_path.clone(),
             source,
         })?;
-        std::fs::write(&sol_path, buf).map_err(|source| CliError::Write {
-            path: sol_path,
-            source,
-        })?;
+        write_atomic(&sol_path, &buf)?;
     }
     if let Some(path) = &inv.json {
         let v = json!({
@@ -313,16 +370,22 @@ fn write_outputs(
             "x": sol.x,
         });
         let text = serde_json::to_string_pretty(&v)?;
-        std::fs::write(path, text).map_err(|source| CliError::Write {
-            path: path.clone(),
-            source,
-        })?;
+        write_atomic(path, text.as_bytes())?;
     }
     Ok(())
 }
 
-fn run(inv: &Invocation) -> Result<(), CliError> {
+/// Reads, solves and writes the outputs; returns the status of the solve.
+fn run(inv: &Invocation) -> Result<Status, CliError> {
     let t0 = Instant::now();
+    if inv.ampl {
+        let path = sol_path(inv);
+        match std::fs::remove_file(&path) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(source) => return Err(CliError::StaleSol { path, source }),
+        }
+    }
     let model = read_nl_file(&inv.nl, &inv.read).map_err(|source| CliError::Read {
         path: inv.nl.clone(),
         source,
@@ -341,7 +404,8 @@ fn run(inv: &Invocation) -> Result<(), CliError> {
     let t1 = Instant::now();
     let sol = ocp_nlp::solve(&mut nlp, &inv.options)?;
     let solve_s = t1.elapsed().as_secs_f64();
-    write_outputs(inv, &model, objno, &sol, solve_s)
+    write_outputs(inv, &model, objno, &sol, solve_s)?;
+    Ok(sol.status)
 }
 
 fn main() -> ExitCode {
@@ -352,7 +416,8 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Ok(Some(inv)) => match run(&inv) {
-            Ok(()) => ExitCode::SUCCESS,
+            Ok(status) if inv.exit_status => ExitCode::from(status_exit_code(status)),
+            Ok(_) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("ocp-nlp: {e}");
                 ExitCode::FAILURE
