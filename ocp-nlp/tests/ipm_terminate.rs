@@ -99,3 +99,40 @@ fn log_objective_respects_a_small_iteration_limit() {
     assert_eq!(sol.status, Status::MaxIterations);
     assert_eq!(sol.stats.iterations, 5);
 }
+
+/// Every trial point fails to evaluate (only the start evaluates): the line search cuts the
+/// step a bounded number of times and the solve ends with a failure status, in seconds.
+#[test]
+fn a_line_search_that_never_finds_a_point_is_bounded() {
+    let bad = || EvalError("outside the domain".into());
+    let mut p = Dense::unconstrained(
+        1,
+        vec![1.0],
+        Box::new(move |x| if x[0] == 1.0 { Ok(x[0]) } else { Err(bad()) }),
+        Box::new(|_, g| {
+            g[0] = 1.0;
+            Ok(())
+        }),
+        Box::new(|_, _, _, v| {
+            v[0] = 1.0;
+            Ok(())
+        }),
+    );
+    let started = Instant::now();
+    let sol = ocp_nlp::solve(&mut p, &Options::default()).unwrap();
+    assert!(started.elapsed() < Duration::from_secs(5));
+    assert_eq!(sol.status, Status::MaxIterations);
+    assert!(sol.stats.iterations <= Options::default().max_iter);
+}
+
+#[test]
+fn log_objective_terminates_under_sqp() {
+    let opts = Options {
+        algorithm: ocp_nlp::Algorithm::Sqp,
+        ..Options::default()
+    };
+    let started = Instant::now();
+    let sol = ocp_nlp::solve(&mut log_objective(), &opts).unwrap();
+    assert!(started.elapsed() < Duration::from_secs(5));
+    assert!(!sol.status.is_success(), "{:?}", sol.status);
+}
