@@ -200,3 +200,46 @@ fn exit_status_flag_gives_the_status_as_the_exit_code() {
         .unwrap();
     assert_eq!(out.status.code(), Some(0));
 }
+
+#[test]
+fn output_paths_are_checked_before_the_solve_and_write_failures_have_their_own_code() {
+    let dir = scratch("outputs");
+    // A typo in the --json directory: refused at once, as a bad command line.
+    let out = ocp_nlp()
+        .arg(fixture("hs071.nl"))
+        .arg("--json")
+        .arg(dir.join("no_such_dir").join("out.json"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("no_such_dir") && err.contains("does not exist"),
+        "{err}"
+    );
+    assert!(
+        String::from_utf8_lossy(&out.stdout).is_empty(),
+        "solved anyway"
+    );
+    // The target cannot be written (it is a directory): exit 3 after the solve, no temporary
+    // file left.
+    let target = dir.join("out.json");
+    std::fs::create_dir_all(target.join("x")).unwrap();
+    let out = ocp_nlp()
+        .arg(fixture("hs071.nl"))
+        .arg("--json")
+        .arg(&target)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
+}

@@ -20,8 +20,12 @@
 //! `.sol` to be taken for its answer; a solve that ends in any status, failures included,
 //! writes its `.sol` with that status (AMPL's convention).
 //!
+//! The directory of `--json OUT` is checked before the file is read, so a typo there does not
+//! cost the solve.
+//!
 //! Exit codes: 0 after a solve whatever its status (AMPL's convention), 1 when the run failed
-//! (file not read, model not built, output not written), 2 for a bad command line. With
+//! (file not read, model not built), 2 for a bad command line (an output directory that does
+//! not exist included), 3 when an output could not be written after the solve. With
 //! `--exit-status` the status of the solve is the exit code instead of 0:
 //! 0 solved (or solved to the acceptable level), 10 locally infeasible, 11 iteration limit,
 //! 12 time limit, 13 diverging, 14 evaluation error, 15 stopped by the user, 16 other failure.
@@ -39,7 +43,11 @@ use serde_json::{json, Map, Value};
 use thiserror::Error;
 
 const USAGE: &str = "usage: ocp-nlp STUB[.nl] [-AMPL] [key=value ...] [--solver ipm|sqp] \
-                     [--json OUT.json] [--exit-status]\n       ocp-nlp -v | --version | -h | --help";
+                     [--json OUT.json] [--exit-status]\n       ocp-nlp -v | --version | -h | --help\n\
+                     exit codes: 0 after a solve, 1 run failed, 2 bad command line, 3 output not \
+                     written; with --exit-status a solve exits with its status: 0 solved, \
+                     10 infeasible, 11 iteration limit, 12 time limit, 13 diverging, \
+                     14 evaluation error, 15 stopped by the user, 16 other failure";
 
 /// Why the driver stopped: a bad command line (exit code 2) or a failed run (exit code 1).
 #[derive(Debug, Error)]
@@ -66,6 +74,8 @@ enum CliError {
     UnexpectedArgument(String),
     #[error("{USAGE}")]
     NoFile,
+    #[error("--json {}: the directory {} does not exist", path.display(), dir.display())]
+    NoOutputDir { path: PathBuf, dir: PathBuf },
     #[error("{}: {source}", path.display())]
     Read { path: PathBuf, source: NlError },
     #[error(transparent)]
@@ -224,6 +234,18 @@ fn parse_args(args: &[String]) -> Result<Option<Invocation>, CliError> {
         }
     }
     let file = file.ok_or(CliError::NoFile)?;
+    if let Some(path) = &json {
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        if !dir.is_dir() {
+            return Err(CliError::NoOutputDir {
+                path: path.clone(),
+                dir,
+            });
+        }
+    }
     let (nl, stub) = match file.strip_suffix(".nl") {
         Some(stub) => (PathBuf::from(&file), PathBuf::from(stub)),
         None => {
@@ -420,7 +442,10 @@ fn main() -> ExitCode {
             Ok(_) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("ocp-nlp: {e}");
-                ExitCode::FAILURE
+                match e {
+                    CliError::Write { .. } => ExitCode::from(3),
+                    _ => ExitCode::FAILURE,
+                }
             }
         },
         Err(e) => {
