@@ -18,7 +18,16 @@ pub enum ThesisError {
     /// A result could not be serialised.
     #[error("serialising a result: {0}")]
     Json(#[from] serde_json::Error),
-    /// A file or directory could not be written.
+    /// An output path that cannot be written, found before the run: nothing was solved.
+    #[error("cannot write {path}: {source}; nothing was solved: fix the path and run again")]
+    OutputPath {
+        /// The file or directory.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A file or directory could not be written after the work (the results printed so far
+    /// stand; the file does not).
     #[error("writing {path}: {source}; check that the directory is writable")]
     Io {
         /// The file or directory.
@@ -66,11 +75,16 @@ pub enum ThesisError {
 }
 
 impl ThesisError {
-    /// The process exit code for this error: 2 for an input file that cannot be read or is
-    /// not a valid robot, 1 for everything else.
+    /// The process exit code for this error: 2 for bad input found before any work (an input
+    /// file that cannot be read or is not a valid robot, an output path that cannot be
+    /// written), 3 for an output that could not be written after the work, 1 for everything
+    /// else (a model or solve that failed).
     pub fn exit_code(&self) -> u8 {
         match self {
-            ThesisError::Read { .. } | ThesisError::InvalidRobot { .. } => 2,
+            ThesisError::Read { .. }
+            | ThesisError::InvalidRobot { .. }
+            | ThesisError::OutputPath { .. } => 2,
+            ThesisError::Io { .. } => 3,
             _ => 1,
         }
     }
@@ -78,3 +92,33 @@ impl ThesisError {
 
 /// The result of a thesis run.
 pub type Result<T, E = ThesisError> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn io_error() -> std::io::Error {
+        std::io::Error::new(std::io::ErrorKind::PermissionDenied, "denied")
+    }
+
+    #[test]
+    fn exit_codes_tell_bad_input_from_a_failed_write_after_the_work() {
+        let path = PathBuf::from("out.json");
+        let before = ThesisError::OutputPath {
+            path: path.clone(),
+            source: io_error(),
+        };
+        let after = ThesisError::Io {
+            path,
+            source: io_error(),
+        };
+        assert_eq!(before.exit_code(), 2);
+        assert!(
+            before.to_string().contains("nothing was solved"),
+            "{before}"
+        );
+        assert_eq!(after.exit_code(), 3);
+        let failed = ThesisError::MissingTrajectory("q1".into());
+        assert_eq!(failed.exit_code(), 1);
+    }
+}

@@ -17,6 +17,14 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ThesisError + '_ {
     }
 }
 
+/// An output path found unusable before the work: nothing was computed yet.
+fn bad_output(path: &Path) -> impl FnOnce(std::io::Error) -> ThesisError + '_ {
+    move |source| ThesisError::OutputPath {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
 /// `path` with its file name turned into the hidden sibling `.NAME.TAG-PID`.
 fn sibling(path: &Path, tag: &str) -> PathBuf {
     let name = path
@@ -49,19 +57,19 @@ pub fn write_json(path: &Path, value: &impl Serialize) -> Result<()> {
 /// writable (probed with a temporary file, removed again) and `path` is not a directory.
 pub fn check_output_file(path: &Path) -> Result<()> {
     if path.is_dir() {
-        return Err(io(path)(std::io::Error::new(
+        return Err(bad_output(path)(std::io::Error::new(
             std::io::ErrorKind::IsADirectory,
             "is a directory; give a file name",
         )));
     }
     let probe = sibling(path, "probe");
-    std::fs::write(&probe, b"").map_err(io(path))?;
-    std::fs::remove_file(&probe).map_err(io(path))
+    std::fs::write(&probe, b"").map_err(bad_output(path))?;
+    std::fs::remove_file(&probe).map_err(bad_output(path))
 }
 
 /// Creates the plot directory `dir` before a run and checks that it is writable.
 pub fn check_output_dir(dir: &Path) -> Result<()> {
-    create_dir(dir)?;
+    std::fs::create_dir_all(dir).map_err(bad_output(dir))?;
     check_output_file(&dir.join("plot"))
 }
 
@@ -87,19 +95,19 @@ pub fn replace_dir<T>(dir: &Path, build: impl FnOnce(&Path) -> Result<T>) -> Res
         });
     }
     if let Some(parent) = dir.parent().filter(|p| !p.as_os_str().is_empty()) {
-        create_dir(parent)?;
+        std::fs::create_dir_all(parent).map_err(bad_output(parent))?;
     }
     if dir.exists() && !dir.is_dir() {
-        return Err(io(dir)(std::io::Error::new(
+        return Err(bad_output(dir)(std::io::Error::new(
             std::io::ErrorKind::NotADirectory,
             "exists and is not a directory; give a directory",
         )));
     }
     let tmp = sibling(dir, "tmp");
     if tmp.exists() {
-        std::fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
+        std::fs::remove_dir_all(&tmp).map_err(bad_output(&tmp))?;
     }
-    create_dir(&tmp)?;
+    std::fs::create_dir_all(&tmp).map_err(bad_output(&tmp))?;
     let value = match build(&tmp) {
         Ok(v) => v,
         Err(e) => {

@@ -301,7 +301,7 @@ fn bad_output_paths_fail_before_the_solve() {
             String::from_utf8_lossy(&out.stdout),
             String::from_utf8_lossy(&out.stderr),
         );
-        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
         // Nothing solved: no summary line, and the error names the path.
         assert!(stdout.is_empty(), "{args:?} solved first: {stdout}");
         assert!(stderr.contains(dir.to_str().unwrap()), "{args:?}: {stderr}");
