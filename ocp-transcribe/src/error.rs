@@ -101,6 +101,14 @@ pub enum TranscribeError {
         /// The fixed parameters.
         fixed: Vec<String>,
     },
+    /// A fixed parameter set to NaN or infinity.
+    #[error("the fixed parameter `{name}` cannot be {value}: give a finite value")]
+    NotFiniteParameter {
+        /// The parameter.
+        name: String,
+        /// The value given.
+        value: f64,
+    },
     /// The transcription would need more memory than [`crate::SolverOptions::max_memory`].
     #[error(
         "{method} with {knots} knots and {check_points} check points needs about {} (estimated \

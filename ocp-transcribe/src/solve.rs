@@ -112,6 +112,10 @@ impl PreparedSolve {
     pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), TranscribeError> {
         let model = self.compiled.model.to_mut();
         match model.fixed_parameters.iter_mut().find(|q| q.name == name) {
+            Some(_) if !value.is_finite() => Err(TranscribeError::NotFiniteParameter {
+                name: name.to_string(),
+                value,
+            }),
             Some(q) => {
                 q.value = value;
                 Ok(())
@@ -128,8 +132,8 @@ impl PreparedSolve {
         }
     }
 
-    /// Solves at the current fixed parameters, warm-started from the previous solve's
-    /// solution.
+    /// Solves at the current fixed parameters, warm-started from the last successful solve's
+    /// solution (a failed solve's iterate is no better a start than the earlier optimum).
     pub fn solve(&mut self) -> Result<OcpSolution, TranscribeError> {
         let started = Instant::now();
         let setup = std::mem::take(&mut self.setup);
@@ -144,7 +148,9 @@ impl PreparedSolve {
             started,
         )?;
         sol.timings.total_s += setup.total_s;
-        self.previous = Some(sol.clone());
+        if sol.status.is_success() {
+            self.previous = Some(sol.clone());
+        }
         Ok(sol)
     }
 }

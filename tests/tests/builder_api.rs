@@ -94,6 +94,10 @@ fn unknown_or_optimised_parameters_cannot_be_set() {
         let msg = e.to_string();
         assert!(msg.contains(name) && msg.contains("speed"), "{msg}");
     }
+    for bad in [f64::NAN, f64::INFINITY] {
+        let msg = car.set_parameter("speed", bad).unwrap_err().to_string();
+        assert!(msg.contains("`speed`") && msg.contains("finite"), "{msg}");
+    }
 }
 
 #[test]
