@@ -33,9 +33,11 @@ const BYTES_PER_SCATTER: u128 = 24;
 const FALLBACK_LIMIT: u64 = 4 << 30;
 
 /// The default of [`SolverOptions::max_memory`]: half the machine's memory (`MemTotal` of
-/// `/proc/meminfo` on Linux), else 4 GiB.
+/// `/proc/meminfo` on Linux), else 4 GiB. Read once per process: every
+/// `SolverOptions::default()` asks for it.
 pub fn default_max_memory() -> u64 {
-    machine_memory().map_or(FALLBACK_LIMIT, |m| m / 2)
+    static LIMIT: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+    *LIMIT.get_or_init(|| machine_memory().map_or(FALLBACK_LIMIT, |m| m / 2))
 }
 
 /// `MemTotal` of `/proc/meminfo`, in bytes.
