@@ -69,6 +69,7 @@ pub mod ampl;
 pub mod error;
 mod ipm;
 pub mod linalg;
+pub mod memory;
 pub mod options;
 pub mod problem;
 pub mod result;

@@ -243,3 +243,31 @@ fn output_paths_are_checked_before_the_solve_and_write_failures_have_their_own_c
         .collect();
     assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
 }
+
+#[test]
+fn a_file_above_the_memory_limit_is_refused_with_the_option_that_raises_it() {
+    let out = ocp_nlp()
+        .arg(fixture("rosen_chain.nl"))
+        .arg("max_memory=64K")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("above the memory limit of 64.0 KiB") && err.contains("max_memory="),
+        "{err}"
+    );
+    let out = ocp_nlp()
+        .arg(fixture("rosen_chain.nl"))
+        .arg("max_memory=lots")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("expected a size in bytes"));
+    let out = ocp_nlp()
+        .arg(fixture("rosen_chain.nl"))
+        .arg("max_memory=1G")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+}

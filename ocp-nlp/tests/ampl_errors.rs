@@ -181,6 +181,7 @@ fn unsupported_constructs_are_named() {
     );
     let relaxed = ReadOptions {
         relax_integrality: true,
+        ..ReadOptions::default()
     };
     assert!(read_nl(ints.as_bytes(), &relaxed).is_ok());
     // Non-differentiable and logical operators in expressions, at their offsets.

@@ -1,12 +1,23 @@
 //! Fuzz-style property test: mutated fixture files (byte changes, insertions, deletions,
 //! truncations) never panic the reader; what reads successfully also compiles and evaluates
-//! without panicking, and every error's offset lies inside the file.
+//! without panicking, every error's offset lies inside the file, and reading never holds more
+//! memory than the reader's limit.
 
 use std::path::PathBuf;
 
 use ocp_ad::Function;
 use ocp_nlp::ampl::{read_nl, ReadOptions};
 use proptest::prelude::*;
+
+#[path = "common/alloc.rs"]
+mod alloc;
+
+#[global_allocator]
+static COUNTING: alloc::Counting = alloc::Counting;
+
+/// The reader's memory limit in these tests: a mutated header may declare millions of
+/// variables in a file of a few kilobytes; the reader must refuse it, not allocate it.
+const LIMIT: u64 = 16 << 20;
 
 fn fixture(name: &str) -> Vec<u8> {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -59,7 +70,16 @@ fn apply(mut data: Vec<u8>, muts: &[Mutation]) -> Vec<u8> {
 }
 
 fn exercise(data: &[u8]) {
-    match read_nl(data, &ReadOptions::default()) {
+    let opts = ReadOptions {
+        max_memory: LIMIT,
+        ..ReadOptions::default()
+    };
+    let (read, peak) = alloc::peak_during(|| read_nl(data, &opts));
+    assert!(
+        peak as u64 <= LIMIT,
+        "reading held {peak} bytes, above the limit of {LIMIT}"
+    );
+    match read {
         Ok(m) => {
             let mut outs: Vec<_> = m.objectives.iter().map(|o| o.expr.clone()).collect();
             outs.extend(m.constraints.iter().cloned());

@@ -29,24 +29,9 @@ const BYTES_PER_ROW_ENTRY: u128 = 16;
 const SOLVER_FACTOR: u128 = 3;
 /// Bytes per Hessian scatter entry of a check point (`(a, b, index)`).
 const BYTES_PER_SCATTER: u128 = 24;
-/// The limit when the machine's memory is unknown: 4 GiB.
-const FALLBACK_LIMIT: u64 = 4 << 30;
-
-/// The default of [`SolverOptions::max_memory`]: half the machine's memory (`MemTotal` of
-/// `/proc/meminfo` on Linux), else 4 GiB. Read once per process: every
-/// `SolverOptions::default()` asks for it.
-pub fn default_max_memory() -> u64 {
-    static LIMIT: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
-    *LIMIT.get_or_init(|| machine_memory().map_or(FALLBACK_LIMIT, |m| m / 2))
-}
-
-/// `MemTotal` of `/proc/meminfo`, in bytes.
-fn machine_memory() -> Option<u64> {
-    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = info.lines().find(|l| l.starts_with("MemTotal:"))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    kib.checked_mul(1024)
-}
+/// The default of [`SolverOptions::max_memory`]: half the machine's memory, else 4 GiB (the
+/// one default of every memory limit in the workspace).
+pub use ocp_nlp::memory::{default_max_memory, human_bytes};
 
 /// The estimated peak of the transcription buffers of `model` with `tr` and `check_points`
 /// check points, in bytes (saturating: never overflows).
@@ -132,45 +117,12 @@ pub(crate) fn try_zeros(n: usize, what: &'static str) -> Result<Vec<f64>, Transc
     Ok(v)
 }
 
-/// Bytes as `1.5 GiB`, `20 MiB`, `512 B`.
-pub fn human_bytes(bytes: u64) -> String {
-    const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
-    let mut v = bytes as f64;
-    let mut u = 0;
-    while v >= 1024.0 && u + 1 < UNITS.len() {
-        v /= 1024.0;
-        u += 1;
-    }
-    if u == 0 {
-        format!("{bytes} B")
-    } else {
-        format!("{v:.1} {}", UNITS[u])
-    }
-}
-
 /// Parses a size: a number of bytes with an optional suffix `K`, `M`, `G`, `T` (powers of
 /// 1024; `KB`, `KiB`, ... too), e.g. `2G`, `500M`, `1.5G`, `1048576`.
 pub fn parse_bytes(s: &str) -> Result<u64, OptionsError> {
-    let bad = || OptionsError::Size {
+    ocp_nlp::memory::parse_bytes(s).ok_or_else(|| OptionsError::Size {
         value: s.to_string(),
-    };
-    let t = s.trim();
-    let split = t.find(|c: char| c.is_ascii_alphabetic()).unwrap_or(t.len());
-    let (number, unit) = t.split_at(split);
-    let factor: f64 = match unit.to_ascii_uppercase().as_str() {
-        "" | "B" => 1.0,
-        "K" | "KB" | "KIB" => 1024.0,
-        "M" | "MB" | "MIB" => 1024.0 * 1024.0,
-        "G" | "GB" | "GIB" => 1024.0 * 1024.0 * 1024.0,
-        "T" | "TB" | "TIB" => 1024.0 * 1024.0 * 1024.0 * 1024.0,
-        _ => return Err(bad()),
-    };
-    let x: f64 = number.trim().parse().map_err(|_| bad())?;
-    let bytes = x * factor;
-    if !(bytes.is_finite() && bytes >= 1.0 && bytes < u64::MAX as f64) {
-        return Err(bad());
-    }
-    Ok(bytes as u64)
+    })
 }
 
 #[cfg(test)]

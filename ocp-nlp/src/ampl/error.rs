@@ -2,6 +2,8 @@
 
 use thiserror::Error;
 
+use crate::memory::{human_bytes, AllocError};
+
 /// An error reading an `.nl` file or writing a `.sol` file.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum NlError {
@@ -46,6 +48,28 @@ pub enum NlError {
         /// Why, and what to do instead.
         message: String,
     },
+    /// The header declares a model larger than the memory limit allows; nothing of that size
+    /// was allocated.
+    #[error(
+        "the header declares {n_vars} variables and {n_cons} constraints, estimated to need {} \
+         to read, above the memory limit of {}; raise the limit (max_memory=SIZE) if the \
+         machine has the memory",
+        human_bytes(*estimate),
+        human_bytes(*limit)
+    )]
+    TooLarge {
+        /// Variables declared.
+        n_vars: usize,
+        /// Constraints declared.
+        n_cons: usize,
+        /// The estimate, in bytes.
+        estimate: u64,
+        /// The limit, in bytes.
+        limit: u64,
+    },
+    /// A buffer of the model could not be allocated.
+    #[error(transparent)]
+    OutOfMemory(#[from] AllocError),
     /// The model read fine but cannot be turned into an NLP.
     #[error("building the NLP: {message}")]
     Model {
@@ -65,7 +89,10 @@ impl NlError {
     /// The byte offset the error refers to, if any.
     pub fn offset(&self) -> Option<usize> {
         match self {
-            NlError::Io { .. } | NlError::Model { .. } => None,
+            NlError::Io { .. }
+            | NlError::Model { .. }
+            | NlError::TooLarge { .. }
+            | NlError::OutOfMemory(_) => None,
             NlError::Syntax { offset, .. }
             | NlError::Unsupported { offset, .. }
             | NlError::Truncated { offset, .. } => Some(*offset),

@@ -48,7 +48,7 @@ pub use error::NlError;
 pub use header::NlHeader;
 pub use lexer::Encoding;
 pub use model::{NlModel, NlObjective, ObjectiveSense};
-pub use reader::{read_nl, ReadOptions};
+pub use reader::{estimate_read_bytes, read_nl, ReadOptions};
 pub use sol::{solve_result_num, write_sol, SolFile};
 
 /// Reads an `.nl` file from disk.

@@ -6,13 +6,53 @@ use super::error::NlError;
 use super::header::{read_header, NlHeader};
 use super::lexer::{Ctx, Lexer};
 use super::model::{NlModel, NlObjective, ObjectiveSense};
+use crate::memory::{default_max_memory, try_filled, try_with_capacity};
 
 /// Choices of the reader.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct ReadOptions {
     /// Read integer and binary variables as continuous ones (their bounds are kept) instead of
     /// refusing the file.
     pub relax_integrality: bool,
+    /// Refuse a file whose model is estimated ([`estimate_read_bytes`]) to need more bytes
+    /// than this, before allocating it. Default: [`default_max_memory`].
+    pub max_memory: u64,
+}
+
+impl Default for ReadOptions {
+    fn default() -> Self {
+        ReadOptions {
+            relax_integrality: false,
+            max_memory: default_max_memory(),
+        }
+    }
+}
+
+/// Bytes per variable of the model: its symbol in the expression graph, its name, bounds,
+/// start, and its column count.
+const BYTES_PER_VARIABLE: u128 = 160;
+/// Bytes per constraint or objective: bounds, dual start, its expression slots and the
+/// vector of its linear part.
+const BYTES_PER_ROW: u128 = 160;
+/// Bytes per linear nonzero (`J` and `G` entries, each `(index, coefficient)` and the
+/// expression node it becomes).
+const BYTES_PER_LINEAR: u128 = 96;
+/// Bytes of expression graph per byte of the file: a node is at least two bytes of text
+/// (an opcode and a line end) and costs a few dozen bytes in the graph.
+const BYTES_PER_FILE_BYTE: u128 = 32;
+
+/// The peak memory [`read_nl`] is estimated to need for a file of `len` bytes with header
+/// `h`, in bytes: the model's per-variable, per-row and per-nonzero buffers and its
+/// expression graph. Measured peaks of real files are below it (see the reader's tests).
+pub fn estimate_read_bytes(h: &NlHeader, len: usize) -> u128 {
+    let rows = (h.n_cons as u128).saturating_add(h.n_objs as u128);
+    let nonzeros = (h.nzc as u128).saturating_add(h.nzo as u128);
+    (h.n_vars as u128)
+        .saturating_add(h.n_defined() as u128)
+        .saturating_mul(BYTES_PER_VARIABLE)
+        .saturating_add(rows.saturating_mul(BYTES_PER_ROW))
+        .saturating_add(nonzeros.saturating_mul(BYTES_PER_LINEAR))
+        .saturating_add((len as u128).saturating_mul(BYTES_PER_FILE_BYTE))
 }
 
 type Res<T> = Result<T, NlError>;
@@ -438,17 +478,18 @@ pub fn read_nl(data: &[u8], opts: &ReadOptions) -> Result<NlModel, NlError> {
         check_complete_text(data)?;
     }
     check_counts(&h, data.len(), lx.is_binary())?;
-    let x: Vec<Expr> = (0..h.n_vars)
-        .map(|i| Expr::symbol(&format!("x{i}")))
-        .collect();
+    check_memory(&h, data.len(), opts)?;
+    let mut x = try_with_capacity(h.n_vars, "the variables")?;
+    x.extend((0..h.n_vars).map(|i| Expr::symbol(&format!("x{i}"))));
+    let defined = try_filled(h.n_defined(), None, "the defined variables")?;
+    let mut seg = Segments::new(&h)?;
     let mut p = Parser {
         lx,
-        defined: vec![None; h.n_defined()],
+        defined,
         h,
         x,
         depth: 0,
     };
-    let mut seg = Segments::new(&p.h);
     while !p.lx.at_end() {
         p.segment(&mut seg)?;
     }
@@ -528,6 +569,20 @@ fn check_counts(h: &NlHeader, len: usize, binary: bool) -> Result<(), NlError> {
     Ok(())
 }
 
+/// Refuses a file whose model would need more than `opts.max_memory`.
+fn check_memory(h: &NlHeader, len: usize, opts: &ReadOptions) -> Result<(), NlError> {
+    let estimate = estimate_read_bytes(h, len);
+    if estimate <= u128::from(opts.max_memory) {
+        return Ok(());
+    }
+    Err(NlError::TooLarge {
+        n_vars: h.n_vars,
+        n_cons: h.n_cons,
+        estimate: u64::try_from(estimate).unwrap_or(u64::MAX),
+        limit: opts.max_memory,
+    })
+}
+
 /// What the segments have given so far.
 struct Segments {
     model: NlModel,
@@ -541,17 +596,17 @@ struct Segments {
 }
 
 impl Segments {
-    fn new(h: &NlHeader) -> Self {
+    fn new(h: &NlHeader) -> Result<Self, NlError> {
         let (n, m) = (h.n_vars, h.n_cons);
         let inf = f64::INFINITY;
-        Segments {
+        Ok(Segments {
             model: NlModel {
-                x_lower: vec![-inf; n],
-                x_upper: vec![inf; n],
-                g_lower: vec![-inf; m],
-                g_upper: vec![inf; m],
-                x0: vec![0.0; n],
-                lambda0: vec![0.0; m],
+                x_lower: try_filled(n, -inf, "the variable bounds")?,
+                x_upper: try_filled(n, inf, "the variable bounds")?,
+                g_lower: try_filled(m, -inf, "the constraint bounds")?,
+                g_upper: try_filled(m, inf, "the constraint bounds")?,
+                x0: try_filled(n, 0.0, "the starting point")?,
+                lambda0: try_filled(m, 0.0, "the dual starting point")?,
                 duals_given: false,
                 objectives: Vec::new(),
                 constraints: Vec::new(),
@@ -559,14 +614,14 @@ impl Segments {
                 x: Vec::new(),
                 header: NlHeader::default(),
             },
-            con_nl: vec![None; m],
-            con_lin: vec![Vec::new(); m],
-            obj_nl: vec![None; h.n_objs],
-            obj_lin: vec![Vec::new(); h.n_objs],
+            con_nl: try_filled(m, None, "the constraints")?,
+            con_lin: try_filled(m, Vec::new(), "the constraints' linear parts")?,
+            obj_nl: try_filled(h.n_objs, None, "the objectives")?,
+            obj_lin: try_filled(h.n_objs, Vec::new(), "the objectives' linear parts")?,
             col_counts: None,
             seen_b: false,
             seen_r: false,
-        }
+        })
     }
 
     /// Checks the segments against each other and the header (`end`: the file length, the

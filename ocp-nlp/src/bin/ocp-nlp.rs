@@ -10,9 +10,10 @@
 //! the executable), then from the command line. Keys are the fields of `ocp_nlp::Options`
 //! (`tol`, `max_iter`, `print_level`, `mu_strategy`, ...), the AMPL-style aliases `outlev`
 //! (print_level), `maxit` (max_iter), `max_cpu_time` (max_wall_time), and the driver's own
-//! `objno` (1-based objective, 0 for none), `relax_integrality` (yes/no) and `solver` or
-//! `algorithm` (ipm/sqp; Pyomo does not pass an option named `solver`, so use `algorithm`
-//! there).
+//! `objno` (1-based objective, 0 for none), `relax_integrality` (yes/no), `max_memory` (a
+//! size such as `2G` or `500M`: a file whose model is estimated to need more to read is refused
+//! before it is allocated; default half the machine's memory) and `solver` or `algorithm`
+//! (ipm/sqp; Pyomo does not pass an option named `solver`, so use `algorithm` there).
 //!
 //! Outputs are written whole or not at all (a temporary file beside the target, renamed into
 //! place). With `-AMPL`, a `STUB.sol` left by an earlier run is removed before the file is
@@ -62,6 +63,8 @@ enum CliError {
     BadObjno(String),
     #[error("unknown option `{key}`; known options: {known}")]
     UnknownOption { key: String, known: String },
+    #[error("option {key}={value}: expected a size in bytes, e.g. 2G, 500M or 1048576")]
+    NotASize { key: String, value: String },
     #[error("option {key}={value}: expected a number")]
     NotANumber { key: String, value: String },
     #[error("invalid option value: {0}")]
@@ -159,6 +162,13 @@ fn apply_options(words: &[String], inv: &mut Invocation) -> Result<(), CliError>
                 )
             }
             "relax_integrality" => inv.read.relax_integrality = parse_bool(key, value)?,
+            "max_memory" => {
+                inv.read.max_memory =
+                    ocp_nlp::memory::parse_bytes(value).ok_or_else(|| CliError::NotASize {
+                        key: key.to_string(),
+                        value: value.to_string(),
+                    })?
+            }
             "solver" | "algorithm" => {
                 fields.insert("algorithm".into(), serde_json::to_value(algorithm(value)?)?);
             }
@@ -173,7 +183,14 @@ fn apply_options(words: &[String], inv: &mut Invocation) -> Result<(), CliError>
 fn set_field(fields: &mut Map<String, Value>, key: &str, value: &str) -> Result<(), CliError> {
     let old = fields.get(key).ok_or_else(|| {
         let mut known: Vec<&str> = fields.keys().map(String::as_str).collect();
-        known.extend(["objno", "relax_integrality", "solver", "outlev", "maxit"]);
+        known.extend([
+            "objno",
+            "relax_integrality",
+            "max_memory",
+            "solver",
+            "outlev",
+            "maxit",
+        ]);
         CliError::UnknownOption {
             key: key.into(),
             known: known.join(" "),
