@@ -1,30 +1,23 @@
-//! Mutated problem files: the loader never panics or overflows the stack, and every file it
-//! accepts builds into a model whose numbers are sound.
+//! Mutated problem files: the loader never panics or overflows the stack, never holds more
+//! than a bounded amount of memory, and every file it accepts builds into a model whose
+//! numbers are sound.
 //!
 //! CI runs a short series; a longer one is
 //! `OCP_FUZZ_CASES=20000 cargo test --release -p ocp-core --test fuzz`.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use ocp_test_support::{alloc, Lcg};
 use std::path::Path;
 
 use ocp_core::{load_str, Bounds, Model, Time};
 
-/// A small deterministic generator (64-bit LCG): the same cases on every run.
-struct Lcg(u64);
+/// The most a load of one mutated file may hold: the files are a few kilobytes, and
+/// nothing in them may make the loader allocate without bound.
+const LIMIT: usize = 16 << 20;
 
-impl Lcg {
-    fn next(&mut self) -> u64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        self.0 >> 33
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
+#[global_allocator]
+static COUNTING: alloc::Counting = alloc::Counting;
 
 /// Fragments that probe the grammar's edges.
 const FRAGMENTS: &[&str] = &[
@@ -162,16 +155,23 @@ fn mutated_problem_files_never_panic_and_accepted_ones_are_sound() {
     seeds.sort();
     assert!(seeds.len() >= 6);
     let mut rng = Lcg(0x0c0ffee);
-    let (mut accepted, mut rejected) = (0, 0);
+    let (mut accepted, mut rejected, mut largest) = (0, 0, 0);
     for case in 0..cases {
         let (name, seed) = &seeds[case % seeds.len()];
         let mut text = seed.clone();
         for _ in 0..1 + rng.below(4) {
             text = mutate(&text, &mut rng);
         }
-        let outcome = catch_unwind(AssertUnwindSafe(|| {
-            load_str(&text, name).map(|f| f.ocp.build())
-        }));
+        let (outcome, peak) = alloc::peak_during(|| {
+            catch_unwind(AssertUnwindSafe(|| {
+                load_str(&text, name).map(|f| f.ocp.build())
+            }))
+        });
+        assert!(
+            peak <= LIMIT,
+            "case {case}: loading held {peak} bytes\n{text}"
+        );
+        largest = largest.max(peak);
         match outcome {
             Err(_) => panic!("case {case}: the loader panicked on\n{text}"),
             Ok(Ok(Ok(model))) => {
@@ -189,7 +189,9 @@ fn mutated_problem_files_never_panic_and_accepted_ones_are_sound() {
             }
         }
     }
-    eprintln!("{cases} cases: {accepted} accepted, {rejected} rejected");
+    eprintln!(
+        "{cases} cases: {accepted} accepted, {rejected} rejected; the largest load held {largest} bytes"
+    );
     // Both outcomes occur: the mutations are neither all harmless nor all fatal.
     assert!(
         accepted > cases / 20 && rejected > cases / 20,

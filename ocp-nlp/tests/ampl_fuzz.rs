@@ -9,8 +9,7 @@ use ocp_ad::Function;
 use ocp_nlp::ampl::{read_nl, ReadOptions};
 use proptest::prelude::*;
 
-#[path = "common/alloc.rs"]
-mod alloc;
+use ocp_test_support::alloc;
 
 #[global_allocator]
 static COUNTING: alloc::Counting = alloc::Counting;

@@ -4,8 +4,7 @@
 
 use ocp_nlp::ampl::{estimate_read_bytes, read_nl, NlError, ReadOptions};
 
-#[path = "common/alloc.rs"]
-mod alloc;
+use ocp_test_support::alloc;
 
 #[global_allocator]
 static COUNTING: alloc::Counting = alloc::Counting;

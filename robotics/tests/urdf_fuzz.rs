@@ -1,27 +1,24 @@
-//! Mutated URDFs: the loader never panics or overflows the stack, and every robot it accepts
-//! has finite dynamics (mass matrix and gravity torques at rest).
+//! Mutated URDFs: the loader never panics or overflows the stack, never holds more than a
+//! bounded amount of memory, and every robot it accepts has finite dynamics (mass matrix and
+//! gravity torques at rest).
 //!
 //! CI runs a short series; a longer one is
 //! `OCP_FUZZ_CASES=20000 cargo test --release -p robotics --test urdf_fuzz`.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use ocp_test_support::{alloc, Lcg};
+
 use robotics::dynamics::{gravity_torques, mass_matrix};
 use robotics::model::Chain;
 use robotics::models::M16IB20_URDF;
 
-/// A small deterministic generator (64-bit LCG): the same cases on every run.
-struct Lcg(u64);
+/// The most a load of one mutated file may hold: the files are a few kilobytes, and
+/// nothing in them may make the loader allocate without bound.
+const LIMIT: usize = 16 << 20;
 
-impl Lcg {
-    fn below(&mut self, n: usize) -> usize {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        ((self.0 >> 33) % n.max(1) as u64) as usize
-    }
-}
+#[global_allocator]
+static COUNTING: alloc::Counting = alloc::Counting;
 
 /// Fragments that probe the loader: bad numbers, broken and nested markup, renamed links.
 const FRAGMENTS: &[&str] = &[
@@ -71,18 +68,25 @@ fn mutated_urdfs_never_panic_and_accepted_robots_have_finite_dynamics() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(600);
     let mut rng = Lcg(0x5eed_0bad);
-    let (mut accepted, mut rejected) = (0, 0);
+    let (mut accepted, mut rejected, mut largest) = (0, 0, 0);
     for case in 0..cases {
         let mut text = M16IB20_URDF.to_string();
         for _ in 0..1 + rng.below(3) {
             text = mutate(&text, &mut rng);
         }
-        let outcome = catch_unwind(AssertUnwindSafe(|| {
-            Chain::from_urdf_str(&text, "tool0").map(|chain| {
-                let q = vec![0.0; chain.dof()];
-                (mass_matrix(&chain, &q), gravity_torques(&chain, &q))
-            })
-        }));
+        let (outcome, peak) = alloc::peak_during(|| {
+            catch_unwind(AssertUnwindSafe(|| {
+                Chain::from_urdf_str(&text, "tool0").map(|chain| {
+                    let q = vec![0.0; chain.dof()];
+                    (mass_matrix(&chain, &q), gravity_torques(&chain, &q))
+                })
+            }))
+        });
+        assert!(
+            peak <= LIMIT,
+            "case {case}: loading held {peak} bytes\n{text}"
+        );
+        largest = largest.max(peak);
         match outcome {
             Err(_) => panic!("case {case}: the loader panicked on\n{text}"),
             Ok(Ok((m, g))) => {
@@ -100,7 +104,9 @@ fn mutated_urdfs_never_panic_and_accepted_robots_have_finite_dynamics() {
             }
         }
     }
-    eprintln!("{cases} cases: {accepted} accepted, {rejected} rejected");
+    eprintln!(
+        "{cases} cases: {accepted} accepted, {rejected} rejected; the largest load held {largest} bytes"
+    );
     assert!(
         accepted > cases / 20 && rejected > cases / 20,
         "{accepted} / {rejected}"

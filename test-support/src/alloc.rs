@@ -1,6 +1,11 @@
 //! A global allocator that counts the bytes the current thread holds and their peak, so a
 //! test can assert how much a call allocated (tests run on parallel threads; each counts its
-//! own).
+//! own). A test binary installs it with
+//!
+//! ```ignore
+//! #[global_allocator]
+//! static COUNTING: ocp_test_support::alloc::Counting = ocp_test_support::alloc::Counting;
+//! ```
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
