@@ -161,9 +161,31 @@ pub fn check_outputs(command: &Command) -> Result<()> {
     plot.as_deref().map_or(Ok(()), check_output_dir)
 }
 
-/// Runs one subcommand, its output paths checked first ([`check_outputs`]).
+/// The plot directory of `command`, if it names one that does not exist yet.
+fn new_plot_dir(command: &Command) -> Option<PathBuf> {
+    match command {
+        Command::Wafer { plot, .. }
+        | Command::Sixaxis { plot, .. }
+        | Command::Poses { plot, .. }
+        | Command::Itee { plot, .. } => plot.clone().filter(|p| !p.exists()),
+        _ => None,
+    }
+}
+
+/// Runs one subcommand, its output paths checked first ([`check_outputs`]). A plot directory
+/// the run created is removed again when the run fails before writing into it.
 pub fn run(command: Command) -> Result<()> {
-    check_outputs(&command)?;
+    let created = new_plot_dir(&command);
+    let result = check_outputs(&command).and_then(|()| run_checked(command));
+    if let (Err(_), Some(dir)) = (&result, created) {
+        // Only an empty directory is removed: a plot already written stays.
+        let _ = std::fs::remove_dir(dir);
+    }
+    result
+}
+
+/// Runs one subcommand whose outputs were checked.
+fn run_checked(command: Command) -> Result<()> {
     match command {
         Command::Wafer {
             case,

@@ -84,8 +84,10 @@ pub fn check_output(path: Option<&Path>) -> Result<()> {
 /// the new files in the hidden `.DIR.tmp-PID`, removed on failure), a finished one leaves only
 /// the new files.
 ///
-/// A kill during the swap itself (two renames) can leave the old report as `.DIR.old-PID`.
-/// `dir` must end in a name (not `.`, `..` or `/`).
+/// What a killed run left beside `dir` is cleared first ([`recover_leftovers`]): a kill during
+/// the swap itself (between its two renames) leaves the old report as `.DIR.old-PID` and no
+/// `DIR`, and the next run puts it back before building. `dir` must end in a name (not `.`,
+/// `..` or `/`).
 pub fn replace_dir<T>(dir: &Path, build: impl FnOnce(&Path) -> Result<T>) -> Result<T> {
     if dir.file_name().is_none() {
         return Err(ThesisError::InvalidArgument {
@@ -103,6 +105,7 @@ pub fn replace_dir<T>(dir: &Path, build: impl FnOnce(&Path) -> Result<T>) -> Res
             "exists and is not a directory; give a directory",
         )));
     }
+    recover_leftovers(dir)?;
     let tmp = sibling(dir, "tmp");
     if tmp.exists() {
         std::fs::remove_dir_all(&tmp).map_err(bad_output(&tmp))?;
@@ -131,6 +134,60 @@ pub fn replace_dir<T>(dir: &Path, build: impl FnOnce(&Path) -> Result<T>) -> Res
         std::fs::remove_dir_all(&old).map_err(io(&old))?;
     }
     Ok(value)
+}
+
+/// Clears what killed runs of [`replace_dir`] left beside `dir`: an old report
+/// `.DIR.old-PID` goes back to `DIR` when `DIR` is missing (the run was killed between the
+/// swap's two renames) and is removed otherwise; a half-built `.DIR.tmp-PID` is removed.
+/// Leftovers of a process still running (a parallel run into the same directory) are left
+/// alone; where process ids cannot be checked (no `/proc`), nothing is touched.
+pub fn recover_leftovers(dir: &Path) -> Result<()> {
+    let (Some(name), Some(parent)) = (dir.file_name(), dir.parent()) else {
+        return Ok(());
+    };
+    let parent = if parent.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        parent
+    };
+    let proc = Path::new("/proc");
+    if !proc.is_dir() || !parent.is_dir() {
+        return Ok(());
+    }
+    let name = name.to_string_lossy();
+    let mut olds = Vec::new();
+    for entry in std::fs::read_dir(parent).map_err(bad_output(parent))? {
+        let path = entry.map_err(bad_output(parent))?.path();
+        let file = path.file_name().unwrap_or_default().to_string_lossy();
+        let Some(rest) = file.strip_prefix(&format!(".{name}.")) else {
+            continue;
+        };
+        let Some((tag, pid)) = rest.split_once('-') else {
+            continue;
+        };
+        let Ok(pid) = pid.parse::<u32>() else {
+            continue;
+        };
+        if pid == std::process::id() || proc.join(pid.to_string()).exists() {
+            continue;
+        }
+        match tag {
+            "old" => olds.push(path),
+            "tmp" => std::fs::remove_dir_all(&path).map_err(bad_output(&path))?,
+            _ => {}
+        }
+    }
+    // The newest old report is the last good one.
+    olds.sort_by_key(|p| std::fs::metadata(p).and_then(|m| m.modified()).ok());
+    if !dir.exists() {
+        if let Some(last) = olds.pop() {
+            std::fs::rename(&last, dir).map_err(bad_output(dir))?;
+        }
+    }
+    for old in olds {
+        std::fs::remove_dir_all(&old).map_err(bad_output(&old))?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -179,6 +236,35 @@ mod tests {
             "new"
         );
         assert_eq!(names(&root), ["report"], "no temporary directory left");
+        std::fs::remove_dir_all(&root).unwrap();
+    }
+
+    #[test]
+    fn a_report_left_aside_by_a_killed_swap_is_put_back() {
+        let root = scratch("recover");
+        let out = root.join("report");
+        // A run killed between the swap's renames: the old report aside, no `report`, and a
+        // half-built directory of another dead run. Process id 4294967295 does not exist.
+        let aside = root.join(".report.old-4294967295");
+        create_dir(&aside).unwrap();
+        write_text(&aside.join("index.md"), "last good").unwrap();
+        create_dir(&root.join(".report.tmp-4294967295")).unwrap();
+        let failed: Result<()> =
+            replace_dir(&out, |_| Err(ThesisError::MissingTrajectory("x".into())));
+        assert!(failed.is_err());
+        assert_eq!(
+            names(&root),
+            ["report"],
+            "the old report is back, nothing else"
+        );
+        assert_eq!(
+            std::fs::read_to_string(out.join("index.md")).unwrap(),
+            "last good"
+        );
+        // With `report` present, an old report left aside is just removed.
+        create_dir(&aside).unwrap();
+        replace_dir(&out, |tmp| write_text(&tmp.join("index.md"), "new")).unwrap();
+        assert_eq!(names(&root), ["report"]);
         std::fs::remove_dir_all(&root).unwrap();
     }
 

@@ -316,3 +316,18 @@ fn bad_output_paths_fail_before_the_solve() {
     assert_eq!(left, [std::ffi::OsString::from("a_file")]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_failed_run_leaves_no_empty_plot_directory() {
+    let dir = std::env::temp_dir().join(format!("thesis_failed_plots_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = Command::new(env!("CARGO_BIN_EXE_thesis"))
+        .args(["sixaxis", "--no-refine", "--init", "no-such-init", "--plot"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_ne!(out.status.code(), Some(0));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("no-such-init"), "{stderr}");
+    assert!(!dir.exists(), "an empty plot directory was left behind");
+}
