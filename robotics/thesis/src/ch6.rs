@@ -15,10 +15,8 @@ use robotics::shaping::{
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
-use crate::files::{create_dir, write_text};
 use crate::motion::joint_motion;
 use crate::sixaxis::max6;
-use crate::svg::{line_plot, Series};
 
 /// A shaper with its dense in-band residual.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -673,82 +671,10 @@ pub fn itee_methods_text(r: &IteeReport) -> String {
     s
 }
 
-/// A figure: file name, title, unit, series, knot times to mark.
-type Figure<'a> = (&'a str, &'a str, &'a str, Vec<Series>, &'a [f64]);
-
-/// The analogues of Figs. 6.5-6.10; returns the file names.
+/// The Figs. 6.4-6.10 analogues (see [`crate::figures::shaping::itee_figures`]); returns
+/// the file names.
 pub fn itee_plots(run: &IteeRun, dir: &Path) -> Result<Vec<String>> {
-    create_dir(dir)?;
-    let mut files = Vec::new();
-    let by = |name: &str| run.runs.iter().find(|r| r.name == name);
-    let sim_series = |names: &[&str], f: &dyn Fn(&SimResult) -> &Vec<f64>| {
-        names
-            .iter()
-            .filter_map(|n| by(n))
-            .map(|r| (r.name.clone(), r.sim.t.clone(), f(&r.sim).clone()))
-            .collect::<Vec<_>>()
-    };
-    let all: Vec<&str> = run.runs.iter().map(|r| r.name.as_str()).collect();
-    let knots = &run.sol.times;
-    let figs: [Figure; 4] = [
-        (
-            "itee_tcp_acceleration.svg",
-            "Fig. 6.5: TCP acceleration along the motion (tool X), reference and optimised",
-            "m/s²",
-            sim_series(&["reference", "ITEE-optimal", "robust ITEE"], &|s| &s.x1dd),
-            knots,
-        ),
-        (
-            "itee_x_acceleration_all.svg",
-            "Fig. 6.6: TCP acceleration (tool X) of all methods",
-            "m/s²",
-            sim_series(&all, &|s| &s.x1dd),
-            &[],
-        ),
-        (
-            "itee_deformation.svg",
-            "Fig. 6.8: simulated payload deformation r1 (2.55 Hz)",
-            "m",
-            sim_series(&all, &|s| &s.r),
-            &[],
-        ),
-        (
-            "itee_tip_acceleration.svg",
-            "Figs. 6.9-6.10: simulated tip acceleration (tool X)",
-            "m/s²",
-            sim_series(&all, &|s| &s.tip_accel),
-            &[],
-        ),
-    ];
-    for (name, title, unit, series, kn) in figs {
-        write_text(&dir.join(name), &line_plot(title, unit, &series, &[], kn))?;
-        files.push(name.to_string());
-    }
-    // Fig. 6.7: joint velocities of the in-plane joints, reference and ITEE-optimal.
-    let mut series = Vec::new();
-    for name in ["reference", "ITEE-optimal"] {
-        if let Some(r) = by(name) {
-            let n = (r.motion_time / 0.002).ceil() as usize;
-            let t: Vec<f64> = (0..=n)
-                .map(|k| k as f64 * r.motion_time / n as f64)
-                .collect();
-            for j in [1usize, 2, 4] {
-                let v = t.iter().map(|&tk| r.table.at(tk).1[j]).collect();
-                series.push((format!("{name} q{}'", j + 1), t.clone(), v));
-            }
-        }
-    }
-    let name = "itee_joint_velocity.svg";
-    write_text(
-        &dir.join(name),
-        &line_plot(
-            "Fig. 6.7: joint velocities (q1, q4, q6 stay near 0)",
-            "rad/s",
-            &series,
-            &[],
-            knots,
-        ),
-    )?;
-    files.push(name.to_string());
-    Ok(files)
+    Ok(crate::figures::names(
+        &crate::figures::shaping::itee_figures(run, dir)?,
+    ))
 }

@@ -15,6 +15,9 @@ pub enum ThesisError {
     /// Transcription or solve failed.
     #[error(transparent)]
     Transcribe(#[from] ocp_transcribe::TranscribeError),
+    /// A figure could not be drawn.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
     /// A result could not be serialised.
     #[error("serialising a result: {0}")]
     Json(#[from] serde_json::Error),

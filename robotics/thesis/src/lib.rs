@@ -18,7 +18,9 @@
 //! the solver settings every 6-axis run uses), [`table53`] (the grid of Table 5.3, in parallel),
 //! [`ch6`] (Chapters 3, 4 and 6: shapers, the ITEE problem and the robustness study),
 //! [`report`] (`thesis all`) and [`robot`] (`thesis robot`: a URDF checked and described).
-//! [`cli`] parses the command line; [`svg`] and [`files`] write the outputs; [`motion`] reads a solved model's joint motion for the library's checks.
+//! [`cli`] parses the command line; [`plot`] draws figures (plotters, SVG), [`figures`]
+//! holds the thesis figures, [`doc`] renders the report as Markdown and HTML, and [`files`]
+//! writes the outputs; [`motion`] reads a solved model's joint motion for the library's checks.
 //!
 //! The wafer robot's test case 2, raw (the thesis's 20 knots, no refinement):
 //!
@@ -32,13 +34,15 @@
 
 pub mod ch6;
 pub mod cli;
+pub mod doc;
 pub mod error;
+pub mod figures;
 pub mod files;
 pub mod motion;
+pub mod plot;
 pub mod report;
 pub mod robot;
 pub mod sixaxis;
-pub mod svg;
 pub mod table53;
 pub mod wafer;
 

@@ -2,14 +2,12 @@
 //! solver settings every 6-axis run uses, its dense safety check, the start/target pairs of
 //! Fig. 5.20, and the Figs. 5.16-5.19 analogues.
 
-use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
 use ocp_core::Model;
 use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription, Verification};
-use robotics::kinematics::link_poses;
-use robotics::models::{m16ib20, m16ib20_drives, m16ib20_spheres};
+use robotics::models::{m16ib20, m16ib20_spheres};
 use robotics::sixaxis::{
     check_dense, deg, sixaxis_middle, sixaxis_ocp, Init, SixAxisCheck, SixAxisClearance,
     SixAxisSettings,
@@ -17,9 +15,8 @@ use robotics::sixaxis::{
 use serde::Serialize;
 
 use crate::error::{Result, ThesisError};
-use crate::files::{create_dir, write_json, write_text};
+use crate::files::write_json;
 use crate::motion::joint_motion;
-use crate::svg::{line_plot, svg_open, Series};
 use crate::SolveReport;
 
 /// Dense samples of the safety check.
@@ -304,13 +301,28 @@ struct PoseResult {
     check: SixAxisCheck,
 }
 
-/// `thesis poses`: every start/target pair (the analogue of Fig. 5.20) solved verified at
-/// N + 1 = 12, μ = 0.3, from the raised-midpoint start with the naive line as fallback;
-/// prints a line each, optionally writes the JSON results and the plots.
-pub fn run_poses(json: Option<&Path>, plot: Option<&Path>) -> Result<()> {
+/// One start/target pair of [`solve_poses`]: its name, the settings it was solved with (the
+/// initialisation that succeeded) and the run.
+pub struct PoseRun {
+    /// The pair's name.
+    pub name: String,
+    /// Start and target (deg).
+    pub q0_deg: [f64; 6],
+    /// Target (deg).
+    pub qf_deg: [f64; 6],
+    /// The settings of the solve kept.
+    pub settings: SixAxisSettings,
+    /// The solve and its dense check.
+    pub run: SixAxisRun,
+}
+
+/// Every start/target pair (the analogue of Fig. 5.20) solved verified at N + 1 = 12,
+/// μ = 0.3, from the raised-midpoint start with the naive line as fallback; prints a line
+/// each.
+pub fn solve_poses() -> Result<Vec<PoseRun>> {
     let chain = m16ib20()?;
     let spheres = m16ib20_spheres();
-    let mut results = Vec::new();
+    let mut out = Vec::new();
     for (name, a, b) in POSES {
         let s = SixAxisSettings {
             q0: deg(a),
@@ -355,147 +367,73 @@ pub fn run_poses(json: Option<&Path>, plot: Option<&Path>) -> Result<()> {
             r.time_s,
             if passes(&r.check) { "pass" } else { "FAIL" }
         );
-        if let Some(dir) = plot {
-            let tag = format!("pose_{}", name.replace(' ', "_"));
-            sixaxis_plots(&si, &r.sol, dir, &tag)?;
-        }
-        results.push(PoseResult {
+        out.push(PoseRun {
             name: name.to_string(),
             q0_deg: a,
             qf_deg: b,
-            status: format!("{:?}", r.sol.status),
-            tf: r.sol.tf,
-            iterations: r.sol.iterations,
-            time_s: r.time_s,
-            passes_dense: passes(&r.check),
-            check: r.check,
+            settings: si,
+            run: r,
         });
     }
+    Ok(out)
+}
+
+/// `thesis poses`: [`solve_poses`], optionally the JSON results and the plots (the pairs'
+/// paths together, Fig. 5.20, and each pair's path and profiles).
+pub fn run_poses(json: Option<&Path>, plot: Option<&Path>) -> Result<()> {
+    let runs = solve_poses()?;
+    if let Some(dir) = plot {
+        let pairs: Vec<(String, OcpSolution)> = runs
+            .iter()
+            .map(|p| (p.name.clone(), p.run.sol.clone()))
+            .collect();
+        crate::figures::sixaxis::poses_figure(&pairs, dir)?;
+        for p in &runs {
+            let tag = format!("pose_{}", p.name.replace(' ', "_"));
+            crate::figures::sixaxis::solution_figures(
+                &p.settings,
+                &p.run.sol,
+                (Some("5.20"), "5.20"),
+                &tag,
+                dir,
+            )?;
+        }
+    }
     if let Some(p) = json {
+        let results: Vec<PoseResult> = runs
+            .into_iter()
+            .map(|p| PoseResult {
+                status: format!("{:?}", p.run.sol.status),
+                tf: p.run.sol.tf,
+                iterations: p.run.sol.iterations,
+                time_s: p.run.time_s,
+                passes_dense: passes(&p.run.check),
+                name: p.name,
+                q0_deg: p.q0_deg,
+                qf_deg: p.qf_deg,
+                check: p.run.check,
+            })
+            .collect();
         write_json(p, &results)?;
     }
     Ok(())
 }
 
-/// Figs. 5.16-5.19 analogues: the flange path with the sphere model at five instants in the
-/// x-y and x-z projections, and joint velocity and motor torque in % of the enforced limits.
+/// The Figs. 5.16-5.18 analogues of one solve (see
+/// [`crate::figures::sixaxis::solution_figures`]): the payload path in top and side views and
+/// the joint speed, motor torque and torque-rate profiles; returns the file names.
 pub fn sixaxis_plots(
     s: &SixAxisSettings,
     sol: &OcpSolution,
     dir: &Path,
     tag: &str,
 ) -> Result<Vec<String>> {
-    create_dir(dir)?;
-    let chain = m16ib20()?;
-    let drives = m16ib20_drives()?;
-    let spheres = m16ib20_spheres();
-    let n = 400;
-    let ts: Vec<f64> = (0..=n).map(|k| sol.tf * k as f64 / n as f64).collect();
-    let val =
-        |v: &str, i: usize, t: f64| sol.value(&format!("{v}{}", i + 1), t).unwrap_or(f64::NAN);
-    let mut flange = Vec::new();
-    let mut vel = vec![Vec::new(); 6];
-    let mut tau = vec![Vec::new(); 6];
-    let vmax = drives.velocity_limits();
-    let tmax = drives.torque_limits();
-    let scale = 1.0 - s.margin;
-    for &t in &ts {
-        let q: Vec<f64> = (0..6).map(|i| val("q", i, t)).collect();
-        let qd: Vec<f64> = (0..6).map(|i| val("qd", i, t)).collect();
-        let qdd: Vec<f64> = (0..6).map(|i| val("qdd", i, t)).collect();
-        let poses = link_poses(&chain, &q)?;
-        if let Some(p) = poses.last() {
-            flange.push([p.pos.x, p.pos.y, p.pos.z]);
-        }
-        let tm = drives.scaled_motor_torque(&chain, &q, &qd, &qdd)?;
-        for i in 0..6 {
-            vel[i].push(100.0 * qd[i] / (vmax[i] * scale));
-            tau[i].push(100.0 * tm[i] / (tmax[i] * s.torque_fraction * scale));
-        }
-    }
-    let mut files = Vec::new();
-    // Projections: (x, y) top view and (x, z) side view, one SVG with two panels.
-    let (w, h, px_m) = (980.0, 460.0, 130.0);
-    let title = format!(
-        "{tag}: flange path (blue) and spheres at 5 instants; left x-y (top), right x-z (side); t_f = {:.3} s",
-        sol.tf
-    );
-    let mut svg = svg_open(w, h, &title, 18.0);
-    let snaps: Vec<Vec<f64>> = (0..=4)
-        .map(|k| {
-            (0..6)
-                .map(|i| val("q", i, sol.tf * k as f64 / 4.0))
-                .collect()
-        })
-        .collect();
-    for (panel, (a, b)) in [(0usize, 1usize), (0, 2)].into_iter().enumerate() {
-        let x0 = 30.0 + panel as f64 * 490.0;
-        let (ox, oy) = (x0 + 1.0 * px_m, if b == 1 { 235.0 } else { 420.0 });
-        let px = |p: f64| ox + px_m * p;
-        let py = |p: f64| oy - px_m * p;
-        if let Some(bx) = &spheres.workspace {
-            let _ = writeln!(
-                svg,
-                r#"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="none" stroke="black"/>"#,
-                px(bx.lower[a]),
-                py(bx.upper[b]),
-                px_m * (bx.upper[a] - bx.lower[a]),
-                px_m * (bx.upper[b] - bx.lower[b])
-            );
-        }
-        for o in &spheres.obstacles {
-            let _ = writeln!(
-                svg,
-                r##"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" fill="#ddd" stroke="gray"/>"##,
-                px(o.center[a]),
-                py(o.center[b]),
-                px_m * o.radius
-            );
-        }
-        for q in &snaps {
-            if let Ok(poses) = link_poses(&chain, q) {
-                for (c, sp) in spheres.centres(&poses).iter().zip(&spheres.robot) {
-                    let cc = [c.x, c.y, c.z];
-                    let _ = writeln!(
-                        svg,
-                        r##"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" fill="none" stroke="#999" stroke-width="0.7"/>"##,
-                        px(cc[a]),
-                        py(cc[b]),
-                        px_m * sp.radius
-                    );
-                }
-            }
-        }
-        let pts: Vec<String> = flange
-            .iter()
-            .map(|p| format!("{:.1},{:.1}", px(p[a]), py(p[b])))
-            .collect();
-        let _ = writeln!(
-            svg,
-            r##"<polyline fill="none" stroke="#1f77b4" stroke-width="2" points="{}"/>"##,
-            pts.join(" ")
-        );
-    }
-    svg.push_str("</svg>\n");
-    let name = format!("{tag}_path.svg");
-    write_text(&dir.join(&name), &svg)?;
-    files.push(name);
-    for (what, data) in [("joint velocity", &vel), ("motor torque", &tau)] {
-        let series: Vec<Series> = (0..6)
-            .map(|i| (format!("joint {}", i + 1), ts.clone(), data[i].clone()))
-            .collect();
-        let name = format!("{tag}_{}.svg", what.replace(' ', "_"));
-        write_text(
-            &dir.join(&name),
-            &line_plot(
-                &format!("{tag}: {what} in % of the enforced limit"),
-                "%",
-                &series,
-                &[100.0],
-                &sol.times,
-            ),
-        )?;
-        files.push(name);
-    }
-    Ok(files)
+    let profiles = if sol.times.len() >= 30 {
+        "5.18"
+    } else {
+        "5.17"
+    };
+    Ok(crate::figures::names(
+        &crate::figures::sixaxis::solution_figures(s, sol, (Some("5.16"), profiles), tag, dir)?,
+    ))
 }

@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 use robotics::sixaxis::SixAxisSettings;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
 use crate::files::write_json;
@@ -26,7 +26,7 @@ pub const TABLE53_KNOTS: [usize; 9] = [8, 10, 11, 12, 14, 15, 16, 18, 19];
 pub const TABLE53_MU: [f64; 3] = [0.0, 0.3, 10.0];
 
 /// One cell of Table 5.3.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Table53Cell {
     /// N + 1.
     pub knots: usize,

@@ -6,16 +6,13 @@ use std::path::Path;
 use std::time::Instant;
 
 use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription};
-use robotics::models::{wafer_centre, wafer_robot, wafer_spheres, WAFER_LIMITS, WAFER_LINKS};
+use robotics::models::{wafer_centre, WAFER_LIMITS};
 use robotics::pvd::wafer_baseline;
-use robotics::spatial::Vec3;
 use robotics::wafer::{check_dense, wafer_case, wafer_ocp, DenseCheck, Peaks};
 use serde::Serialize;
 
 use crate::error::Result;
-use crate::files::{create_dir, write_text};
 use crate::motion::joint_motion;
-use crate::svg::{line_plot, svg_open, Series, COLORS};
 use crate::SolveReport;
 
 /// Dense samples of the report's independent check.
@@ -137,169 +134,10 @@ pub fn summary_line(r: &WaferResult) -> String {
     )
 }
 
-/// The workspace (box, corner spheres) with wafer-centre paths and the robot's spheres at a few
-/// instants of the optimal motion.
-fn workspace_plot(title: &str, paths: &[(&str, &[[f64; 2]])], snapshots: &[[f64; 3]]) -> String {
-    use std::fmt::Write as _;
-    let (w, h) = (700.0, 460.0);
-    let scale = 420.0; // px per m
-    let px = |x: f64| w / 2.0 + scale * x;
-    let py = |y: f64| h / 2.0 + 10.0 - scale * y;
-    let mut s = svg_open(w, h, title, 18.0);
-    let model = wafer_spheres();
-    if let Some(b) = &model.workspace {
-        let _ = writeln!(
-            s,
-            r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="black"/>"#,
-            px(b.lower[0]),
-            py(b.upper[1]),
-            scale * (b.upper[0] - b.lower[0]),
-            scale * (b.upper[1] - b.lower[1])
-        );
-    }
-    for o in &model.obstacles {
-        let _ = writeln!(
-            s,
-            r##"<circle cx="{}" cy="{}" r="{}" fill="#ddd" stroke="gray"/>"##,
-            px(o.center[0]),
-            py(o.center[1]),
-            scale * o.radius
-        );
-    }
-    let chain = wafer_robot();
-    for q in snapshots {
-        if let Ok(poses) = robotics::kinematics::link_poses(&chain, q) {
-            for (c, sp) in model.centres(&poses).iter().zip(&model.robot) {
-                let _ = writeln!(
-                    s,
-                    r##"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" fill="none" stroke="#999" stroke-width="0.8"/>"##,
-                    px(c.x),
-                    py(c.y),
-                    scale * sp.radius
-                );
-            }
-            let mut pts = vec![format!("{:.1},{:.1}", px(0.0), py(0.0))];
-            for (i, p) in poses.iter().enumerate() {
-                let tip = if i == 2 {
-                    p.apply(&Vec3::new(WAFER_LINKS[2], 0.0, 0.0))
-                } else {
-                    poses[i + 1].pos
-                };
-                pts.push(format!("{:.1},{:.1}", px(tip.x), py(tip.y)));
-            }
-            let _ = writeln!(
-                s,
-                r#"<polyline fill="none" stroke="black" stroke-width="2" points="{}"/>"#,
-                pts.join(" ")
-            );
-        }
-    }
-    for (k, (name, path)) in paths.iter().enumerate() {
-        let c = COLORS[k % COLORS.len()];
-        let pts: Vec<String> = path
-            .iter()
-            .map(|p| format!("{:.1},{:.1}", px(p[0]), py(p[1])))
-            .collect();
-        let dash = if k == 0 {
-            r#" stroke-dasharray="6,4""#
-        } else {
-            ""
-        };
-        let _ = writeln!(
-            s,
-            r#"<polyline fill="none" stroke="{c}" stroke-width="2"{dash} points="{}"/>"#,
-            pts.join(" ")
-        );
-        let _ = writeln!(
-            s,
-            r#"<text x="{}" y="40" text-anchor="middle" fill="{c}">{name}</text>"#,
-            w / 2.0 - 220.0 + 220.0 * k as f64
-        );
-    }
-    s.push_str("</svg>\n");
-    s
-}
-
-/// Writes the Fig. 5.8-5.12 analogues into `dir`; returns the file names.
+/// Writes the wafer figures (Figs. 5.8-5.12 analogues) of a verified run into `dir`; returns
+/// the file names. See [`crate::figures::wafer::wafer_figures`] for the raw run's profiles.
 pub fn wafer_plots(run: &WaferRun, dir: &Path) -> Result<Vec<String>> {
-    create_dir(dir)?;
-    let case = run.result.case;
-    let d = &run.dense;
-    let lim = WAFER_LIMITS;
-    let knots = &run.sol.times;
-    let mut files = Vec::new();
-    let snaps: Vec<[f64; 3]> = (0..=4).map(|k| d.q[(d.q.len() - 1) * k / 4]).collect();
-    let name = format!("wafer{case}_path.svg");
-    write_text(
-        &dir.join(&name),
-        &workspace_plot(
-            &format!("Wafer robot, test case {case}: wafer-centre paths"),
-            &[
-                ("initial guess (straight joint line)", &run.guess),
-                ("optimal", &d.wafer),
-                ("PVD baseline", &run.baseline.wafer),
-            ],
-            &snaps,
-        ),
-    )?;
-    files.push(name);
-    for (key, label, unit, rows, limit) in [
-        ("velocity", "joint velocity", "rad/s", &d.qd, lim.velocity),
-        (
-            "acceleration",
-            "joint acceleration",
-            "rad/s²",
-            &d.qdd,
-            lim.acceleration,
-        ),
-        ("jerk", "joint jerk", "rad/s³", &d.jerk, lim.jerk),
-    ] {
-        let series: Vec<Series> = (0..3)
-            .map(|i| {
-                (
-                    format!("joint {} (limit ±{})", i + 1, limit[i]),
-                    d.t.clone(),
-                    rows.iter().map(|r| r[i]).collect(),
-                )
-            })
-            .collect();
-        let mut ls: Vec<f64> = limit.to_vec();
-        ls.dedup();
-        let name = format!("wafer{case}_{key}.svg");
-        write_text(
-            &dir.join(&name),
-            &line_plot(
-                &format!("Test case {case}: {label}"),
-                unit,
-                &series,
-                &ls,
-                knots,
-            ),
-        )?;
-        files.push(name);
-    }
-    let series: Vec<Series> = ["x", "y"]
-        .iter()
-        .enumerate()
-        .map(|(k, a)| {
-            (
-                format!("wafer {a}''"),
-                d.t.clone(),
-                d.wafer_acceleration.iter().map(|r| r[k]).collect(),
-            )
-        })
-        .collect();
-    let name = format!("wafer{case}_wafer_acceleration.svg");
-    write_text(
-        &dir.join(&name),
-        &line_plot(
-            &format!("Test case {case}: wafer-centre acceleration"),
-            "m/s²",
-            &series,
-            &[lim.wafer_acceleration],
-            knots,
-        ),
-    )?;
-    files.push(name);
-    Ok(files)
+    Ok(crate::figures::names(
+        &crate::figures::wafer::wafer_figures(run, None, dir)?,
+    ))
 }

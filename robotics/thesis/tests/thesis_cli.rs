@@ -2,6 +2,8 @@
 //! bad arguments fail with a message instead of a panic.
 
 use std::path::Path;
+
+mod svgcheck;
 use std::process::Command;
 
 /// Runs `thesis ARGS JSON --plot DIR`, checks that it succeeds, and returns the JSON it wrote.
@@ -60,16 +62,16 @@ fn thesis_wafer_writes_json_and_plots() {
     assert_eq!(v["knots"].as_u64(), Some(20));
     assert_eq!(v["q"].as_array().unwrap().len(), 20);
     assert!(v["tf"].as_f64().unwrap() < v["baseline_tf"].as_f64().unwrap());
-    for f in [
-        "wafer2_path.svg",
-        "wafer2_velocity.svg",
-        "wafer2_acceleration.svg",
-        "wafer2_jerk.svg",
-        "wafer2_wafer_acceleration.svg",
+    for (f, number) in [
+        ("fig5_11_wafer2_path.svg", "5.11"),
+        ("fig5_12_wafer2_profiles.svg", "5.12"),
+        ("fig5_11_wafer2_clearance.svg", "5.11"),
     ] {
         let text = std::fs::read_to_string(dir.join(f)).unwrap();
+        let fig = svgcheck::check_svg(f, &text);
+        assert_eq!(fig.number, number, "{f}");
         assert!(
-            text.starts_with("<svg") && text.trim_end().ends_with("</svg>"),
+            fig.unit_labels.iter().any(|l| l == "t [s]" || l == "x [m]"),
             "{f}"
         );
     }
@@ -115,13 +117,14 @@ fn thesis_sixaxis_writes_the_issue_json() {
         assert_eq!(v["peak"][key].as_array().unwrap().len(), 6);
     }
     assert_eq!(v["knots"].as_u64(), Some(8));
-    for f in [
-        "sixaxis_path.svg",
-        "sixaxis_joint_velocity.svg",
-        "sixaxis_motor_torque.svg",
+    for (f, number) in [
+        ("fig5_16_sixaxis_path.svg", "5.16"),
+        ("fig5_17_sixaxis_profiles.svg", "5.17"),
     ] {
         let svg = std::fs::read_to_string(dir.join(f)).unwrap();
-        assert!(svg.starts_with("<svg") && svg.contains("polyline"), "{f}");
+        let fig = svgcheck::check_svg(f, &svg);
+        assert_eq!(fig.number, number, "{f}");
+        assert!(fig.texts.iter().any(|t| t.contains("N+1 = 8")), "{f}");
     }
     let _ = std::fs::remove_file(&json);
     let _ = std::fs::remove_dir_all(&dir);
@@ -179,15 +182,18 @@ fn thesis_itee_writes_the_issue_json() {
             f.len()
         );
     }
-    for f in [
-        "itee_tcp_acceleration.svg",
-        "itee_x_acceleration_all.svg",
-        "itee_joint_velocity.svg",
-        "itee_deformation.svg",
-        "itee_tip_acceleration.svg",
+    for (f, number) in [
+        ("fig6_4_reference.svg", "6.4"),
+        ("fig6_5_reference_acceleration.svg", "6.5"),
+        ("fig6_6_optimized_acceleration.svg", "6.6"),
+        ("fig6_7_acceleration_all.svg", "6.7"),
+        ("fig6_8_joint_velocity.svg", "6.8"),
+        ("fig6_9_deformation.svg", "6.9"),
+        ("fig6_10_tip_acceleration.svg", "6.10"),
+        ("fig6_10_robustness.svg", "6.10"),
     ] {
         let svg = std::fs::read_to_string(dir.join(f)).unwrap();
-        assert!(svg.starts_with("<svg") && svg.contains("polyline"), "{f}");
+        assert_eq!(svgcheck::check_svg(f, &svg).number, number, "{f}");
     }
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_file(&json);
