@@ -4,6 +4,8 @@
 
 use std::path::Path;
 
+use rayon::prelude::*;
+
 use robotics::flexible::SimSettings;
 use robotics::sixaxis::SixAxisSettings;
 
@@ -92,9 +94,13 @@ fn wafer_section(out: &Path) -> Result<Vec<Block>> {
     let mut rows = Vec::new();
     let mut files = Vec::new();
     let mut figs = Vec::new();
-    for case in [1u8, 2] {
-        let verified = run_wafer(case, 20, 0.0, true)?;
-        let raw = run_wafer(case, 20, 0.0, false)?;
+    // The four solves are independent: run in parallel, reported in order.
+    let runs: Vec<_> = [(1u8, true), (1, false), (2, true), (2, false)]
+        .par_iter()
+        .map(|&(case, refine)| run_wafer(case, 20, 0.0, refine))
+        .collect::<Result<_>>()?;
+    for (case, pair) in [1u8, 2].into_iter().zip(runs.chunks(2)) {
+        let (verified, raw) = (&pair[0], &pair[1]);
         for (run, label, suffix) in [
             (&verified, "verified", ""),
             (&raw, "raw (20 knots)", "_raw"),
@@ -125,7 +131,7 @@ fn wafer_section(out: &Path) -> Result<Vec<Block>> {
             write_json(&out.join(&f), r)?;
             files.push((f, format!("test case {case}, {label}")));
         }
-        figs.extend(wafer_figures(&verified, Some(&raw), out)?);
+        figs.extend(wafer_figures(verified, Some(raw), out)?);
     }
     b.push(Block::Table {
         head: head(&[
@@ -161,9 +167,37 @@ fn sixaxis_section(out: &Path) -> Result<Vec<Block>> {
     ];
     let mut rows = Vec::new();
     let mut files = Vec::new();
-    for init in ["intuitive", "naive"] {
-        for (refine, label, suffix) in [(true, "verified", ""), (false, "raw", "_raw")] {
-            let r = run_sixaxis(12, 0.3, init, refine)?;
+    let settings = [
+        ("intuitive", true, "verified", ""),
+        ("intuitive", false, "raw", "_raw"),
+        ("naive", true, "verified", ""),
+        ("naive", false, "raw", "_raw"),
+    ];
+    // Every solve of this section is independent: the table's, N + 1 = 8 and 35 for
+    // Figs. 5.16-5.18 and the pose pairs of Fig. 5.20 run in parallel, reported in order.
+    let s6 = SixAxisSettings::default();
+    let ((table, knot_runs), poses) = rayon::join(
+        || {
+            rayon::join(
+                || {
+                    settings
+                        .par_iter()
+                        .map(|(init, refine, _, _)| run_sixaxis(12, 0.3, init, *refine))
+                        .collect::<Vec<_>>()
+                },
+                || {
+                    [8usize, 35]
+                        .par_iter()
+                        .map(|&k| solve_sixaxis(&s6, k, true))
+                        .collect::<Vec<_>>()
+                },
+            )
+        },
+        solve_poses,
+    );
+    for (&(init, refine, label, suffix), r) in settings.iter().zip(table) {
+        let r = r?;
+        {
             println!("{}{}", six_summary(&r), if refine { "" } else { " [raw]" });
             rows.push(row(vec![
                 init.into(),
@@ -204,14 +238,16 @@ fn sixaxis_section(out: &Path) -> Result<Vec<Block>> {
         rows,
     });
     b.push(Block::Files(files));
-    let s6 = SixAxisSettings::default();
     let mut figs = vec![initial_figure(&s6, out)?];
     let mut knot_rows = Vec::new();
-    for (knots, thesis_tf, numbers) in [
+    for ((knots, thesis_tf, numbers), run) in [
         (8usize, 1.266, (Some("5.16"), "5.17")),
         (35, 1.251, (None, "5.18")),
-    ] {
-        let run = solve_sixaxis(&s6, knots, true)?;
+    ]
+    .into_iter()
+    .zip(knot_runs)
+    {
+        let run = run?;
         println!(
             "sixaxis N+1 = {knots} mu = 0.3 intuitive: {:?} t_f = {:.4} s, {} iterations, {:.3} s",
             run.sol.status, run.sol.tf, run.sol.iterations, run.time_s
@@ -251,7 +287,7 @@ fn sixaxis_section(out: &Path) -> Result<Vec<Block>> {
         "the measured run in `robotics/thesis/results/table53.json`",
         out,
     )?);
-    let poses = solve_poses()?;
+    let poses = poses?;
     let pairs: Vec<_> = poses
         .iter()
         .map(|p| (p.name.clone(), p.run.sol.clone()))

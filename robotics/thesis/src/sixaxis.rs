@@ -320,62 +320,72 @@ pub struct PoseRun {
 /// μ = 0.3, from the raised-midpoint start with the naive line as fallback; prints a line
 /// each.
 pub fn solve_poses() -> Result<Vec<PoseRun>> {
+    use rayon::prelude::*;
     let chain = m16ib20()?;
     let spheres = m16ib20_spheres();
-    let mut out = Vec::new();
-    for (name, a, b) in POSES {
-        let s = SixAxisSettings {
-            q0: deg(a),
-            qf: deg(b),
-            mu: 0.3,
-            init: Init::Naive,
-            ..Default::default()
-        };
-        for q in [s.q0, s.qf] {
-            let c = spheres.clearances(&chain, &q)?;
-            if c.min() < spheres.epsilon {
-                return Err(ThesisError::PoseNotClear {
-                    name: name.to_string(),
-                    clearance: c.min(),
-                });
+    // The pairs are independent: solved in parallel, printed in order.
+    let runs = POSES
+        .par_iter()
+        .map(|(name, a, b)| -> Result<PoseRun> {
+            let s = SixAxisSettings {
+                q0: deg(*a),
+                qf: deg(*b),
+                mu: 0.3,
+                init: Init::Naive,
+                ..Default::default()
+            };
+            for q in [s.q0, s.qf] {
+                let c = spheres.clearances(&chain, &q)?;
+                if c.min() < spheres.epsilon {
+                    return Err(ThesisError::PoseNotClear {
+                        name: name.to_string(),
+                        clearance: c.min(),
+                    });
+                }
             }
-        }
-        // The intuitive start for a general pair: the midpoint raised (shoulder back, elbow
-        // and wrist up), as q_mid is for the scenario; the naive line as fallback.
-        let mid: [f64; 6] = std::array::from_fn(|i| 0.5 * (s.q0[i] + s.qf[i]));
-        let raised = deg([0.0, 0.0, -20.0, 0.0, -70.0, 0.0]);
-        let mut m = mid;
-        for i in [1, 2, 4] {
-            m[i] = raised[i].min(mid[i]).max(mid[i] - 0.7);
-        }
-        let mut run = None;
-        for init in [Init::Intuitive(m), Init::Naive] {
-            let si = SixAxisSettings { init, ..s.clone() };
-            let r = solve_sixaxis(&si, 12, true)?;
-            let ok = is_solved(&r.sol.status);
-            run = Some((si, r));
-            if ok {
-                break;
+            // The intuitive start for a general pair: the midpoint raised (shoulder back,
+            // elbow and wrist up), as q_mid is for the scenario; the naive line as fallback.
+            let mid: [f64; 6] = std::array::from_fn(|i| 0.5 * (s.q0[i] + s.qf[i]));
+            let raised = deg([0.0, 0.0, -20.0, 0.0, -70.0, 0.0]);
+            let mut m = mid;
+            for i in [1, 2, 4] {
+                m[i] = raised[i].min(mid[i]).max(mid[i] - 0.7);
             }
-        }
-        let Some((si, r)) = run else { continue };
+            let first = SixAxisSettings {
+                init: Init::Intuitive(m),
+                ..s.clone()
+            };
+            let mut r = solve_sixaxis(&first, 12, true)?;
+            let mut si = first;
+            if !is_solved(&r.sol.status) {
+                si = SixAxisSettings {
+                    init: Init::Naive,
+                    ..s.clone()
+                };
+                r = solve_sixaxis(&si, 12, true)?;
+            }
+            Ok(PoseRun {
+                name: name.to_string(),
+                q0_deg: *a,
+                qf_deg: *b,
+                settings: si,
+                run: r,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    for p in &runs {
+        let r = &p.run;
         println!(
-            "pose {name}: {:?} t_f = {:.4} s, {} iterations, {:.3} s, dense {}",
+            "pose {}: {:?} t_f = {:.4} s, {} iterations, {:.3} s, dense {}",
+            p.name,
             r.sol.status,
             r.sol.tf,
             r.sol.iterations,
             r.time_s,
             if passes(&r.check) { "pass" } else { "FAIL" }
         );
-        out.push(PoseRun {
-            name: name.to_string(),
-            q0_deg: a,
-            qf_deg: b,
-            settings: si,
-            run: r,
-        });
     }
-    Ok(out)
+    Ok(runs)
 }
 
 /// `thesis poses`: [`solve_poses`], optionally the JSON results and the plots (the pairs'

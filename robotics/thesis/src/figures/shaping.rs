@@ -13,7 +13,7 @@ use robotics::shaping::{compensate, impulse_response, ztd_scales, Shaper};
 use super::{instants, write_figure, Drawn, POSE_GREY};
 use crate::ch6::{IteeRun, MethodRun, ShapersReport};
 use crate::error::Result;
-use crate::plot::{Corner, Figure, Heatmap, Mark, Panel, Series};
+use crate::plot::{Figure, Heatmap, Mark, Panel, Series};
 
 /// The Chapter 6 line's S-curve (v_max 1 m/s, a_max 10 m/s², jerk 100 m/s³).
 fn chapter6_scurve() -> Result<SCurve> {
@@ -81,8 +81,7 @@ fn fig_3_11(sh: &ShapersReport, dir: &Path) -> Result<Drawn> {
     let (f0, zeta0) = (4.5, 0.05);
     let mut curves = Panel::new("f / f_design [-]", "V [%]")
         .title("residual vibration against frequency (damping 0.05)")
-        .limit("SI level 15 %", 15.0)
-        .legend(Corner::UpperRight);
+        .limit("SI level 15 %", 15.0);
     for c in &sh.sensitivity {
         let v: Vec<f64> = c.residual.iter().map(|r| 100.0 * r).collect();
         curves = curves.line(&c.shaper, &c.frequency_ratio, &v);
@@ -105,7 +104,7 @@ fn fig_3_11(sh: &ShapersReport, dir: &Path) -> Result<Drawn> {
     let fig = Figure::new("Fig. 3.11 analogue: sensitivity curves and sensitivity surface")
         .caption(&format!("Left: residual vibration V (3.7) of ZV, ZVD, EI and our SI shaper (designed for {f0} Hz, damping {zeta0}, V ≤ 15 % over 3.6-5.4 Hz; in-band maximum {:.1} %) against the true frequency. Right: the SI shaper's V over frequency and damping, the surface of the thesis's Fig. 3.11 as a heatmap.", 100.0 * sh.si.max_residual_in_band))
         .columns(2)
-        .panel_size(640, 420)
+        .panel_size(760, 420)
         .panel(curves)
         .panel(surface);
     write_figure(dir, "fig3_11_sensitivity.svg", &fig)
@@ -264,8 +263,7 @@ fn fig_6_4(run: &IteeRun, dir: &Path) -> Result<Option<Drawn>> {
     let chain = m16ib20()?;
     let mut side = Panel::new("x [m]", "z [m]")
         .title("side view (x-z), robot at five instants")
-        .equal_aspect()
-        .legend(Corner::LowerRight);
+        .equal_aspect();
     let (mut tx, mut tz) = (Vec::new(), Vec::new());
     for t in instants(r.motion_time, 201) {
         if let Some(p) = link_poses(&chain, &r.table.at(t).0)
@@ -309,7 +307,7 @@ fn fig_6_4(run: &IteeRun, dir: &Path) -> Result<Option<Drawn>> {
     let fig = Figure::new("Fig. 6.4 analogue: reference trajectory of the robot with the flexible end-effector")
         .caption(&format!("The Chapter 6 reference: a straight TCP line from (0.75, 0, 0.60) to (1.45, 0, 0.60) m in {:.3} s (S-curve), drawn with the robot at five instants, and the TCP's x against time. The thesis's Fig. 6.4 shows its experiment's robot; ours is the FANUC-class model with estimated inertias.", r.motion_time))
         .columns(2)
-        .panel_size(620, 440)
+        .panel_size(760, 440)
         .panel(side)
         .panel(Panel::new("t [s]", "x_TCP [m]").title("TCP x against time").x_range(0.0, tmax).line("reference", t, &dist));
     Ok(Some(write_figure(dir, "fig6_4_reference.svg", &fig)?))
@@ -363,7 +361,7 @@ fn chapter6(run: &IteeRun, dir: &Path) -> Result<Vec<Drawn>> {
     )?);
     let fig = Figure::new("Fig. 6.7 analogue: comparison of X direction acceleration from different motion references")
         .caption("Tool-X TCP acceleration of every method: reference, conventional ZVD shaping (longer by the shaper's delay), ZTD and modified ZTD (ZVD), ITEE-optimal and robust ITEE. As the thesis's Fig. 6.7.")
-        .panel_size(760, 420)
+        .panel_size(1000, 420)
         .panel(sim_panel(run, &all, "ẍ₁ [m/s²]", &x1, tmax).vline(&end, tf));
     out.push(write_figure(dir, "fig6_7_acceleration_all.svg", &fig)?);
     // Fig. 6.8: joint speeds of the in-plane joints.
@@ -384,21 +382,21 @@ fn chapter6(run: &IteeRun, dir: &Path) -> Result<Vec<Drawn>> {
     }
     let fig = Figure::new("Fig. 6.8 analogue: joint velocity profile of reference and optimized trajectory")
         .caption("Speeds of joints 2, 3 and 5 (the joints that move the TCP in the vertical plane; joints 1, 4 and 6 stay at rest on this line) of the reference (dashed), the ITEE-optimal and the robust ITEE motions. As the thesis's Fig. 6.8.")
-        .panel_size(760, 420)
-        .panel(p.legend(Corner::LowerRight));
+        .panel_size(1000, 420)
+        .panel(p);
     out.push(write_figure(dir, "fig6_8_joint_velocity.svg", &fig)?);
     let fig = Figure::new("Fig. 6.9 analogue: simulated elastic deformation using different motion references")
         .caption("Payload deformation r₁ (tool X) of the mass-spring-damper payload (2.55 Hz, damping 0.04) under every method's command. As the thesis's Fig. 6.9; the time axis runs to 1.5 x the motion.")
-        .panel_size(760, 420)
+        .panel_size(1000, 420)
         .panel(sim_panel(run, &all, "r₁ [m]", &|s| s.r.clone(), tmax).vline(&end, tf));
     out.push(write_figure(dir, "fig6_9_deformation.svg", &fig)?);
     let abs = |s: &SimResult| s.tip_accel.iter().map(|a| a.abs()).collect::<Vec<_>>();
     let fig = Figure::new("Fig. 6.10 analogue: simulated tip acceleration using different motion references")
         .caption("The payload tip's tool-X acceleration (6.12) of every method, linear (left) and |a| on a log scale (right): the log scale shows the residual vibration after the motion, thousands of times smaller for the ITEE-optimal motion than for the reference. As the thesis's Fig. 6.10, which is linear only.")
         .columns(2)
-        .panel_size(640, 440)
+        .panel_size(900, 440)
         .panel(sim_panel(run, &all, "a_tip [m/s²]", &|s| s.tip_accel.clone(), tmax).vline(&end, tf))
-        .panel(sim_panel(run, &all, "|a_tip| [m/s²]", &abs, 2.0 * tf).log_y().y_range(1e-6, 50.0).vline(&end, tf).legend(Corner::LowerLeft));
+        .panel(sim_panel(run, &all, "|a_tip| [m/s²]", &abs, 2.0 * tf).log_y().y_range(1e-6, 50.0).vline(&end, tf));
     out.push(write_figure(dir, "fig6_10_tip_acceleration.svg", &fig)?);
     let mut p = Panel::new("f_true / f_model [-]", "residual |a_tip| [m/s²]").log_y();
     for rb in &run.report.robustness {
@@ -411,7 +409,7 @@ fn chapter6(run: &IteeRun, dir: &Path) -> Result<Vec<Drawn>> {
     }
     let fig = Figure::new("Fig. 6.10 analogue: residual tip acceleration against the payload's true frequency")
         .caption(&format!("Largest tip acceleration after the motion when the payload's true frequency is a ratio x the 2.55 Hz every method was designed for (log scale). The robust ITEE variant (payload models {:?} x 2.55 Hz) trades a little of the nominal residual for a flat curve; the thesis states robustness in words, this is our study.", run.report.robust_models))
-        .panel(p.legend(Corner::LowerRight));
+        .panel(p);
     out.push(write_figure(dir, "fig6_10_robustness.svg", &fig)?);
     Ok(out)
 }

@@ -14,7 +14,7 @@ use robotics::sixaxis::{intuitive_guess, Init, SixAxisSettings};
 use super::{instants, write_figure, Drawn, POSE_GREY};
 use crate::error::Result;
 use crate::motion::joint_motion;
-use crate::plot::{Corner, Figure, Heatmap, Mark, Panel, Series, Shape, PALETTE};
+use crate::plot::{Figure, Heatmap, Mark, Panel, Series, Shape, PALETTE};
 use crate::table53::Table53Cell;
 
 /// Robot poses drawn on a path figure.
@@ -121,11 +121,7 @@ fn view(
         let ys: Vec<f64> = path.iter().map(|v| v[b]).collect();
         p = p.series(Series::new(name, &xs, &ys, *mark).color(PALETTE[k % PALETTE.len()]));
     }
-    p.legend(if b == 2 {
-        Corner::UpperRight
-    } else {
-        Corner::LowerRight
-    })
+    p
 }
 
 /// A two-panel path figure.
@@ -138,7 +134,7 @@ fn path_figure(
     let mut fig = Figure::new(title)
         .caption(caption)
         .columns(2)
-        .panel_size(620, 560);
+        .panel_size(880, 560);
     for v in VIEWS {
         fig = fig.panel(view(
             v,
@@ -249,8 +245,8 @@ pub fn solution_figures(
         s.mu
     ))
     .caption(&format!("Joint speed, motor torque and motor torque rate of the six joints at N+1 = {kn} ({cp} check points), t_f = {:.3} s, each in % of its own Table 5.2 limit (torque and torque rate at {:.0} %, as in the thesis), so one ±100 % line stands for every joint's limit. The thesis's Fig. {no} plots the same three quantities; it has no torque-rate panel of its own measured drives.", sol.tf, 100.0 * s.torque_fraction))
-    .columns(3)
-    .panel_size(520, 400);
+    .columns(1)
+    .panel_size(1000, 300);
     for (k, (what, label)) in [
         ("joint speed", "q̇ / q̇_max [%]"),
         ("motor torque", "τ / τ_max [%]"),
@@ -268,7 +264,7 @@ pub fn solution_figures(
         } else {
             "80 % of Table 5.2 = ±100 %"
         };
-        p = p.limit_pm(limit, 100.0).legend(Corner::LowerRight);
+        p = p.limit_pm(limit, 100.0);
         fig = fig.panel(p);
     }
     out.push(write_figure(
@@ -360,7 +356,7 @@ pub fn poses_figure(runs: &[(String, OcpSolution)], dir: &Path) -> Result<Drawn>
     let mut fig = Figure::new("Fig. 5.20 analogue: optimal trajectories for several start and target poses, N+1 = 12, μ = 0.3")
         .caption(&format!("Payload-sphere paths of {} start/target pairs solved verified at N+1 = 12, μ = 0.3 ({}), in top and side views with the obstacle, its ε margin and the floor; the robot is drawn at each pair's start (numbered in the legend's order). The thesis's Fig. 5.20 shows its own pairs in 3D; ours are chosen clear of the obstacle and inside Table 5.2's limits.", runs.len(), summary.join("; ")))
         .columns(2)
-        .panel_size(620, 560);
+        .panel_size(880, 560);
     for v in VIEWS {
         fig = fig.panel(view(
             v,

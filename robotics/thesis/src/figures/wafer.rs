@@ -11,7 +11,7 @@ use robotics::spatial::Vec3;
 
 use super::{column, write_figure, Drawn, POSE_GREY};
 use crate::error::Result;
-use crate::plot::{Corner, Figure, Panel, Region, Series, Shape};
+use crate::plot::{Figure, Panel, Region, Series, Shape};
 use crate::wafer::WaferRun;
 
 /// Robot poses drawn on a path figure.
@@ -117,7 +117,7 @@ fn pose(p: Panel, q: &[f64; 3], number: usize, first: bool) -> Panel {
 
 /// The x-y path panel: workspace, poses, paths.
 fn path_panel(poses: &[[f64; 3]], paths: &[(&str, &[[f64; 2]], bool)]) -> Panel {
-    let mut p = workspace(Panel::new("x [m]", "y [m]").equal_aspect()).legend(Corner::UpperMiddle);
+    let mut p = workspace(Panel::new("x [m]", "y [m]").equal_aspect());
     for (k, q) in poses.iter().enumerate() {
         p = pose(p, q, k + 1, k == 0);
     }
@@ -145,7 +145,7 @@ fn profiles(run: &WaferRun, title: &str, caption: &str, knots: bool) -> Figure {
     let mut fig = Figure::new(title)
         .caption(caption)
         .columns(2)
-        .panel_size(620, 380);
+        .panel_size(860, 380);
     let knot_rows: Vec<usize> = run
         .sol
         .times
@@ -241,7 +241,7 @@ pub fn wafer_figures(run: &WaferRun, raw: Option<&WaferRun>, dir: &Path) -> Resu
         .caption(&format!(
             "The initial guess of test case {case}: the straight line in joint space from the start to the target pose, with the robot at {POSES} evenly spaced points of it (numbered in order) and the wafer-centre path (dashed). It cuts through the corner spheres (red, with their ε = 5 mm margin dashed): the solver starts infeasible, as in the thesis's Fig. {n}. Our geometry is a stand-in for the thesis's unpublished one."
         ))
-        .panel_size(760, 560)
+        .panel_size(1000, 600)
         .panel(path_panel(&guess_poses, &[("initial guess (wafer centre)", &run.guess, true)]));
         out.push(write_figure(
             dir,
@@ -258,7 +258,7 @@ pub fn wafer_figures(run: &WaferRun, raw: Option<&WaferRun>, dir: &Path) -> Resu
         "The verified time-optimal motion of test case {case}: the robot at t = 0, t_f/4, t_f/2, 3t_f/4 and t_f (numbered 1-5), the wafer-centre path beside the initial guess (dashed) and the PVD baseline (straight joint path bent through a via point, S-curve timed). Corner spheres are red, their ε = 5 mm margin and the walls' dashed. As the thesis's Fig. {path_no}, for our stand-in geometry: t_f = {:.3} s against the baseline's {:.3} s.",
         run.result.solve.tf, run.result.baseline_tf
     ))
-    .panel_size(760, 560)
+    .panel_size(1000, 600)
     .panel(path_panel(
         &poses,
         &[

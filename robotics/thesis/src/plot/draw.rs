@@ -417,6 +417,21 @@ pub(super) fn render(fig: &Figure) -> Result<String, PlotError> {
 type DrawResult = Result<(), DrawingAreaErrorKind<std::io::Error>>;
 
 fn draw_panel(p: &Panel, area: &Area<'_>) -> DrawResult {
+    let entries = entries(p);
+    let outside = p.legend == Corner::Right && !entries.is_empty();
+    let (area, strip) = if outside {
+        let chars = entries
+            .iter()
+            .map(|e| e.name.chars().count())
+            .max()
+            .unwrap_or(0);
+        let lw = (chars as u32 * 8 + 56).clamp(120, 330);
+        let w = area.dim_in_pixel().0;
+        let (a, b) = area.split_horizontally(w.saturating_sub(lw));
+        (a, Some(b))
+    } else {
+        (area.clone(), None)
+    };
     let (w, h) = area.dim_in_pixel();
     let (main, bar) = if p.heatmap.is_some() {
         let (a, b) = area.split_horizontally(w.saturating_sub(COLORBAR_PX));
@@ -611,7 +626,9 @@ fn draw_panel(p: &Panel, area: &Area<'_>) -> DrawResult {
             chart.draw_series(std::iter::once(Text::new(n.text.clone(), (x, y), font)))?;
         }
     }
-    if legend {
+    if let Some(strip) = &strip {
+        draw_strip(strip, &entries, MARGIN_PX + caption_px + 6)?;
+    } else if legend {
         chart
             .configure_series_labels()
             .position(match p.legend {
@@ -621,11 +638,118 @@ fn draw_panel(p: &Panel, area: &Area<'_>) -> DrawResult {
                 Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
                 Corner::UpperMiddle => SeriesLabelPosition::UpperMiddle,
                 Corner::LowerMiddle => SeriesLabelPosition::LowerMiddle,
+                Corner::Right => SeriesLabelPosition::UpperRight,
             })
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK.mix(0.5))
             .label_font(("sans-serif", 15))
             .draw()?;
+    }
+    Ok(())
+}
+
+/// How a legend entry is drawn.
+enum Sample {
+    Line(ShapeStyle),
+    Dashed(ShapeStyle, u32, u32),
+    Dot(RGBColor, u32),
+    Fill(ShapeStyle),
+}
+
+/// One legend entry.
+struct Entry {
+    name: String,
+    sample: Sample,
+}
+
+/// The series colour of each series of `p`, in order (the palette for those without one).
+fn series_colors(p: &Panel) -> Vec<RGBColor> {
+    let mut k = 0;
+    p.series
+        .iter()
+        .map(|s| {
+            rgb(s.color.unwrap_or_else(|| {
+                k += 1;
+                PALETTE[(k - 1) % PALETTE.len()]
+            }))
+        })
+        .collect()
+}
+
+/// The legend entries of `p`, in drawing order: named regions, series, limits.
+fn entries(p: &Panel) -> Vec<Entry> {
+    let mut out = Vec::new();
+    for r in p.regions.iter().filter(|r| !r.name.is_empty()) {
+        let c = rgb(r.color);
+        let sample = if r.opacity > 0.0 {
+            Sample::Fill(c.mix(r.opacity).filled())
+        } else {
+            Sample::Dashed(c.stroke_width(1), 5, 3)
+        };
+        out.push(Entry {
+            name: r.name.clone(),
+            sample,
+        });
+    }
+    for (s, c) in p.series.iter().zip(series_colors(p)) {
+        if s.name.is_empty() {
+            continue;
+        }
+        let style = c.stroke_width(s.width);
+        let sample = match s.mark {
+            Mark::Line | Mark::Step => Sample::Line(style),
+            Mark::Dashed => Sample::Dashed(style, 6, 3),
+            Mark::Scatter => Sample::Dot(c, s.width),
+        };
+        out.push(Entry {
+            name: s.name.clone(),
+            sample,
+        });
+    }
+    for (k, l) in p.limits.iter().enumerate() {
+        if l.name.is_empty() {
+            continue;
+        }
+        let (c, dash, gap) = LIMIT_STYLES[k % LIMIT_STYLES.len()];
+        out.push(Entry {
+            name: l.name.clone(),
+            sample: Sample::Dashed(rgb(c).stroke_width(2), dash.min(6), gap),
+        });
+    }
+    out
+}
+
+/// The legend beside the plot: one row per entry from pixel row `top`.
+fn draw_strip(strip: &Area<'_>, entries: &[Entry], top: u32) -> DrawResult {
+    let row = 22;
+    let (w, _) = strip.dim_in_pixel();
+    let bottom = top + row * entries.len() as u32 + 2;
+    strip.draw(&Rectangle::new(
+        [(0, top as i32 - 2), (w as i32 - 4, bottom as i32)],
+        WHITE.mix(0.85).filled(),
+    ))?;
+    strip.draw(&Rectangle::new(
+        [(0, top as i32 - 2), (w as i32 - 4, bottom as i32)],
+        BLACK.mix(0.5),
+    ))?;
+    for (k, e) in entries.iter().enumerate() {
+        let y = (top + 10 + row * k as u32) as i32;
+        let (x0, x1) = (8, 34);
+        match &e.sample {
+            Sample::Line(st) => strip.draw(&PathElement::new(vec![(x0, y), (x1, y)], *st))?,
+            Sample::Dashed(st, d, g) => {
+                strip.draw(&DashedPathElement::new(vec![(x0, y), (x1, y)], *d, *g, *st))?
+            }
+            Sample::Dot(c, r) => strip.draw(&Circle::new((21, y), *r + 1, c.filled()))?,
+            Sample::Fill(st) => strip.draw(&Rectangle::new([(x0, y - 6), (x1, y + 6)], *st))?,
+        }
+        let font = ("sans-serif", 15).into_font().color(&BLACK).pos(
+            plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Left,
+                plotters::style::text_anchor::VPos::Center,
+            ),
+        );
+        strip.draw(&Text::new(e.name.clone(), (x1 + 8, y), font))?;
     }
     Ok(())
 }

@@ -213,7 +213,9 @@ pub struct Heatmap {
 /// Where a panel's legend goes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Corner {
-    /// Top right (the default).
+    /// Beside the plot, right of it (the default): never over the data.
+    Right,
+    /// Top right, inside the plot.
     UpperRight,
     /// Top left.
     UpperLeft,
@@ -284,7 +286,7 @@ impl Panel {
             notes: Vec::new(),
             heatmap: None,
             equal_aspect: false,
-            legend: Corner::UpperRight,
+            legend: Corner::Right,
         }
     }
 
@@ -467,7 +469,7 @@ impl Figure {
             caption: String::new(),
             panels: Vec::new(),
             columns: 1,
-            panel_size: (640, 360),
+            panel_size: (900, 380),
         }
     }
 
