@@ -6,8 +6,9 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
+use ocp_transcribe::{Solve, Transcription};
 use robotics::flexible::SimSettings;
-use robotics::sixaxis::SixAxisSettings;
+use robotics::sixaxis::{sixaxis_ocp, SixAxisSettings};
 
 use crate::ch6::{run_itee, run_shapers, IteeRun, MethodResult, ShapersReport, ROBUST_KNOTS};
 use crate::doc::{Block, Doc};
@@ -17,7 +18,7 @@ use crate::figures::sixaxis::{initial_figure, poses_figure, solution_figures, ta
 use crate::figures::wafer::wafer_figures;
 use crate::figures::Drawn;
 use crate::files::{replace_dir, write_json, write_text};
-use crate::sixaxis::{max6, run_sixaxis, six_summary, solve_poses, solve_sixaxis};
+use crate::sixaxis::{max6, run_sixaxis, six_summary, sixaxis_options, solve_poses};
 use crate::table53::Table53Cell;
 use crate::wafer::{run_wafer, summary_line};
 
@@ -188,7 +189,7 @@ fn sixaxis_section(out: &Path) -> Result<Vec<Block>> {
                 || {
                     [8usize, 35]
                         .par_iter()
-                        .map(|&k| solve_sixaxis(&s6, k, true))
+                        .map(|&k| figure_solve(&s6, k))
                         .collect::<Vec<_>>()
                 },
             )
@@ -295,6 +296,26 @@ fn sixaxis_section(out: &Path) -> Result<Vec<Block>> {
     figs.push(poses_figure(&pairs, out)?);
     b.extend(figures(figs));
     Ok(b)
+}
+
+/// The verified solve at `knots` behind a figure, without the dense check of the table's
+/// runs (the solve's own verification is on): the solution and its wall time (s).
+fn figure_solve(s: &SixAxisSettings, knots: usize) -> Result<FigureSolve> {
+    let t = std::time::Instant::now();
+    let sol = sixaxis_ocp(s)?.ocp.solve(
+        &Transcription::chebyshev_lobatto(knots),
+        &sixaxis_options(true),
+    )?;
+    Ok(FigureSolve {
+        sol,
+        time_s: t.elapsed().as_secs_f64(),
+    })
+}
+
+/// A solve behind a figure and its wall time.
+struct FigureSolve {
+    sol: ocp_transcribe::OcpSolution,
+    time_s: f64,
 }
 
 /// The cells of the measured Table 5.3 run.

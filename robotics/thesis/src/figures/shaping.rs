@@ -292,7 +292,7 @@ fn fig_6_4(run: &IteeRun, dir: &Path) -> Result<Option<Drawn>> {
             }
         }
     }
-    side = side.line("TCP path", &tx, &tz);
+    side = side.line("flange path", &tx, &tz);
     let t = &r.sim.t;
     let dist: Vec<f64> = t
         .iter()
@@ -305,11 +305,11 @@ fn fig_6_4(run: &IteeRun, dir: &Path) -> Result<Option<Drawn>> {
         .collect();
     let tmax = 1.5 * r.motion_time;
     let fig = Figure::new("Fig. 6.4 analogue: reference trajectory of the robot with the flexible end-effector")
-        .caption(&format!("The Chapter 6 reference: a straight TCP line from (0.75, 0, 0.60) to (1.45, 0, 0.60) m in {:.3} s (S-curve), drawn with the robot at five instants, and the TCP's x against time. The thesis's Fig. 6.4 shows its experiment's robot; ours is the FANUC-class model with estimated inertias.", r.motion_time))
+        .caption(&format!("The Chapter 6 reference: a straight TCP line from (0.75, 0, 0.60) to (1.45, 0, 0.60) m in {:.3} s (S-curve), drawn with the robot at five instants (the path and x drawn are the flange's, the last link's origin, which moves parallel to the TCP), and x against time. The thesis's Fig. 6.4 shows its experiment's robot; ours is the FANUC-class model with estimated inertias.", r.motion_time))
         .columns(2)
         .panel_size(760, 440)
         .panel(side)
-        .panel(Panel::new("t [s]", "x_TCP [m]").title("TCP x against time").x_range(0.0, tmax).line("reference", t, &dist));
+        .panel(Panel::new("t [s]", "x_flange [m]").title("flange x against time").x_range(0.0, tmax).line("reference", t, &dist));
     Ok(Some(write_figure(dir, "fig6_4_reference.svg", &fig)?))
 }
 

@@ -7,7 +7,9 @@
 use std::path::Path;
 
 use ocp_transcribe::OcpSolution;
+use robotics::collision::SphereModel;
 use robotics::kinematics::link_poses;
+use robotics::model::Chain;
 use robotics::models::{m16ib20, m16ib20_drives, m16ib20_spheres};
 use robotics::sixaxis::{intuitive_guess, Init, SixAxisSettings};
 
@@ -22,18 +24,20 @@ const POSES: usize = 5;
 
 /// Index of the payload sphere in [`m16ib20_spheres`]'s robot spheres.
 fn payload_index() -> usize {
-    let m = m16ib20_spheres();
-    m.robot
-        .iter()
-        .position(|s| s.name == "payload")
-        .unwrap_or(m.robot.len() - 1)
+    static INDEX: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *INDEX.get_or_init(|| {
+        let m = m16ib20_spheres();
+        m.robot
+            .iter()
+            .position(|s| s.name == "payload")
+            .unwrap_or(m.robot.len() - 1)
+    })
 }
 
-/// Payload-sphere centre and flange position at joint positions `q`.
-fn tcp(q: &[f64]) -> Option<([f64; 3], [f64; 3])> {
-    let chain = m16ib20().ok()?;
-    let m = m16ib20_spheres();
-    let poses = link_poses(&chain, q).ok()?;
+/// Payload-sphere centre and flange position at joint positions `q` (the robot and its
+/// sphere model built once by the caller).
+fn tcp(chain: &Chain, m: &SphereModel, q: &[f64]) -> Option<([f64; 3], [f64; 3])> {
+    let poses = link_poses(chain, q).ok()?;
     let c = m.centres(&poses)[payload_index()];
     let f = poses.last()?.pos;
     Some(([c.x, c.y, c.z], [f.x, f.y, f.z]))
@@ -146,12 +150,17 @@ fn path_figure(
     fig
 }
 
+/// Payload-centre and flange paths.
+type TcpPaths = (Vec<[f64; 3]>, Vec<[f64; 3]>);
+
 /// Payload and flange paths of a joint motion `q(t)` at `n + 1` instants over `[0, tf]`.
-fn tcp_paths(q: &dyn Fn(f64) -> Vec<f64>, tf: f64, n: usize) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
-    instants(tf, n + 1)
+fn tcp_paths(q: &dyn Fn(f64) -> Vec<f64>, tf: f64, n: usize) -> Result<TcpPaths> {
+    let chain = m16ib20()?;
+    let m = m16ib20_spheres();
+    Ok(instants(tf, n + 1)
         .into_iter()
-        .filter_map(|t| tcp(&q(t)))
-        .unzip()
+        .filter_map(|t| tcp(&chain, &m, &q(t)))
+        .unzip())
 }
 
 /// Fig. 5.15 analogue: the intuitive initial guess of `s` (or the naive line).
@@ -166,7 +175,9 @@ pub fn initial_figure(s: &SixAxisSettings, dir: &Path) -> Result<Drawn> {
     let q_at = |k: usize| -> Vec<f64> { (0..6).map(|i| joints[i][k].1[0]).collect() };
     let n = joints[0].len() - 1;
     let poses: Vec<Vec<f64>> = (0..POSES).map(|k| q_at(n * k / (POSES - 1))).collect();
-    let (payload, flange): (Vec<_>, Vec<_>) = (0..=n).filter_map(|k| tcp(&q_at(k))).unzip();
+    let (chain, m) = (m16ib20()?, m16ib20_spheres());
+    let (payload, flange): (Vec<_>, Vec<_>) =
+        (0..=n).filter_map(|k| tcp(&chain, &m, &q_at(k))).unzip();
     let fig = path_figure(
         "Fig. 5.15 analogue: initial trajectory, 6-axis robot",
         &format!("The intuitive initial guess (the thesis's): a smooth rest-to-rest motion from the start through the raised middle pose (0, 0, -20, 0, -70, 0)° to the target, {tf:.2} s long (its peak joint speed at the limit). Top and side views of the payload-sphere centre and the flange, with the robot's spheres at five instants (numbered), the obstacle sphere (red) with its ε = 10 mm margin (dashed) and the floor. The thesis draws the robot in 3D."),
@@ -222,7 +233,7 @@ pub fn solution_figures(
     let mut out = Vec::new();
     if let Some(no) = numbers.0 {
         let poses: Vec<Vec<f64>> = instants(sol.tf, POSES).into_iter().map(q).collect();
-        let (payload, flange) = tcp_paths(&q, sol.tf, 300);
+        let (payload, flange) = tcp_paths(&q, sol.tf, 300)?;
         let fig = path_figure(
             &format!("Fig. {no} analogue: planned optimal trajectory, 6-axis robot, N+1 = {kn}, μ = {}", s.mu),
             &format!("The verified time-optimal motion at N+1 = {kn} knots ({cp} check points), t_f = {:.3} s: top and side views of the payload-sphere centre (the sphere that passes the obstacle) and the flange, with the robot's spheres at t = 0, t_f/4, ..., t_f (numbered), the obstacle sphere with its ε = 10 mm margin and the floor. As the thesis's Fig. {no}, in projections instead of 3D, for our estimated model.", sol.tf),
@@ -348,7 +359,7 @@ pub fn poses_figure(runs: &[(String, OcpSolution)], dir: &Path) -> Result<Drawn>
     for (name, sol) in runs {
         let motion = joint_motion::<6>(sol, None)?;
         let q = |t: f64| motion(t)[0].to_vec();
-        let (payload, _) = tcp_paths(&q, sol.tf, 200);
+        let (payload, _) = tcp_paths(&q, sol.tf, 200)?;
         paths.push((format!("{name} ({:.3} s)", sol.tf), payload, Mark::Line));
         poses.push(q(0.0));
         summary.push(format!("{name}: t_f = {:.3} s", sol.tf));
