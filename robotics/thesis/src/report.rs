@@ -4,8 +4,11 @@
 
 use std::path::Path;
 
+use rayon::prelude::*;
+
+use ocp_transcribe::{Solve, Transcription};
 use robotics::flexible::SimSettings;
-use robotics::sixaxis::SixAxisSettings;
+use robotics::sixaxis::{sixaxis_ocp, SixAxisSettings};
 
 use crate::ch6::{run_itee, run_shapers, IteeRun, MethodResult, ShapersReport, ROBUST_KNOTS};
 use crate::doc::{Block, Doc};
@@ -15,7 +18,7 @@ use crate::figures::sixaxis::{initial_figure, poses_figure, solution_figures, ta
 use crate::figures::wafer::wafer_figures;
 use crate::figures::Drawn;
 use crate::files::{replace_dir, write_json, write_text};
-use crate::sixaxis::{max6, run_sixaxis, six_summary, solve_poses, solve_sixaxis};
+use crate::sixaxis::{max6, run_sixaxis, six_summary, sixaxis_options, solve_poses};
 use crate::table53::Table53Cell;
 use crate::wafer::{run_wafer, summary_line};
 
@@ -92,9 +95,13 @@ fn wafer_section(out: &Path) -> Result<Vec<Block>> {
     let mut rows = Vec::new();
     let mut files = Vec::new();
     let mut figs = Vec::new();
-    for case in [1u8, 2] {
-        let verified = run_wafer(case, 20, 0.0, true)?;
-        let raw = run_wafer(case, 20, 0.0, false)?;
+    // The four solves are independent: run in parallel, reported in order.
+    let runs: Vec<_> = [(1u8, true), (1, false), (2, true), (2, false)]
+        .par_iter()
+        .map(|&(case, refine)| run_wafer(case, 20, 0.0, refine))
+        .collect::<Result<_>>()?;
+    for (case, pair) in [1u8, 2].into_iter().zip(runs.chunks(2)) {
+        let (verified, raw) = (&pair[0], &pair[1]);
         for (run, label, suffix) in [
             (&verified, "verified", ""),
             (&raw, "raw (20 knots)", "_raw"),
@@ -125,7 +132,7 @@ fn wafer_section(out: &Path) -> Result<Vec<Block>> {
             write_json(&out.join(&f), r)?;
             files.push((f, format!("test case {case}, {label}")));
         }
-        figs.extend(wafer_figures(&verified, Some(&raw), out)?);
+        figs.extend(wafer_figures(verified, Some(raw), out)?);
     }
     b.push(Block::Table {
         head: head(&[
@@ -161,9 +168,37 @@ fn sixaxis_section(out: &Path) -> Result<Vec<Block>> {
     ];
     let mut rows = Vec::new();
     let mut files = Vec::new();
-    for init in ["intuitive", "naive"] {
-        for (refine, label, suffix) in [(true, "verified", ""), (false, "raw", "_raw")] {
-            let r = run_sixaxis(12, 0.3, init, refine)?;
+    let settings = [
+        ("intuitive", true, "verified", ""),
+        ("intuitive", false, "raw", "_raw"),
+        ("naive", true, "verified", ""),
+        ("naive", false, "raw", "_raw"),
+    ];
+    // Every solve of this section is independent: the table's, N + 1 = 8 and 35 for
+    // Figs. 5.16-5.18 and the pose pairs of Fig. 5.20 run in parallel, reported in order.
+    let s6 = SixAxisSettings::default();
+    let ((table, knot_runs), poses) = rayon::join(
+        || {
+            rayon::join(
+                || {
+                    settings
+                        .par_iter()
+                        .map(|(init, refine, _, _)| run_sixaxis(12, 0.3, init, *refine))
+                        .collect::<Vec<_>>()
+                },
+                || {
+                    [8usize, 35]
+                        .par_iter()
+                        .map(|&k| figure_solve(&s6, k))
+                        .collect::<Vec<_>>()
+                },
+            )
+        },
+        solve_poses,
+    );
+    for (&(init, refine, label, suffix), r) in settings.iter().zip(table) {
+        let r = r?;
+        {
             println!("{}{}", six_summary(&r), if refine { "" } else { " [raw]" });
             rows.push(row(vec![
                 init.into(),
@@ -204,14 +239,16 @@ fn sixaxis_section(out: &Path) -> Result<Vec<Block>> {
         rows,
     });
     b.push(Block::Files(files));
-    let s6 = SixAxisSettings::default();
     let mut figs = vec![initial_figure(&s6, out)?];
     let mut knot_rows = Vec::new();
-    for (knots, thesis_tf, numbers) in [
+    for ((knots, thesis_tf, numbers), run) in [
         (8usize, 1.266, (Some("5.16"), "5.17")),
         (35, 1.251, (None, "5.18")),
-    ] {
-        let run = solve_sixaxis(&s6, knots, true)?;
+    ]
+    .into_iter()
+    .zip(knot_runs)
+    {
+        let run = run?;
         println!(
             "sixaxis N+1 = {knots} mu = 0.3 intuitive: {:?} t_f = {:.4} s, {} iterations, {:.3} s",
             run.sol.status, run.sol.tf, run.sol.iterations, run.time_s
@@ -251,7 +288,7 @@ fn sixaxis_section(out: &Path) -> Result<Vec<Block>> {
         "the measured run in `robotics/thesis/results/table53.json`",
         out,
     )?);
-    let poses = solve_poses()?;
+    let poses = poses?;
     let pairs: Vec<_> = poses
         .iter()
         .map(|p| (p.name.clone(), p.run.sol.clone()))
@@ -259,6 +296,26 @@ fn sixaxis_section(out: &Path) -> Result<Vec<Block>> {
     figs.push(poses_figure(&pairs, out)?);
     b.extend(figures(figs));
     Ok(b)
+}
+
+/// The verified solve at `knots` behind a figure, without the dense check of the table's
+/// runs (the solve's own verification is on): the solution and its wall time (s).
+fn figure_solve(s: &SixAxisSettings, knots: usize) -> Result<FigureSolve> {
+    let t = std::time::Instant::now();
+    let sol = sixaxis_ocp(s)?.ocp.solve(
+        &Transcription::chebyshev_lobatto(knots),
+        &sixaxis_options(true),
+    )?;
+    Ok(FigureSolve {
+        sol,
+        time_s: t.elapsed().as_secs_f64(),
+    })
+}
+
+/// A solve behind a figure and its wall time.
+struct FigureSolve {
+    sol: ocp_transcribe::OcpSolution,
+    time_s: f64,
 }
 
 /// The cells of the measured Table 5.3 run.

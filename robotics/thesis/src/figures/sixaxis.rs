@@ -7,14 +7,16 @@
 use std::path::Path;
 
 use ocp_transcribe::OcpSolution;
+use robotics::collision::SphereModel;
 use robotics::kinematics::link_poses;
+use robotics::model::Chain;
 use robotics::models::{m16ib20, m16ib20_drives, m16ib20_spheres};
 use robotics::sixaxis::{intuitive_guess, Init, SixAxisSettings};
 
 use super::{instants, write_figure, Drawn, POSE_GREY};
 use crate::error::Result;
 use crate::motion::joint_motion;
-use crate::plot::{Corner, Figure, Heatmap, Mark, Panel, Series, Shape, PALETTE};
+use crate::plot::{Figure, Heatmap, Mark, Panel, Series, Shape, PALETTE};
 use crate::table53::Table53Cell;
 
 /// Robot poses drawn on a path figure.
@@ -22,18 +24,20 @@ const POSES: usize = 5;
 
 /// Index of the payload sphere in [`m16ib20_spheres`]'s robot spheres.
 fn payload_index() -> usize {
-    let m = m16ib20_spheres();
-    m.robot
-        .iter()
-        .position(|s| s.name == "payload")
-        .unwrap_or(m.robot.len() - 1)
+    static INDEX: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *INDEX.get_or_init(|| {
+        let m = m16ib20_spheres();
+        m.robot
+            .iter()
+            .position(|s| s.name == "payload")
+            .unwrap_or(m.robot.len() - 1)
+    })
 }
 
-/// Payload-sphere centre and flange position at joint positions `q`.
-fn tcp(q: &[f64]) -> Option<([f64; 3], [f64; 3])> {
-    let chain = m16ib20().ok()?;
-    let m = m16ib20_spheres();
-    let poses = link_poses(&chain, q).ok()?;
+/// Payload-sphere centre and flange position at joint positions `q` (the robot and its
+/// sphere model built once by the caller).
+fn tcp(chain: &Chain, m: &SphereModel, q: &[f64]) -> Option<([f64; 3], [f64; 3])> {
+    let poses = link_poses(chain, q).ok()?;
     let c = m.centres(&poses)[payload_index()];
     let f = poses.last()?.pos;
     Some(([c.x, c.y, c.z], [f.x, f.y, f.z]))
@@ -121,11 +125,7 @@ fn view(
         let ys: Vec<f64> = path.iter().map(|v| v[b]).collect();
         p = p.series(Series::new(name, &xs, &ys, *mark).color(PALETTE[k % PALETTE.len()]));
     }
-    p.legend(if b == 2 {
-        Corner::UpperRight
-    } else {
-        Corner::LowerRight
-    })
+    p
 }
 
 /// A two-panel path figure.
@@ -138,7 +138,7 @@ fn path_figure(
     let mut fig = Figure::new(title)
         .caption(caption)
         .columns(2)
-        .panel_size(620, 560);
+        .panel_size(880, 560);
     for v in VIEWS {
         fig = fig.panel(view(
             v,
@@ -150,12 +150,17 @@ fn path_figure(
     fig
 }
 
+/// Payload-centre and flange paths.
+type TcpPaths = (Vec<[f64; 3]>, Vec<[f64; 3]>);
+
 /// Payload and flange paths of a joint motion `q(t)` at `n + 1` instants over `[0, tf]`.
-fn tcp_paths(q: &dyn Fn(f64) -> Vec<f64>, tf: f64, n: usize) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
-    instants(tf, n + 1)
+fn tcp_paths(q: &dyn Fn(f64) -> Vec<f64>, tf: f64, n: usize) -> Result<TcpPaths> {
+    let chain = m16ib20()?;
+    let m = m16ib20_spheres();
+    Ok(instants(tf, n + 1)
         .into_iter()
-        .filter_map(|t| tcp(&q(t)))
-        .unzip()
+        .filter_map(|t| tcp(&chain, &m, &q(t)))
+        .unzip())
 }
 
 /// Fig. 5.15 analogue: the intuitive initial guess of `s` (or the naive line).
@@ -170,7 +175,9 @@ pub fn initial_figure(s: &SixAxisSettings, dir: &Path) -> Result<Drawn> {
     let q_at = |k: usize| -> Vec<f64> { (0..6).map(|i| joints[i][k].1[0]).collect() };
     let n = joints[0].len() - 1;
     let poses: Vec<Vec<f64>> = (0..POSES).map(|k| q_at(n * k / (POSES - 1))).collect();
-    let (payload, flange): (Vec<_>, Vec<_>) = (0..=n).filter_map(|k| tcp(&q_at(k))).unzip();
+    let (chain, m) = (m16ib20()?, m16ib20_spheres());
+    let (payload, flange): (Vec<_>, Vec<_>) =
+        (0..=n).filter_map(|k| tcp(&chain, &m, &q_at(k))).unzip();
     let fig = path_figure(
         "Fig. 5.15 analogue: initial trajectory, 6-axis robot",
         &format!("The intuitive initial guess (the thesis's): a smooth rest-to-rest motion from the start through the raised middle pose (0, 0, -20, 0, -70, 0)° to the target, {tf:.2} s long (its peak joint speed at the limit). Top and side views of the payload-sphere centre and the flange, with the robot's spheres at five instants (numbered), the obstacle sphere (red) with its ε = 10 mm margin (dashed) and the floor. The thesis draws the robot in 3D."),
@@ -226,7 +233,7 @@ pub fn solution_figures(
     let mut out = Vec::new();
     if let Some(no) = numbers.0 {
         let poses: Vec<Vec<f64>> = instants(sol.tf, POSES).into_iter().map(q).collect();
-        let (payload, flange) = tcp_paths(&q, sol.tf, 300);
+        let (payload, flange) = tcp_paths(&q, sol.tf, 300)?;
         let fig = path_figure(
             &format!("Fig. {no} analogue: planned optimal trajectory, 6-axis robot, N+1 = {kn}, μ = {}", s.mu),
             &format!("The verified time-optimal motion at N+1 = {kn} knots ({cp} check points), t_f = {:.3} s: top and side views of the payload-sphere centre (the sphere that passes the obstacle) and the flange, with the robot's spheres at t = 0, t_f/4, ..., t_f (numbered), the obstacle sphere with its ε = 10 mm margin and the floor. As the thesis's Fig. {no}, in projections instead of 3D, for our estimated model.", sol.tf),
@@ -249,8 +256,8 @@ pub fn solution_figures(
         s.mu
     ))
     .caption(&format!("Joint speed, motor torque and motor torque rate of the six joints at N+1 = {kn} ({cp} check points), t_f = {:.3} s, each in % of its own Table 5.2 limit (torque and torque rate at {:.0} %, as in the thesis), so one ±100 % line stands for every joint's limit. The thesis's Fig. {no} plots the same three quantities; it has no torque-rate panel of its own measured drives.", sol.tf, 100.0 * s.torque_fraction))
-    .columns(3)
-    .panel_size(520, 400);
+    .columns(1)
+    .panel_size(1000, 300);
     for (k, (what, label)) in [
         ("joint speed", "q̇ / q̇_max [%]"),
         ("motor torque", "τ / τ_max [%]"),
@@ -268,7 +275,7 @@ pub fn solution_figures(
         } else {
             "80 % of Table 5.2 = ±100 %"
         };
-        p = p.limit_pm(limit, 100.0).legend(Corner::LowerRight);
+        p = p.limit_pm(limit, 100.0);
         fig = fig.panel(p);
     }
     out.push(write_figure(
@@ -352,7 +359,7 @@ pub fn poses_figure(runs: &[(String, OcpSolution)], dir: &Path) -> Result<Drawn>
     for (name, sol) in runs {
         let motion = joint_motion::<6>(sol, None)?;
         let q = |t: f64| motion(t)[0].to_vec();
-        let (payload, _) = tcp_paths(&q, sol.tf, 200);
+        let (payload, _) = tcp_paths(&q, sol.tf, 200)?;
         paths.push((format!("{name} ({:.3} s)", sol.tf), payload, Mark::Line));
         poses.push(q(0.0));
         summary.push(format!("{name}: t_f = {:.3} s", sol.tf));
@@ -360,7 +367,7 @@ pub fn poses_figure(runs: &[(String, OcpSolution)], dir: &Path) -> Result<Drawn>
     let mut fig = Figure::new("Fig. 5.20 analogue: optimal trajectories for several start and target poses, N+1 = 12, μ = 0.3")
         .caption(&format!("Payload-sphere paths of {} start/target pairs solved verified at N+1 = 12, μ = 0.3 ({}), in top and side views with the obstacle, its ε margin and the floor; the robot is drawn at each pair's start (numbered in the legend's order). The thesis's Fig. 5.20 shows its own pairs in 3D; ours are chosen clear of the obstacle and inside Table 5.2's limits.", runs.len(), summary.join("; ")))
         .columns(2)
-        .panel_size(620, 560);
+        .panel_size(880, 560);
     for v in VIEWS {
         fig = fig.panel(view(
             v,
