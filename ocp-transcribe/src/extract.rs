@@ -77,6 +77,7 @@ pub(crate) fn extract(
         timings: Timings::default(),
         verification: Verification::default(),
         rounds: Vec::new(),
+        mesh_history: Vec::new(),
         nlp: NlpData {
             x: xp,
             lambda: res.lambda.clone(),

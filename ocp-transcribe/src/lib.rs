@@ -85,7 +85,7 @@ pub use grid::{Grid, Method};
 pub use nlp::export::{cold_round, first_round, symbolic_nlp_for, DagError, DagNode, NlpDag};
 pub use nlp::{CheckPoint, TranscribedNlp};
 pub use options::{OptionsError, RunningCost, SolverOptions, Transcription};
-pub use solution::{OcpSolution, SolutionError, Timings, Verification};
+pub use solution::{MeshInterval, MeshRound, OcpSolution, SolutionError, Timings, Verification};
 pub use solve::{solve, solve_warm, PreparedSolve, Solve};
 
 /// What a model writer needs: `use ocp_transcribe::prelude::*;`.

@@ -79,6 +79,11 @@ pub struct SolverOptions {
     pub refine: bool,
     /// Tolerance of the dense verification (absolute, in the constraint's units).
     pub tolerance: f64,
+    /// Accuracy asked of the trajectory: the re-simulation of the interpolated control must
+    /// reproduce the states at every grid point within this, relative to `1 + |x|`, for the
+    /// solution to count as verified; mesh refinement refines until its error estimate is
+    /// below it.
+    pub mesh_tolerance: f64,
     /// Tolerance of the dense verification for variable bounds, relative to the variable's
     /// scale (`Variable::scale`, e.g. the limit itself): a bound counts as met when its
     /// violation is at most `max(tolerance, bound_tolerance * scale)`. 0 (the default): the
@@ -147,6 +152,7 @@ impl Default for SolverOptions {
             check_points: 0,
             refine: false,
             tolerance: 1e-6,
+            mesh_tolerance: 1e-6,
             bound_tolerance: 0.0,
             path_tolerances: Vec::new(),
             refine_mu_init: 1e-5,
@@ -239,6 +245,7 @@ impl SolverOptions {
             }
         };
         positive("tolerance", self.tolerance)?;
+        positive("mesh_tolerance", self.mesh_tolerance)?;
         positive("refine_mu_init", self.refine_mu_init)?;
         let non_negative = |v: f64| v.is_finite() && v >= 0.0;
         within(

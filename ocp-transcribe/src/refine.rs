@@ -130,7 +130,7 @@ impl<'m> Compiled<'m> {
                 || !res.status.is_success() && rounds.len() > 1;
             if done {
                 return Ok(finish(
-                    model, verifier, sol, rounds, iterations, timings, started,
+                    model, verifier, opts, sol, rounds, iterations, timings, started,
                 ));
             }
             // Refine: check points at the worst dense samples of each violated constraint; if
@@ -151,7 +151,7 @@ impl<'m> Compiled<'m> {
                 best_violation = v;
             } else if !added {
                 return Ok(finish(
-                    model, verifier, sol, rounds, iterations, timings, started,
+                    model, verifier, opts, sol, rounds, iterations, timings, started,
                 ));
             }
             prev = Some(sol);
@@ -172,19 +172,27 @@ fn round_options(opts: &SolverOptions, warm_round: bool, tight: bool) -> Cow<'_,
     nlp
 }
 
-/// The returned solution: its re-simulation, rounds, iterations and timings.
+/// The returned solution: its re-simulation, verdict, rounds, iterations and timings.
+#[allow(clippy::too_many_arguments)]
 fn finish(
     model: &Model,
     verifier: &Verifier,
+    opts: &SolverOptions,
     mut sol: OcpSolution,
     rounds: Vec<Round>,
     iterations: usize,
     mut timings: Timings,
     started: Instant,
 ) -> OcpSolution {
-    let (defect, per_state) = verifier.resimulate(model, &sol);
-    sol.verification.defect_resimulated = defect;
-    sol.verification.defect_per_state = per_state;
+    crate::verify::conclude(model, verifier, opts, &mut sol);
+    sol.mesh_history = vec![crate::solution::MeshRound {
+        intervals: sol.mesh_intervals().len(),
+        points: sol.s.len(),
+        max_error: sol.verification.max_defect_resimulated,
+        objective: sol.objective,
+        iterations,
+        solve_time_s: timings.solve_s,
+    }];
     sol.rounds = rounds;
     sol.iterations = iterations;
     timings.total_s = started.elapsed().as_secs_f64();

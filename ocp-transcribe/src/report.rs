@@ -9,12 +9,14 @@ use ocp_nlp::Status;
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
-use crate::solution::{OcpSolution, Timings, Trajectory};
+use crate::solution::{MeshInterval, MeshRound, OcpSolution, Timings, Trajectory};
 
 /// The JSON summary of the `ocp` command: `{status, objective, tf, iterations, timings {build_s,
-/// derivatives_s, solve_s, total_s}, max_violation_knots, max_violation_dense,
-/// defect_resimulated, knots, times, states {name: [..]}, controls {name: [..]}}`, states and
-/// controls in declaration order (non-finite numbers as `null`).
+/// derivatives_s, solve_s, total_s}, verified, reason, max_defect_resimulated,
+/// max_violation_knots, max_violation_dense, defect_resimulated, mesh [{t0, t1, degree}],
+/// mesh_history [{intervals, points, max_error, objective, iterations, solve_time_s}], knots,
+/// times, states {name: [..]}, controls {name: [..]}}`, states and controls in declaration
+/// order (non-finite numbers as `null`; `reason` empty when verified).
 pub fn summary_json(sol: &OcpSolution) -> Summary<'_> {
     let num = |v: f64| v.is_finite().then_some(v);
     Summary {
@@ -23,9 +25,14 @@ pub fn summary_json(sol: &OcpSolution) -> Summary<'_> {
         tf: num(sol.tf),
         iterations: sol.iterations,
         timings: sol.timings,
+        verified: sol.verification.verified,
+        reason: &sol.verification.reason,
+        max_defect_resimulated: num(sol.verification.max_defect_resimulated),
         max_violation_knots: num(sol.verification.max_violation_knots),
         max_violation_dense: num(sol.verification.max_violation_dense),
         defect_resimulated: num(sol.verification.defect_resimulated),
+        mesh: sol.mesh_intervals(),
+        mesh_history: &sol.mesh_history,
         knots: sol.times.len(),
         times: &sol.times,
         states: Named(&sol.states),
@@ -41,9 +48,14 @@ pub struct Summary<'a> {
     tf: Option<f64>,
     iterations: usize,
     timings: Timings,
+    verified: bool,
+    reason: &'a str,
+    max_defect_resimulated: Option<f64>,
     max_violation_knots: Option<f64>,
     max_violation_dense: Option<f64>,
     defect_resimulated: Option<f64>,
+    mesh: Vec<MeshInterval>,
+    mesh_history: &'a [MeshRound],
     knots: usize,
     times: &'a [f64],
     states: Named<'a>,

@@ -78,6 +78,26 @@ pub struct Verification {
     pub defect_resimulated: f64,
     /// Per state, `x_sim(tf) - x(tf)`.
     pub defect_per_state: Vec<f64>,
+    /// Largest relative state defect of the re-simulation at the grid points (every mesh
+    /// point among them): `max |x_sim(t_j) - x_j| / (1 + |x_j|)` over states and points, where
+    /// `x_sim` integrates the dynamics adaptively (RK45, tolerance 1e-3 of
+    /// [`crate::SolverOptions::mesh_tolerance`], at most 1e-10) from the initial state under
+    /// the interpolated controls.
+    #[serde(default)]
+    pub max_defect_resimulated: f64,
+    /// Largest violation of the final conditions (the states' final bounds) by the
+    /// re-simulated final state, relative to `1 + |x|`.
+    #[serde(default)]
+    pub final_violation_resimulated: f64,
+    /// True only when the NLP solved, the re-simulation reproduces the states at every
+    /// grid point within `mesh_tolerance` (relative to `1 + |x|`) and meets the final
+    /// conditions as closely, and the bounds and path constraints hold on the dense samples
+    /// within their accepted levels (`tolerance`, in each constraint's own units).
+    #[serde(default)]
+    pub verified: bool,
+    /// Why the solution is not verified (empty when it is).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub reason: String,
 }
 
 /// One round of the refinement loop.
@@ -95,6 +115,34 @@ pub struct Round {
     pub objective: f64,
     /// Verified dense violation after the round.
     pub max_violation_dense: f64,
+}
+
+/// One interval of the mesh, in time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MeshInterval {
+    /// Start.
+    pub t0: f64,
+    /// End.
+    pub t1: f64,
+    /// Degree of the state polynomial on it.
+    pub degree: usize,
+}
+
+/// One mesh of the refinement: its size, error estimate and solve.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeshRound {
+    /// Mesh intervals.
+    pub intervals: usize,
+    /// Grid points (collocation points and the final point).
+    pub points: usize,
+    /// Largest relative re-simulation defect at the grid points (the error estimate).
+    pub max_error: f64,
+    /// Objective.
+    pub objective: f64,
+    /// NLP iterations on this mesh.
+    pub iterations: usize,
+    /// NLP solve time on this mesh, seconds.
+    pub solve_time_s: f64,
 }
 
 /// Raw NLP data of the solution, for warm starts.
@@ -165,11 +213,42 @@ pub struct OcpSolution {
     pub verification: Verification,
     /// The refinement rounds (one entry per solve).
     pub rounds: Vec<Round>,
+    /// Per mesh solved, its size, error estimate and solve (one entry without mesh
+    /// refinement).
+    #[serde(default)]
+    pub mesh_history: Vec<MeshRound>,
     /// NLP data for warm starts.
     pub nlp: NlpData,
 }
 
 impl OcpSolution {
+    /// The mesh intervals in time with the degree of their state polynomials: one interval
+    /// of degree N for Chebyshev–Lobatto, a segment each (degree 2 for trapezoidal, 3 for
+    /// Hermite–Simpson) for the local methods.
+    pub fn mesh_intervals(&self) -> Vec<MeshInterval> {
+        let t = |s: f64| self.t0 + (self.tf - self.t0) * s;
+        match self.method {
+            Method::ChebyshevLobatto => vec![MeshInterval {
+                t0: self.t0,
+                t1: self.tf,
+                degree: self.s.len().saturating_sub(1),
+            }],
+            Method::Trapezoidal | Method::HermiteSimpson => self
+                .mesh
+                .windows(2)
+                .map(|w| MeshInterval {
+                    t0: t(w[0]),
+                    t1: t(w[1]),
+                    degree: if self.method == Method::Trapezoidal {
+                        2
+                    } else {
+                        3
+                    },
+                })
+                .collect(),
+        }
+    }
+
     /// The grid the solution lives on.
     pub fn grid(&self) -> Grid {
         match self.method {

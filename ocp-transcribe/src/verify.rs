@@ -13,6 +13,22 @@ use crate::options::SolverOptions;
 use crate::sample::{Checks, DenseSamples, Item, PointInputs};
 use crate::solution::{OcpSolution, Verification, Worst};
 
+/// What a re-simulation found ([`Verifier::resimulate`]).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Resimulation {
+    /// Max-norm state defect at `tf` (absolute).
+    pub defect_tf: f64,
+    /// Per state, `x_sim(tf) - x(tf)`.
+    pub per_state: Vec<f64>,
+    /// Largest relative defect over the grid points.
+    pub max_relative: f64,
+    /// Largest relative violation of the states' final bounds by `x_sim(tf)`.
+    pub final_violation: f64,
+    /// Per grid point, the largest relative defect of its states.
+    #[allow(dead_code)]
+    pub point_error: Vec<f64>,
+}
+
 /// The compiled functions of the verification: the checked constraints and the dynamics.
 pub(crate) struct Verifier {
     /// What the dense samples check.
@@ -74,31 +90,64 @@ impl Verifier {
         }
     }
 
-    /// Max-norm and per-state defect at `tf` of an adaptive RK45 re-simulation under the
-    /// interpolated controls.
-    pub fn resimulate(&self, model: &Model, sol: &OcpSolution) -> (f64, Vec<f64>) {
+    /// An adaptive RK45 re-simulation of the dynamics under the interpolated controls from
+    /// the initial state, restarted at every grid point (so a control that jumps at a mesh
+    /// boundary is integrated piece by piece) with relative and absolute tolerance `tol`.
+    pub fn resimulate(&self, model: &Model, sol: &OcpSolution, tol: f64) -> Resimulation {
         let ns = model.states.len();
-        let Some(f) = self.dynamics.as_ref().filter(|_| ns > 0) else {
-            return (0.0, Vec::new());
+        let n = sol.s.len();
+        let Some(f) = self.dynamics.as_ref().filter(|_| ns > 0 && n >= 2) else {
+            return Resimulation::default();
         };
         let grid = sol.grid();
         let inputs = PointInputs::new(model, sol, &grid);
-        let x0: Vec<f64> = sol.states.iter().map(|s| s.values[0]).collect();
-        let xf: Vec<f64> = sol
+        let knot = |j: usize| -> Vec<f64> { sol.states.iter().map(|s| s.values[j]).collect() };
+        let mut x = knot(0);
+        let mut point_error = vec![0.0; n];
+        for j in 1..n {
+            let (ta, tb) = (sol.times[j - 1], sol.times[j]);
+            // The controls of the interval [ta, tb): sampled just inside it, so that a jump at
+            // tb belongs to the next interval.
+            let inside = |t: f64| t.min(tb - 1e-12 * (tb - ta)).max(ta);
+            let rhs = |t: f64, xs: &[f64], dx: &mut [f64]| match f
+                .eval(&inputs.at(inside(t), Some(xs)))
+            {
+                Ok(v) => dx.copy_from_slice(&v),
+                Err(_) => dx.fill(f64::NAN),
+            };
+            match rk45(rhs, ta, tb, &x, tol, tol) {
+                Some((xe, _)) if xe.iter().all(|v| v.is_finite()) => x = xe,
+                _ => {
+                    return Resimulation {
+                        defect_tf: f64::INFINITY,
+                        per_state: vec![f64::NAN; ns],
+                        max_relative: f64::INFINITY,
+                        final_violation: f64::INFINITY,
+                        point_error: vec![f64::INFINITY; n],
+                    }
+                }
+            }
+            let xj = knot(j);
+            point_error[j] = x
+                .iter()
+                .zip(&xj)
+                .map(|(a, b)| (a - b).abs() / (1.0 + b.abs()))
+                .fold(0.0, f64::max);
+        }
+        let xf = knot(n - 1);
+        let per_state: Vec<f64> = x.iter().zip(&xf).map(|(a, b)| a - b).collect();
+        let final_violation = model
             .states
             .iter()
-            .map(|s| *s.values.last().unwrap_or(&0.0))
-            .collect();
-        let rhs = |t: f64, x: &[f64], dx: &mut [f64]| match f.eval(&inputs.at(t, Some(x))) {
-            Ok(v) => dx.copy_from_slice(&v),
-            Err(_) => dx.fill(f64::NAN),
-        };
-        match rk45(rhs, sol.t0, sol.tf, &x0, 1e-10, 1e-10) {
-            Some((x_end, _)) => {
-                let d: Vec<f64> = x_end.iter().zip(&xf).map(|(a, b)| a - b).collect();
-                (d.iter().fold(0.0f64, |m, v| m.max(v.abs())), d)
-            }
-            None => (f64::INFINITY, vec![f64::NAN; ns]),
+            .zip(&x)
+            .map(|(var, &v)| var.final_.violation(v) / (1.0 + v.abs()))
+            .fold(0.0, f64::max);
+        Resimulation {
+            defect_tf: per_state.iter().fold(0.0f64, |m, v| m.max(v.abs())),
+            per_state,
+            max_relative: point_error.iter().copied().fold(0.0, f64::max),
+            final_violation,
+            point_error,
         }
     }
 
@@ -116,6 +165,64 @@ impl Verifier {
         }
         worst
     }
+}
+
+/// The re-simulation tolerance for a mesh tolerance: 1e-3 of it, at most 1e-10.
+pub(crate) fn resimulation_tolerance(opts: &SolverOptions) -> f64 {
+    (1e-3 * opts.mesh_tolerance).min(1e-10)
+}
+
+/// Re-simulates `sol` and decides whether it is verified (see [`Verification::verified`]).
+pub(crate) fn conclude(
+    model: &Model,
+    verifier: &Verifier,
+    opts: &SolverOptions,
+    sol: &mut OcpSolution,
+) {
+    let r = verifier.resimulate(model, sol, resimulation_tolerance(opts));
+    let excess = verifier.excess(model, &sol.verification, opts);
+    let v = &mut sol.verification;
+    v.defect_resimulated = r.defect_tf;
+    v.defect_per_state = r.per_state;
+    v.max_defect_resimulated = r.max_relative;
+    v.final_violation_resimulated = r.final_violation;
+    let mut reasons = Vec::new();
+    if !sol.status.is_success() {
+        reasons.push(format!("the NLP did not solve ({:?})", sol.status));
+    }
+    if !within(r.max_relative, opts.mesh_tolerance) {
+        reasons.push(format!(
+            "the re-simulated states miss the grid points by {:.3e} relative to 1 + |x| (mesh tolerance {:.1e})",
+            r.max_relative, opts.mesh_tolerance
+        ));
+    }
+    if !within(r.final_violation, opts.mesh_tolerance) {
+        reasons.push(format!(
+            "the re-simulated final state misses the final conditions by {:.3e} relative to 1 + |x|",
+            r.final_violation
+        ));
+    }
+    if !within(excess, 1.0) {
+        let worst = v
+            .worst
+            .iter()
+            .zip(verifier.checks.items())
+            .max_by(|a, b| {
+                let ra = a.0.violation / allowance(model, opts, a.1);
+                let rb = b.0.violation / allowance(model, opts, b.1);
+                ra.total_cmp(&rb)
+            })
+            .map(|(w, _)| format!("{} by {:.3e} at t = {:.6}", w.name, w.violation, w.t))
+            .unwrap_or_else(|| "a constraint could not be evaluated".into());
+        reasons.push(format!("dense samples violate {worst}"));
+    }
+    v.verified = reasons.is_empty();
+    v.reason = reasons.join("; ");
+}
+
+/// `value <= limit`, false for NaN.
+fn within(value: f64, limit: f64) -> bool {
+    value <= limit
 }
 
 /// The name of a checked item.

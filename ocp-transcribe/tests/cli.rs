@@ -18,6 +18,38 @@ fn ocp_solve(file: &std::path::Path, args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// Whether the solve succeeded: exit 0 (verified) or 4 (solved, not verified).
+fn solved(out: &Output) -> bool {
+    matches!(out.status.code(), Some(0 | 4))
+}
+
+/// The last line of the standard output.
+fn last_line(out: &Output) -> String {
+    let text = String::from_utf8_lossy(&out.stdout);
+    text.lines().last().unwrap_or("").to_string()
+}
+
+#[test]
+fn a_raw_cart_pole_exits_4_with_the_reason_on_the_last_line() {
+    let out = ocp_solve(
+        &common::problem_path("cart_pole.toml"),
+        &["--no-refine", "--knots", "12"],
+    );
+    let last = last_line(&out);
+    assert_eq!(out.status.code(), Some(4), "{last}");
+    assert!(
+        last.starts_with("NOT VERIFIED (") && last.contains("re-simulated"),
+        "{last}"
+    );
+}
+
+#[test]
+fn a_smooth_problem_verifies_with_exit_0() {
+    let out = ocp_solve(&common::problem_path("lq_smooth.toml"), &["--no-refine"]);
+    assert_eq!(out.status.code(), Some(0), "{}", last_line(&out));
+    assert_eq!(last_line(&out), "VERIFIED");
+}
+
 /// A test's temporary path as an argument (the temporary directory's paths are UTF-8).
 fn path(p: &std::path::Path) -> &str {
     p.to_str().unwrap()
@@ -39,6 +71,7 @@ fn solve_writes_json_csv_and_plots() {
     let out = ocp_solve(
         &problems().join("double_integrator.toml"),
         &[
+            "--no-refine",
             "--knots",
             "16",
             "--method",
@@ -51,11 +84,7 @@ fn solve_writes_json_csv_and_plots() {
             plots_s,
         ],
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(solved(&out), "{}", String::from_utf8_lossy(&out.stderr));
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("status             Solved"), "{stdout}");
     let v: serde_json::Value =
@@ -67,9 +96,14 @@ fn solve_writes_json_csv_and_plots() {
         "tf",
         "iterations",
         "timings",
+        "verified",
+        "reason",
+        "max_defect_resimulated",
         "max_violation_knots",
         "max_violation_dense",
         "defect_resimulated",
+        "mesh",
+        "mesh_history",
         "knots",
         "times",
         "states",
@@ -116,7 +150,7 @@ fn the_summary_lists_states_and_controls_in_declaration_order() {
         &problems().join("brachistochrone.toml"),
         &["--knots", "10", "--json", path(&json)],
     );
-    assert!(out.status.success());
+    assert!(solved(&out));
     let text = std::fs::read_to_string(&json).unwrap();
     let states = &text[text.find("\"states\"").unwrap()..];
     let at = key_positions(states, &["x", "y", "v", "controls", "theta"]);
@@ -140,7 +174,7 @@ fn every_method_runs_from_the_command_line() {
             ],
         );
         let stdout = String::from_utf8_lossy(&out.stdout);
-        assert!(out.status.success(), "{method}: {stdout}");
+        assert!(solved(&out), "{method}: {stdout}");
         assert!(stdout.contains("refinement"), "{stdout}");
     }
 }
@@ -187,11 +221,7 @@ fn refined_run(
     let mut args = vec!["--refine", "--tolerance", "1e-3", "--json", path(&json)];
     args.extend(extra);
     let out = ocp_solve(file, &args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(solved(&out), "{}", String::from_utf8_lossy(&out.stderr));
     let value = serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
     (value, String::from_utf8_lossy(&out.stdout).into_owned())
 }
@@ -334,11 +364,7 @@ fn max_memory_takes_a_size_and_rejects_a_bad_one() {
         &problems().join("double_integrator.toml"),
         &["--max-memory", "2G"],
     );
-    assert!(
-        ok.status.success(),
-        "{}",
-        String::from_utf8_lossy(&ok.stderr)
-    );
+    assert!(solved(&ok), "{}", String::from_utf8_lossy(&ok.stderr));
 }
 
 /// The files in `dir` whose name starts with a dot (temporary copies and probes).
@@ -424,11 +450,7 @@ fn outputs_replace_earlier_files_whole_and_leave_no_temporary_files() {
         &problems().join("double_integrator.toml"),
         &["--knots", "12", "--json", path(&json), "--csv", path(&csv)],
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(solved(&out), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(v["knots"], 12);

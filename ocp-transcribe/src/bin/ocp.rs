@@ -2,15 +2,19 @@
 //!
 //! ```text
 //! ocp solve FILE.toml [--knots N] [--method chebyshev-lobatto|trapezoidal|hermite-simpson]
-//!     [--check-points K] [--refine] [--tolerance TOL] [--round-tol TOL] [--json OUT.json]
-//!     [--csv OUT.csv]
+//!     [--check-points K] [--no-refine] [--mesh-tol TOL] [--tolerance TOL] [--round-tol TOL]
+//!     [--json OUT.json] [--csv OUT.csv]
 //!     [--plot DIR] [--cost-state] [--verbose] [--max-memory SIZE]
 //! ```
 //!
-//! Exit status: 0 solved (or solved to the acceptable level), 1 the solver did not succeed
-//! or the transcription needs more memory than `--max-memory`, 2 bad input (problem file,
-//! options, output paths, checked before the solve), 3 an output could not be written after
-//! the solve. Every output is written to a temporary file beside it and renamed into place.
+//! The solve refines and verifies by default; `--no-refine` gives the raw solution on the
+//! given grid (still verified). The last line printed is `VERIFIED` or `NOT VERIFIED (reason)`.
+//!
+//! Exit status: 0 solved and verified, 4 solved but not verified (the reason is on the last
+//! line), 1 the solver did not succeed or the transcription needs more memory than
+//! `--max-memory`, 2 bad input (problem file, options, output paths, checked before the
+//! solve), 3 an output could not be written after the solve. Every output is written to a
+//! temporary file beside it and renamed into place.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -50,9 +54,16 @@ enum Command {
         /// (a count such as `64` or `1e3`).
         #[arg(long, value_parser = parse_count)]
         check_points: Option<usize>,
-        /// Refinement loop: check points at the worst dense samples, then more knots.
-        #[arg(long)]
+        /// Refine (the default; kept for older scripts).
+        #[arg(long, conflicts_with = "no_refine")]
         refine: bool,
+        /// The raw solve on the given grid: no refinement (the result is still verified).
+        #[arg(long)]
+        no_refine: bool,
+        /// Accuracy asked of the trajectory: the re-simulated states must meet the grid points
+        /// within this, relative to 1 + |x| (default 1e-6).
+        #[arg(long)]
+        mesh_tol: Option<f64>,
         /// Tolerance of the dense verification (default 1e-6).
         #[arg(long)]
         tolerance: Option<f64>,
@@ -237,6 +248,9 @@ fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<(), CliError> {
     written.map_err(fail)
 }
 
+/// Exit status of a solve that succeeded but whose solution is not verified.
+const NOT_VERIFIED: u8 = 4;
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
@@ -255,6 +269,8 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
         method,
         check_points,
         refine,
+        no_refine,
+        mesh_tol,
         tolerance,
         round_tol,
         bound_peak_fraction,
@@ -288,11 +304,14 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
     let tr = Transcription { method, knots };
     let mut opts = SolverOptions {
         check_points: check_points.or(hints.check_points).unwrap_or(0),
-        refine: refine || hints.refine.unwrap_or(false),
+        refine: refine || !no_refine && hints.refine.unwrap_or(true),
         ..SolverOptions::default()
     };
     if let Some(t) = tolerance.or(hints.tolerance) {
         opts.tolerance = t;
+    }
+    if let Some(t) = mesh_tol {
+        opts.mesh_tolerance = t;
     }
     if let Some(t) = round_tol.or(hints.round_tol) {
         opts.round_tol = t;
@@ -340,7 +359,10 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
         "violation dense    {:.3e} ({} samples)",
         v.max_violation_dense, v.samples
     );
-    println!("defect resimulated {:.3e}", v.defect_resimulated);
+    println!(
+        "defect resimulated {:.3e} at tf, {:.3e} at worst grid point (relative to 1 + |x|)",
+        v.defect_resimulated, v.max_defect_resimulated
+    );
     if sol.rounds.len() > 1 || opts.refine {
         println!("refinement         {} solve(s)", sol.rounds.len());
         for (k, r) in sol.rounds.iter().enumerate() {
@@ -370,9 +392,16 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
             }
         }
     }
-    Ok(if sol.status.is_success() {
-        ExitCode::SUCCESS
+    if v.verified {
+        println!("VERIFIED");
     } else {
+        println!("NOT VERIFIED ({})", v.reason);
+    }
+    Ok(if !sol.status.is_success() {
         ExitCode::from(1)
+    } else if !v.verified {
+        ExitCode::from(NOT_VERIFIED)
+    } else {
+        ExitCode::SUCCESS
     })
 }
