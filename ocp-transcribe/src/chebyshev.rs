@@ -136,6 +136,75 @@ pub(crate) fn differentiation_matrix(x: &[f64], v: &[f64]) -> Vec<f64> {
     d
 }
 
+/// Barycentric weights `1 / prod_{k != j} (x_j - x_k)` of any distinct points, scaled to
+/// a largest magnitude of 1 (the interpolant does not change).
+pub(crate) fn weights(x: &[f64]) -> Vec<f64> {
+    let mut v: Vec<f64> = (0..x.len())
+        .map(|j| {
+            let p: f64 = (0..x.len())
+                .filter(|&k| k != j)
+                .map(|k| x[j] - x[k])
+                .product();
+            1.0 / p
+        })
+        .collect();
+    let big = v.iter().fold(0.0f64, |m, w| m.max(w.abs()));
+    if big > 0.0 {
+        v.iter_mut().for_each(|w| *w /= big);
+    }
+    v
+}
+
+/// Legendre `P_n(x)` and `P_{n-1}(x)` by the three-term recurrence (`P_{-1} = 0`).
+fn legendre(n: usize, x: f64) -> (f64, f64) {
+    let (mut p0, mut p1) = (0.0, 1.0);
+    for k in 1..=n {
+        let kf = k as f64;
+        let p2 = ((2.0 * kf - 1.0) * x * p1 - (kf - 1.0) * p0) / kf;
+        p0 = p1;
+        p1 = p2;
+    }
+    (p1, p0)
+}
+
+/// The `n >= 1` Legendre–Gauss–Radau points on `[-1, 1)` (`-1` included: the roots of
+/// `P_{n-1} + P_n`), ascending, and their quadrature weights (exact to degree `2n - 2`):
+/// `2 / n^2` at `-1`, `(1 - x) / (n P_{n-1}(x))^2` elsewhere.
+pub(crate) fn radau(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let nf = n as f64;
+    let mut x = vec![-1.0; n];
+    let mut w = vec![2.0 / (nf * nf); n];
+    for j in 1..n {
+        // Newton from the Chebyshev–Gauss–Radau point on (1 + x) q(x) = P_{n-1} + P_n.
+        let mut t = -(2.0 * PI * j as f64 / (2.0 * nf - 1.0)).cos();
+        for _ in 0..100 {
+            let f = |t: f64| {
+                let (pn, pm) = legendre(n, t);
+                pn + pm
+            };
+            // Derivative by a central difference of the smooth polynomial is not accurate
+            // enough near the ends: use P_n' = n (x P_n - P_{n-1}) / (x^2 - 1).
+            let (pn, pm) = legendre(n, t);
+            let (pm1, pm2) = legendre(n - 1, t);
+            let dpn = nf * (t * pn - pm) / (t * t - 1.0);
+            let dpm = if n > 1 {
+                (nf - 1.0) * (t * pm1 - pm2) / (t * t - 1.0)
+            } else {
+                0.0
+            };
+            let step = f(t) / (dpn + dpm);
+            t -= step;
+            if step.abs() < 1e-16 {
+                break;
+            }
+        }
+        x[j] = t;
+        let (_, pm) = legendre(n, t);
+        w[j] = (1.0 - t) / (nf * pm).powi(2);
+    }
+    (x, w)
+}
+
 /// Lagrange basis values `l_j(t)` at `t` from the barycentric formula (5.20).
 pub(crate) fn lagrange_row(x: &[f64], v: &[f64], t: f64) -> Vec<f64> {
     let mut row = vec![0.0; x.len()];

@@ -62,6 +62,7 @@ pub(crate) fn extract(
         objective: res.objective,
         method,
         mesh: nlp.grid.mesh.clone(),
+        mesh_degrees: nlp.grid.degrees.clone(),
         s: nlp.grid.s.clone(),
         t0,
         tf,

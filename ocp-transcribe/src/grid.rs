@@ -13,6 +13,16 @@
 //! | Chebyshev–Lobatto | `N + 1` CGL points | `2 D X = G` at every point (5.32) | `2 D` (5.29) |
 //! | trapezoidal | mesh points | `X_{k+1} - X_k = h/2 (G_k + G_{k+1})` | 3-point finite differences |
 //! | Hermite–Simpson | mesh points and midpoints | Simpson + Hermite midpoint (separated form) | 3-point finite differences |
+//! | mesh (hp) | per interval: Legendre–Gauss–Radau points and the interval's end; the last interval Chebyshev–Lobatto | `(2/h) D X = G` at each interval's collocation points | the interval's `(2/h) D` |
+//!
+//! The mesh method ([`Grid::mesh`]) gives every interval its own degree `d`: its state is the
+//! polynomial through its `d + 1` points, continuous with the next interval's (the end point
+//! is shared). Interior intervals collocate at their `d` Radau points (the start included, the
+//! end not), so the control of an interval is the degree `d - 1` polynomial through its own
+//! points and may jump at the boundary to the next: a switch of a bang-bang control on a
+//! boundary is represented exactly. The last interval is Chebyshev–Lobatto, collocated at all
+//! its points, so that every grid point's control enters a defect (a Radau end would leave
+//! the final control free) and a one-interval mesh is the thesis's transcription.
 
 use std::collections::HashMap;
 use std::sync::{Mutex, OnceLock};
@@ -31,6 +41,9 @@ pub enum Method {
     Trapezoidal,
     /// Hermite–Simpson collocation (separated form, midpoint unknowns) on a mesh.
     HermiteSimpson,
+    /// Mesh intervals with their own degrees: Legendre–Gauss–Radau collocation per interval,
+    /// the last interval Chebyshev–Lobatto (see [`Grid::mesh`]).
+    Mesh,
 }
 
 impl Method {
@@ -40,6 +53,7 @@ impl Method {
             Method::ChebyshevLobatto => "chebyshev-lobatto",
             Method::Trapezoidal => "trapezoidal",
             Method::HermiteSimpson => "hermite-simpson",
+            Method::Mesh => "mesh",
         }
     }
 
@@ -51,6 +65,7 @@ impl Method {
             }
             "trapezoidal" | "trapezoid" => Some(Method::Trapezoidal),
             "hermite-simpson" | "hs" => Some(Method::HermiteSimpson),
+            "mesh" | "hp" | "radau" => Some(Method::Mesh),
             _ => None,
         }
     }
@@ -83,7 +98,46 @@ pub struct Grid {
     pub diff: Vec<Row>,
     /// Quadrature weights on `[0, 1]`.
     pub quad: Vec<f64>,
+    /// The degree of each mesh interval (mesh method; empty otherwise).
+    pub degrees: Vec<usize>,
     rule: Rule,
+}
+
+/// One interval of a mesh grid.
+#[derive(Debug, Clone)]
+struct Piece {
+    /// Its ends in normalised time.
+    a: f64,
+    b: f64,
+    /// Grid index of its first point; its points are `start..=start + degree`.
+    start: usize,
+    /// Its points mapped to `[-1, 1]`.
+    tau: Vec<f64>,
+    /// Barycentric weights of all its points (the state interpolant).
+    w_state: Vec<f64>,
+    /// Barycentric weights of its collocation points (the control interpolant): all points
+    /// of the last interval, the Radau points (all but the end) otherwise.
+    w_control: Vec<f64>,
+}
+
+impl Piece {
+    fn tau_of(&self, s: f64) -> f64 {
+        2.0 * (s - self.a) / (self.b - self.a) - 1.0
+    }
+
+    fn row(&self, s: f64, state: bool) -> Row {
+        let (n, w) = if state {
+            (self.tau.len(), &self.w_state)
+        } else {
+            (self.w_control.len(), &self.w_control)
+        };
+        chebyshev::lagrange_row(&self.tau[..n], w, self.tau_of(s))
+            .into_iter()
+            .enumerate()
+            .filter(|(_, l)| *l != 0.0)
+            .map(|(i, l)| (self.start + i, l))
+            .collect()
+    }
 }
 
 /// The interpolation rule of a grid: the pseudospectral one carries its CGL data, so no
@@ -93,6 +147,7 @@ enum Rule {
     Pseudospectral(ChebyshevLobatto),
     Trapezoidal,
     HermiteSimpson,
+    Mesh(Vec<Piece>),
 }
 
 impl Grid {
@@ -125,7 +180,98 @@ impl Grid {
                 let mesh = uniform(knots);
                 Some(Self::hermite_simpson(mesh))
             }
+            Method::Mesh => {
+                // Equal intervals of degree 4 (the last takes the remainder).
+                let m = ((knots - 1) / 4).max(1);
+                let mut degrees = vec![4; m];
+                degrees[m - 1] = knots - 1 - 4 * (m - 1);
+                Self::mesh(&uniform(m + 1), &degrees)
+            }
         }
+    }
+
+    /// The mesh grid on the intervals `[bounds[k], bounds[k + 1]]` (increasing from 0 to 1)
+    /// with degrees `degrees[k] >= 1` (see the module notes): `sum degrees + 1` points. `None`
+    /// for inconsistent lengths, bounds that do not increase from 0 to 1, or a zero degree.
+    pub fn mesh(bounds: &[f64], degrees: &[usize]) -> Option<Grid> {
+        let m = degrees.len();
+        let ordered = bounds.windows(2).all(|w| w[1] > w[0]);
+        if m == 0
+            || bounds.len() != m + 1
+            || !ordered
+            || bounds[0] != 0.0
+            || bounds[m] != 1.0
+            || degrees.contains(&0)
+        {
+            return None;
+        }
+        let n: usize = degrees.iter().sum::<usize>() + 1;
+        let mut s = Vec::with_capacity(n);
+        let mut defects = Vec::new();
+        let mut diff = vec![Vec::new(); n];
+        let mut quad = vec![0.0; n];
+        let mut pieces = Vec::with_capacity(m);
+        let mut start = 0;
+        for (k, &d) in degrees.iter().enumerate() {
+            let (a, b) = (bounds[k], bounds[k + 1]);
+            let h = b - a;
+            let last = k + 1 == m;
+            // Points on [-1, 1] and quadrature weights of the collocated ones.
+            let (tau, w_quad) = if last {
+                let cgl = ChebyshevLobatto::new(d + 1)?;
+                (cgl.zeta.clone(), cgl.w.clone())
+            } else {
+                let (mut tau, w) = chebyshev::radau(d);
+                tau.push(1.0);
+                (tau, w)
+            };
+            let w_state = chebyshev::weights(&tau);
+            let collocated = if last { d + 1 } else { d };
+            let w_control = chebyshev::weights(&tau[..collocated]);
+            let dm = chebyshev::differentiation_matrix(&tau, &w_state);
+            let np = d + 1;
+            for i in 0..np {
+                if i < d || last {
+                    s.push(a + 0.5 * h * (tau[i] + 1.0));
+                }
+                let row: Row = (0..np)
+                    .map(|j| (start + j, 2.0 / h * dm[i * np + j]))
+                    .collect();
+                if i < collocated {
+                    defects.push(DefectRow {
+                        a: row.clone(),
+                        b: vec![(start + i, 1.0)],
+                    });
+                    quad[start + i] += 0.5 * h * w_quad[i];
+                }
+                // A shared end point's derivative row is the next interval's.
+                if i < d || last {
+                    diff[start + i] = row;
+                }
+            }
+            pieces.push(Piece {
+                a,
+                b,
+                start,
+                tau,
+                w_state,
+                w_control,
+            });
+            start += d;
+        }
+        // The ends exactly.
+        s[0] = 0.0;
+        s[n - 1] = 1.0;
+        Some(Grid {
+            method: Method::Mesh,
+            s,
+            mesh: bounds.to_vec(),
+            defects,
+            diff,
+            quad,
+            degrees: degrees.to_vec(),
+            rule: Rule::Mesh(pieces),
+        })
     }
 
     /// The Chebyshev–Lobatto grid, built from scratch (see the cache in [`Grid::new`]).
@@ -152,6 +298,7 @@ impl Grid {
             defects,
             diff,
             quad,
+            degrees: Vec::new(),
             rule: Rule::Pseudospectral(cgl),
         })
     }
@@ -178,6 +325,7 @@ impl Grid {
             defects,
             diff,
             quad,
+            degrees: Vec::new(),
             rule: Rule::Trapezoidal,
         }
     }
@@ -218,6 +366,7 @@ impl Grid {
             defects,
             diff,
             quad,
+            degrees: Vec::new(),
             rule: Rule::HermiteSimpson,
         }
     }
@@ -238,11 +387,25 @@ impl Grid {
         self.mesh.partition_point(|&x| x <= s).clamp(1, m) - 1
     }
 
+    /// The interpolation row at `s` of a state (`state`) or of a control, derivative or
+    /// pseudo-state: the same for every method but the mesh, where a control is the
+    /// polynomial through its interval's collocation points (and may jump at a boundary).
+    pub fn interpolation_row_of(&self, s: f64, state: bool) -> Row {
+        match &self.rule {
+            Rule::Mesh(pieces) => {
+                pieces[self.segment(s.clamp(0.0, 1.0))].row(s.clamp(0.0, 1.0), state)
+            }
+            _ => self.interpolation_row(s),
+        }
+    }
+
     /// The interpolation row at `s`: `X(s) ~ sum_j l_j X_j` (barycentric for pseudospectral,
-    /// linear for trapezoidal, quadratic through segment ends and midpoint for Hermite–Simpson).
+    /// linear for trapezoidal, quadratic through segment ends and midpoint for Hermite–Simpson,
+    /// the state polynomial of its interval for the mesh).
     pub fn interpolation_row(&self, s: f64) -> Row {
         let s = s.clamp(0.0, 1.0);
         match &self.rule {
+            Rule::Mesh(pieces) => pieces[self.segment(s)].row(s, true),
             Rule::Pseudospectral(cgl) => cgl
                 .lagrange_row(2.0 * s - 1.0)
                 .into_iter()
@@ -273,6 +436,7 @@ impl Grid {
         let s = s.clamp(0.0, 1.0);
         match &self.rule {
             Rule::Pseudospectral(cgl) => cgl.interpolate(x, 2.0 * s - 1.0),
+            Rule::Mesh(pieces) => apply(&pieces[self.segment(s)].row(s, true), x),
             Rule::Trapezoidal => {
                 let k = self.segment(s);
                 let h = self.mesh[k + 1] - self.mesh[k];
@@ -292,17 +456,20 @@ impl Grid {
         }
     }
 
-    /// Interpolates grid values with [`Grid::interpolation_row`].
+    /// Interpolates grid values of a control (or any non-state) with
+    /// [`Grid::interpolation_row_of`].
     pub fn interpolate(&self, values: &[f64], s: f64) -> f64 {
         if let Rule::Pseudospectral(cgl) = &self.rule {
             // Barycentric, without building the row.
             return cgl.interpolate(values, 2.0 * s.clamp(0.0, 1.0) - 1.0);
         }
-        self.interpolation_row(s)
-            .iter()
-            .map(|&(j, l)| l * values[j])
-            .sum()
+        apply(&self.interpolation_row_of(s, false), values)
     }
+}
+
+/// A row applied to grid values.
+fn apply(row: &Row, values: &[f64]) -> f64 {
+    row.iter().map(|&(j, l)| l * values[j]).sum()
 }
 
 fn uniform(n: usize) -> Vec<f64> {
@@ -398,6 +565,63 @@ mod tests {
         for r in &g.defects {
             assert!((apply(&r.a, &xv) - apply(&r.b, &gv)).abs() < 1e-13);
         }
+    }
+
+    #[test]
+    fn a_mesh_grid_is_exact_for_polynomials_of_its_degrees() {
+        let bounds = [0.0, 0.3, 0.45, 1.0];
+        let degrees = [5, 3, 6];
+        let g = Grid::mesh(&bounds, &degrees).unwrap();
+        assert_eq!(g.len(), 15);
+        assert!(g.s.windows(2).all(|w| w[1] > w[0]));
+        // Quadrature: Radau with d points is exact to degree 2d - 2, CGL with d + 1 to d.
+        for p in 0..=4 {
+            let q: f64 = g.s.iter().zip(&g.quad).map(|(s, w)| w * s.powi(p)).sum();
+            let exact: f64 = bounds
+                .windows(2)
+                .map(|w| (w[1].powi(p + 1) - w[0].powi(p + 1)) / (p as f64 + 1.0))
+                .sum();
+            assert!((q - exact).abs() < 1e-13, "p = {p}: {q} vs {exact}");
+        }
+        // A cubic state: defects vanish, derivatives and interpolants are exact.
+        let x = |s: f64| s * s * s - 0.5 * s + 0.2;
+        let dx = |s: f64| 3.0 * s * s - 0.5;
+        let xv: Vec<f64> = g.s.iter().map(|&s| x(s)).collect();
+        let gv: Vec<f64> = g.s.iter().map(|&s| dx(s)).collect();
+        for r in &g.defects {
+            assert!((apply(&r.a, &xv) - apply(&r.b, &gv)).abs() < 1e-10);
+        }
+        assert_eq!(g.defects.len(), 5 + 3 + 7);
+        for (j, row) in g.diff.iter().enumerate() {
+            assert!((apply(row, &xv) - gv[j]).abs() < 1e-10, "diff {j}");
+        }
+        for k in 0..=60 {
+            let s = k as f64 / 60.0;
+            assert!((g.interpolate_state(&xv, &xv, s) - x(s)).abs() < 1e-12);
+            // Quadratics are within every interval's control degree (2, 2, 6).
+            let qv: Vec<f64> = g.s.iter().map(|&s| s * s).collect();
+            assert!((g.interpolate(&qv, s) - s * s).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_mesh_control_may_jump_at_a_boundary() {
+        let g = Grid::mesh(&[0.0, 0.5, 1.0], &[3, 3]).unwrap();
+        // +1 on the first interval's collocation points, -1 from the boundary on.
+        let u: Vec<f64> =
+            g.s.iter()
+                .map(|&s| if s < 0.5 { 1.0 } else { -1.0 })
+                .collect();
+        assert!((g.interpolate(&u, 0.499_999) - 1.0).abs() < 1e-12);
+        assert!((g.interpolate(&u, 0.5) + 1.0).abs() < 1e-12);
+        assert!((g.interpolate(&u, 0.2) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_meshes_are_refused() {
+        assert!(Grid::mesh(&[0.0, 1.0], &[0]).is_none());
+        assert!(Grid::mesh(&[0.0, 0.6, 0.5, 1.0], &[2, 2, 2]).is_none());
+        assert!(Grid::mesh(&[0.0, 1.0], &[2, 2]).is_none());
     }
 
     #[test]

@@ -70,6 +70,7 @@ pub mod error;
 mod extract;
 pub mod grid;
 pub mod memory;
+mod mesh;
 pub mod nlp;
 pub mod options;
 mod refine;

@@ -69,7 +69,8 @@ pub fn estimate_bytes(model: &Model, tr: &Transcription, check_points: u128) -> 
     let m = points * rows_per_point + check_points + model.boundary.len() as u128;
     // The length of an interpolation row and of an operator row.
     let (row, operator) = match tr.method {
-        Method::ChebyshevLobatto => (points, points),
+        // The mesh method's rows are at most as long (an interval's points).
+        Method::ChebyshevLobatto | Method::Mesh => (points, points),
         Method::Trapezoidal => (2, 3),
         Method::HermiteSimpson => (4, 3),
     };

@@ -117,6 +117,13 @@ pub struct SolverOptions {
     /// 41 -> 40; `triple_integrator_jerk.toml` refined 45 -> 37 (52 with `round_tol` 1e-4 as
     /// well: which of the two helps depends on the problem).
     pub bound_peak_fraction: f64,
+    /// Refine the mesh instead of adding check points when `refine` is set: hp refinement
+    /// (Legendre–Gauss–Radau intervals of their own degrees, see [`crate::Grid::mesh`]) from
+    /// the transcription's grid until the solution is verified at `mesh_tolerance`.
+    pub adaptive_mesh: bool,
+    /// Most meshes refined after the first with `adaptive_mesh` (the mesh budget): when it is
+    /// spent the last solution is returned, unverified, and its reason says so.
+    pub max_meshes: usize,
     /// Raise the number of knots when check points stop helping.
     pub mesh_refinement: bool,
     /// Upper limit of knots for mesh refinement.
@@ -160,6 +167,8 @@ impl Default for SolverOptions {
             max_rounds: 8,
             points_per_round: 64,
             bound_peak_fraction: 1.0,
+            adaptive_mesh: false,
+            max_meshes: 12,
             mesh_refinement: true,
             max_knots: 200,
             dense_factor: 20,

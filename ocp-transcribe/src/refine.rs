@@ -50,6 +50,9 @@ impl<'m> Compiled<'m> {
         mut timings: Timings,
         started: Instant,
     ) -> Result<OcpSolution, TranscribeError> {
+        if opts.refine && opts.adaptive_mesh {
+            return crate::mesh::solve_adaptive(self, tr, opts, previous, timings, started);
+        }
         let Compiled {
             model,
             kf,

@@ -183,6 +183,9 @@ pub struct OcpSolution {
     pub method: Method,
     /// Mesh (segment ends) in normalised time; the grid points for pseudospectral.
     pub mesh: Vec<f64>,
+    /// The degree of each mesh interval (the mesh method; empty otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub mesh_degrees: Vec<usize>,
     /// Grid points in normalised time `s in [0, 1]`.
     pub s: Vec<f64>,
     /// Initial time.
@@ -233,6 +236,16 @@ impl OcpSolution {
                 t1: self.tf,
                 degree: self.s.len().saturating_sub(1),
             }],
+            Method::Mesh => self
+                .mesh
+                .windows(2)
+                .zip(&self.mesh_degrees)
+                .map(|(w, &degree)| MeshInterval {
+                    t0: t(w[0]),
+                    t1: t(w[1]),
+                    degree,
+                })
+                .collect(),
             Method::Trapezoidal | Method::HermiteSimpson => self
                 .mesh
                 .windows(2)
@@ -256,6 +269,8 @@ impl OcpSolution {
                 .unwrap_or_else(|| Grid::trapezoidal(self.mesh.clone())),
             Method::Trapezoidal => Grid::trapezoidal(self.mesh.clone()),
             Method::HermiteSimpson => Grid::hermite_simpson(self.mesh.clone()),
+            Method::Mesh => Grid::mesh(&self.mesh, &self.mesh_degrees)
+                .unwrap_or_else(|| Grid::trapezoidal(self.s.clone())),
         }
     }
 
@@ -294,6 +309,14 @@ impl OcpSolution {
         if grid.method == Method::ChebyshevLobatto {
             // Pseudospectral states are the polynomial interpolant too (rates not needed).
             return Some(grid.interpolate_state(&traj.values, &traj.values, s));
+        }
+        if grid.method == Method::Mesh {
+            // States: the interval's polynomial; controls: through its collocation points.
+            return Some(if is_state {
+                grid.interpolate_state(&traj.values, &traj.values, s)
+            } else {
+                grid.interpolate(&traj.values, s)
+            });
         }
         Some(if is_state && traj.rates.len() == traj.values.len() {
             let g: Vec<f64> = traj.rates.iter().map(|r| r * (self.tf - self.t0)).collect();
@@ -340,6 +363,11 @@ impl OcpSolution {
             Method::ChebyshevLobatto => true,
             Method::Trapezoidal => self.mesh.len() == n,
             Method::HermiteSimpson => self.mesh.len() >= 2 && 2 * self.mesh.len() - 1 == n,
+            Method::Mesh => {
+                self.mesh.len() == self.mesh_degrees.len() + 1
+                    && self.mesh_degrees.iter().sum::<usize>() + 1 == n
+                    && Grid::mesh(&self.mesh, &self.mesh_degrees).is_some()
+            }
         };
         if !mesh_ok {
             return Err(SolutionError::MeshMismatch {

@@ -25,7 +25,6 @@ pub(crate) struct Resimulation {
     /// Largest relative violation of the states' final bounds by `x_sim(tf)`.
     pub final_violation: f64,
     /// Per grid point, the largest relative defect of its states.
-    #[allow(dead_code)]
     pub point_error: Vec<f64>,
 }
 
@@ -94,6 +93,19 @@ impl Verifier {
     /// the initial state, restarted at every grid point (so a control that jumps at a mesh
     /// boundary is integrated piece by piece) with relative and absolute tolerance `tol`.
     pub fn resimulate(&self, model: &Model, sol: &OcpSolution, tol: f64) -> Resimulation {
+        self.resimulate_from(model, sol, tol, &[0])
+    }
+
+    /// [`Verifier::resimulate`] restarted from the solution's states at the grid points
+    /// `restarts` (ascending, starting with 0): with the starts of the mesh intervals, each
+    /// interval's own (local) error.
+    pub fn resimulate_from(
+        &self,
+        model: &Model,
+        sol: &OcpSolution,
+        tol: f64,
+        restarts: &[usize],
+    ) -> Resimulation {
         let ns = model.states.len();
         let n = sol.s.len();
         let Some(f) = self.dynamics.as_ref().filter(|_| ns > 0 && n >= 2) else {
@@ -105,6 +117,9 @@ impl Verifier {
         let mut x = knot(0);
         let mut point_error = vec![0.0; n];
         for j in 1..n {
+            if restarts.contains(&(j - 1)) {
+                x = knot(j - 1);
+            }
             let (ta, tb) = (sol.times[j - 1], sol.times[j]);
             // The controls of the interval [ta, tb): sampled just inside it, so that a jump at
             // tb belongs to the next interval.

@@ -12,7 +12,7 @@ use crate::solution::OcpSolution;
 
 /// Whether `p` lives on `grid` (the same method and points): then its NLP iterate fits.
 fn same_grid(p: &OcpSolution, grid: &Grid) -> bool {
-    p.s.len() == grid.len() && p.method == grid.method
+    p.s.len() == grid.len() && p.method == grid.method && p.mesh == grid.mesh
 }
 
 /// Physical start values on `grid` from a previous solution: its iterate when the layout is

@@ -218,7 +218,14 @@ fn refined_run(
     name: &str,
 ) -> (serde_json::Value, String) {
     let json = dir.join(name);
-    let mut args = vec!["--refine", "--tolerance", "1e-3", "--json", path(&json)];
+    let mut args = vec![
+        "--refinement",
+        "check-points",
+        "--tolerance",
+        "1e-3",
+        "--json",
+        path(&json),
+    ];
     args.extend(extra);
     let out = ocp_solve(file, &args);
     assert!(solved(&out), "{}", String::from_utf8_lossy(&out.stderr));
@@ -448,7 +455,15 @@ fn outputs_replace_earlier_files_whole_and_leave_no_temporary_files() {
     std::fs::write(&json, "an earlier, longer file ".repeat(1000)).unwrap();
     let out = ocp_solve(
         &problems().join("double_integrator.toml"),
-        &["--knots", "12", "--json", path(&json), "--csv", path(&csv)],
+        &[
+            "--no-refine",
+            "--knots",
+            "12",
+            "--json",
+            path(&json),
+            "--csv",
+            path(&csv),
+        ],
     );
     assert!(solved(&out), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value =

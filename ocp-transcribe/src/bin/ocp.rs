@@ -60,6 +60,11 @@ enum Command {
         /// The raw solve on the given grid: no refinement (the result is still verified).
         #[arg(long)]
         no_refine: bool,
+        /// How to refine: `mesh` (the default: hp mesh refinement until the re-simulation
+        /// meets --mesh-tol) or `check-points` (constraints imposed at the worst dense samples
+        /// between the knots of the given grid, then more knots).
+        #[arg(long, default_value = "mesh", value_parser = ["mesh", "check-points"])]
+        refinement: String,
         /// Accuracy asked of the trajectory: the re-simulated states must meet the grid points
         /// within this, relative to 1 + |x| (default 1e-6).
         #[arg(long)]
@@ -270,6 +275,7 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
         check_points,
         refine,
         no_refine,
+        refinement,
         mesh_tol,
         tolerance,
         round_tol,
@@ -305,6 +311,7 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
     let mut opts = SolverOptions {
         check_points: check_points.or(hints.check_points).unwrap_or(0),
         refine: refine || !no_refine && hints.refine.unwrap_or(true),
+        adaptive_mesh: refinement == "mesh",
         ..SolverOptions::default()
     };
     if let Some(t) = tolerance.or(hints.tolerance) {
@@ -334,9 +341,10 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
     let v = &sol.verification;
     println!("problem            {}", sol.problem);
     println!(
-        "method             {} ({} knots)",
-        method.name(),
-        sol.times.len()
+        "method             {} ({} knots, {} mesh intervals)",
+        sol.method.name(),
+        sol.times.len(),
+        sol.mesh_intervals().len()
     );
     println!("status             {:?}", sol.status);
     println!("objective          {:.10}", sol.objective);

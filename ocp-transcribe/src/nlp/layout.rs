@@ -256,11 +256,12 @@ impl<'a> Inputs<'a> {
     /// The inputs at normalised time `s` through the interpolant.
     pub fn interpolated(&self, s: f64) -> Vec<Affine> {
         let l = self.layout;
-        let row = self.grid.interpolation_row(s);
+        let row = self.grid.interpolation_row_of(s, true);
+        let other = self.grid.interpolation_row_of(s, false);
         let mut v: Vec<Affine> = (0..l.nz())
             .map(|k| Affine {
                 offset: 0.0,
-                terms: row
+                terms: if k < l.ns { &row } else { &other }
                     .iter()
                     .map(|&(j, w)| {
                         let c = l.col(j, k);

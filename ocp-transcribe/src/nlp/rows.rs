@@ -240,7 +240,7 @@ impl Rows {
                 None => {
                     let row =
                         self.push(RowKind::CheckBound { v: cp.c, s: cp.s }, vars[cp.c].bounds);
-                    for (j, l) in grid.interpolation_row(cp.s) {
+                    for (j, l) in grid.interpolation_row_of(cp.s, cp.c < layout.ns) {
                         let c = layout.col(j, cp.c);
                         self.linear.push((row, c, l * scale[c]));
                     }
