@@ -113,7 +113,9 @@ pub fn rk45(
             (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
         };
         h *= factor;
-        if h < 1e-14 * span {
+        // The floor applies to steps still to take: the last, clipped step may be
+        // rounding-sized.
+        if h < 1e-14 * span && t < t1 {
             return None;
         }
         if steps > 1_000_000 {

@@ -49,7 +49,7 @@ pub(crate) fn solve_adaptive(
         crate::memory::uniform_check_points(model, opts),
         opts,
     )?;
-    let check_points = crate::refine::uniform_check_points(model, opts.check_points);
+    let mut check_points = crate::refine::uniform_check_points(model, opts.check_points);
     let mut grid = match previous {
         Some(p) if p.method == Method::Mesh => p.grid(),
         _ => tr.grid()?,
@@ -73,7 +73,9 @@ pub(crate) fn solve_adaptive(
             nlp.check_start(model)?;
         }
         let t_solve = Instant::now();
-        let warm = prev.as_ref().and_then(|p| carried(model, &nlp, p));
+        let warm = prev
+            .as_ref()
+            .and_then(|p| crate::warm::warm_start(&nlp, p).or_else(|| carried(model, &nlp, p)));
         let mut nlp_opts = opts.nlp.clone();
         if warm.is_some() {
             nlp_opts.mu_init = opts.refine_mu_init;
@@ -117,7 +119,7 @@ pub(crate) fn solve_adaptive(
         });
         rounds.push(Round {
             knots: sol.s.len(),
-            check_points: 0,
+            check_points: check_points.len(),
             status: res.status,
             iterations: its,
             objective: res.objective,
@@ -126,13 +128,25 @@ pub(crate) fn solve_adaptive(
         let solved = res.status.is_success();
         let budget = history.len() > opts.max_meshes;
         let next = if solved && !budget {
-            refined(model, opts, &sol, &intervals, &errors, &dense)
+            next_mesh(
+                model,
+                opts,
+                &sol,
+                &intervals,
+                &errors,
+                &dense,
+                &samples,
+                verifier,
+                &mut check_points,
+            )
         } else {
             None
         };
         match next {
             Some(g) => {
-                grid = g;
+                if let Some(g) = g {
+                    grid = g;
+                }
                 prev = Some(sol);
             }
             None => {
@@ -221,14 +235,51 @@ fn dense_excess(
     out
 }
 
-/// The next mesh: every interval whose error or dense violation exceeds its tolerance is
-/// split at a control switch inside it, or has its degree raised by the ph rule
-/// (`P = ceil(log(e / tol) / log(N))`), or is split into equal intervals of
-/// [`MIN_DEGREE`] once the degree would pass [`MAX_DEGREE`]. `None` when nothing changes.
-fn refined(
+/// What to solve next, in this order: a mesh with a boundary on every control switch that
+/// is not on one yet; if the solution is verified, nothing (`None`); on a multi-interval
+/// mesh whose dynamics meet the tolerance, the same mesh (`Some(None)`) with check points
+/// at the worst dense samples of the violated constraints; else the ph refinement.
+#[allow(clippy::too_many_arguments)]
+fn next_mesh(
     model: &Model,
     opts: &SolverOptions,
     sol: &OcpSolution,
+    intervals: &[Interval],
+    errors: &[f64],
+    dense: &[f64],
+    samples: &DenseSamples,
+    verifier: &crate::verify::Verifier,
+    check_points: &mut Vec<crate::nlp::CheckPoint>,
+) -> Option<Option<Grid>> {
+    let mut bounds: Vec<f64> = intervals.iter().map(|iv| iv.a).chain([1.0]).collect();
+    let mut degrees: Vec<usize> = intervals.iter().map(|iv| iv.degree).collect();
+    let switches = switch_times(model, sol, intervals);
+    if place_switches(&mut bounds, &mut degrees, &switches, opts.mesh_tolerance) {
+        return Grid::mesh(&bounds, &degrees).map(Some);
+    }
+    if sol.verification.verified {
+        return None;
+    }
+    let dynamics_met = errors.iter().all(|&e| e <= opts.mesh_tolerance);
+    if dynamics_met && sol.method == Method::Mesh {
+        let before = check_points.len();
+        check_points.extend(crate::refine::worst_samples(
+            model, sol, samples, verifier, opts,
+        ));
+        crate::refine::dedup_check_points(check_points);
+        if check_points.len() > before {
+            return Some(None);
+        }
+    }
+    refined(opts, intervals, errors, dense).map(Some)
+}
+
+/// The next mesh: every interval whose error or dense violation exceeds its tolerance has
+/// its degree raised by the ph rule
+/// (`P = ceil(log(e / tol) / log(N))`), or is split into equal intervals of
+/// [`MIN_DEGREE`] once the degree would pass [`MAX_DEGREE`]. `None` when nothing changes.
+fn refined(
+    opts: &SolverOptions,
     intervals: &[Interval],
     errors: &[f64],
     dense: &[f64],
@@ -237,7 +288,6 @@ fn refined(
     let mut bounds = vec![0.0];
     let mut degrees = Vec::new();
     let mut changed = false;
-    let switches = switch_times(model, sol, intervals);
     for (k, iv) in intervals.iter().enumerate() {
         let e = errors[k];
         let excess = (e / tol).max(dense[k]);
@@ -250,11 +300,6 @@ fn refined(
             continue;
         }
         changed = true;
-        // A switch inside is placed by `place_switches` below.
-        if switches.iter().any(|sw| sw.s > iv.a && sw.s < iv.b) {
-            push(iv.b, iv.degree);
-            continue;
-        }
         let n = iv.degree.max(2) as f64;
         let p = ((excess.max(10.0)).ln() / n.ln()).ceil().max(1.0) as usize;
         if iv.degree + p <= MAX_DEGREE {
@@ -268,7 +313,6 @@ fn refined(
     }
     let m = degrees.len();
     bounds[m] = 1.0;
-    changed |= place_switches(&mut bounds, &mut degrees, &switches);
     if !changed {
         return None;
     }
@@ -284,12 +328,22 @@ struct Switch {
     moves_start: Option<bool>,
 }
 
-/// Distance in normalised time below which a boundary counts as on its switch.
-const SWITCH_TOL: f64 = 1e-9;
+/// Distance in normalised time below which a boundary counts as on its switch, for a mesh
+/// tolerance `tol`: `1e-3 sqrt(tol)`. The objective's error from a misplaced switch is
+/// quadratic in the distance, so far below `tol` at this one.
+fn switch_tolerance(tol: f64) -> f64 {
+    1e-3 * tol.sqrt()
+}
 
 /// Puts a mesh boundary on every switch: moves the interval's start or end boundary onto it,
 /// or splits the interval there. Whether anything changed.
-fn place_switches(bounds: &mut Vec<f64>, degrees: &mut Vec<usize>, switches: &[Switch]) -> bool {
+fn place_switches(
+    bounds: &mut Vec<f64>,
+    degrees: &mut Vec<usize>,
+    switches: &[Switch],
+    tol: f64,
+) -> bool {
+    let switch_tol = switch_tolerance(tol);
     let mut changed = false;
     // From the last interval back, so that splits do not shift the indices still to come.
     let mut sorted = switches.to_vec();
@@ -301,7 +355,7 @@ fn place_switches(bounds: &mut Vec<f64>, degrees: &mut Vec<usize>, switches: &[S
             .clamp(1, degrees.len())
             - 1;
         let (a, b) = (bounds[k], bounds[k + 1]);
-        if sw.s - a <= SWITCH_TOL || b - sw.s <= SWITCH_TOL {
+        if sw.s - a <= switch_tol || b - sw.s <= switch_tol {
             continue;
         }
         let boundary = match sw.moves_start {

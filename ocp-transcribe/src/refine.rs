@@ -241,7 +241,7 @@ pub(crate) fn uniform_check_points(model: &Model, k: usize) -> Vec<CheckPoint> {
 
 /// Check points at the worst dense samples (local maxima of the violation) of each violated
 /// path constraint and variable bound.
-fn worst_samples(
+pub(crate) fn worst_samples(
     model: &Model,
     sol: &OcpSolution,
     samples: &DenseSamples,
@@ -311,7 +311,7 @@ fn peaks(v: &[f64], interval: &[usize], level: f64) -> Vec<(f64, usize)> {
 }
 
 /// Drops the check points that repeat an earlier one (same constraint, same time).
-fn dedup_check_points(cps: &mut Vec<CheckPoint>) {
+pub(crate) fn dedup_check_points(cps: &mut Vec<CheckPoint>) {
     let mut out: Vec<CheckPoint> = Vec::new();
     for cp in cps.iter() {
         if !out

@@ -124,11 +124,12 @@ impl Verifier {
             // The controls of the interval [ta, tb): sampled just inside it, so that a jump at
             // tb belongs to the next interval.
             let inside = |t: f64| t.min(tb - 1e-12 * (tb - ta)).max(ta);
-            let rhs = |t: f64, xs: &[f64], dx: &mut [f64]| match f
-                .eval(&inputs.at(inside(t), Some(xs)))
-            {
-                Ok(v) => dx.copy_from_slice(&v),
-                Err(_) => dx.fill(f64::NAN),
+            let rhs = |t: f64, xs: &[f64], dx: &mut [f64]| {
+                let i = inputs.at(inside(t), Some(xs));
+                match f.eval(&i) {
+                    Ok(v) => dx.copy_from_slice(&v),
+                    Err(_) => dx.fill(f64::NAN),
+                }
             };
             match rk45(rhs, ta, tb, &x, tol, tol) {
                 Some((xe, _)) if xe.iter().all(|v| v.is_finite()) => x = xe,

@@ -65,6 +65,10 @@ enum Command {
         /// between the knots of the given grid, then more knots).
         #[arg(long, default_value = "mesh", value_parser = ["mesh", "check-points"])]
         refinement: String,
+        /// Most mesh refinements with `--refinement mesh` (default 12); when spent, the last
+        /// solution is reported NOT VERIFIED with the reason.
+        #[arg(long)]
+        max_meshes: Option<usize>,
         /// Accuracy asked of the trajectory: the re-simulated states must meet the grid points
         /// within this, relative to 1 + |x| (default 1e-6).
         #[arg(long)]
@@ -276,6 +280,7 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
         refine,
         no_refine,
         refinement,
+        max_meshes,
         mesh_tol,
         tolerance,
         round_tol,
@@ -316,6 +321,9 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
     };
     if let Some(t) = tolerance.or(hints.tolerance) {
         opts.tolerance = t;
+    }
+    if let Some(m) = max_meshes {
+        opts.max_meshes = m;
     }
     if let Some(t) = mesh_tol {
         opts.mesh_tolerance = t;
