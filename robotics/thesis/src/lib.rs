@@ -67,6 +67,17 @@ pub struct SolveReport {
     pub max_violation_knots: f64,
     /// Largest constraint violation on the verification's dense grid.
     pub max_violation_dense: f64,
+    /// Whether the solution is verified (`ocp_transcribe::Verification::verified`: solved,
+    /// the re-simulated dynamics within the mesh tolerance, the dense checks passed).
+    pub verified: bool,
+    /// Why not, if not.
+    pub reason: String,
+    /// Largest relative state defect of the re-simulation at the knots.
+    pub max_defect_resimulated: f64,
+    /// The mesh intervals with their degrees.
+    pub mesh: Vec<ocp_transcribe::MeshInterval>,
+    /// Per mesh solved: size, error, objective, iterations, time.
+    pub mesh_history: Vec<ocp_transcribe::MeshRound>,
     /// Knots of the final mesh.
     pub knots: usize,
     /// Check points added by the verification.
@@ -89,6 +100,11 @@ impl SolveReport {
             total_time_s,
             max_violation_knots: sol.verification.max_violation_knots,
             max_violation_dense: sol.verification.max_violation_dense,
+            verified: sol.verification.verified,
+            reason: sol.verification.reason.clone(),
+            max_defect_resimulated: sol.verification.max_defect_resimulated,
+            mesh: sol.mesh_intervals(),
+            mesh_history: sol.mesh_history.clone(),
             knots: sol.times.len(),
             check_points: sol.check_points.len(),
             times: sol.times.clone(),
