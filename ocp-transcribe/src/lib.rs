@@ -20,9 +20,13 @@
 //! samples, then more knots), extraction of the solution, warm starts, verification (dense
 //! samples between the knots, re-simulation of the dynamics) and [`report`].
 //!
-//! Three transcriptions ([`Method`]): Chebyshev–Gauss–Lobatto pseudospectral collocation
+//! Four transcriptions ([`Method`]): Chebyshev–Gauss–Lobatto pseudospectral collocation
 //! exactly as in Section 5.3 of Yu Zhao's thesis, trapezoidal and Hermite–Simpson
-//! collocation. A constraint at a point of the horizon (`Ocp::point`, `At::Point(s)`) is
+//! collocation, and the hp mesh ([`Grid::mesh`]: Legendre–Gauss–Radau intervals of their own
+//! degrees, controls free to jump at boundaries) that hp mesh refinement
+//! ([`SolverOptions::adaptive_mesh`]) builds from any of them until the solution is
+//! verified: its control, re-simulated, reproduces the states within
+//! [`SolverOptions::mesh_tolerance`] ([`Verification::verified`]). A constraint at a point of the horizon (`Ocp::point`, `At::Point(s)`) is
 //! imposed exactly at `t0 + s (tf - t0)` through the interpolant between the knots, as the
 //! check points of the refinement impose path constraints. Fixed parameters
 //! (`Ocp::fixed_parameter`) are inputs of the compiled functions whose values the transcribed

@@ -44,6 +44,25 @@ fn a_raw_cart_pole_exits_4_with_the_reason_on_the_last_line() {
 }
 
 #[test]
+fn the_default_solve_refines_the_mesh_to_the_exact_bang_bang_optimum() {
+    let dir = out_dir("default");
+    let json = dir.join("di.json");
+    let out = ocp_solve(
+        &common::problem_path("double_integrator.toml"),
+        &["--json", path(&json)],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", last_line(&out));
+    assert_eq!(last_line(&out), "VERIFIED");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["verified"], true);
+    assert!((v["tf"].as_f64().unwrap() - 2.0).abs() < 2e-6);
+    assert!(v["mesh"].as_array().unwrap().len() > 1);
+    assert!(v["mesh_history"].as_array().unwrap().len() > 1);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn a_smooth_problem_verifies_with_exit_0() {
     let out = ocp_solve(&common::problem_path("lq_smooth.toml"), &["--no-refine"]);
     assert_eq!(out.status.code(), Some(0), "{}", last_line(&out));
