@@ -79,6 +79,11 @@ pub struct SolverOptions {
     pub refine: bool,
     /// Tolerance of the dense verification (absolute, in the constraint's units).
     pub tolerance: f64,
+    /// Accuracy asked of the trajectory: the re-simulation of the interpolated control must
+    /// reproduce the states at every grid point within this, relative to `1 + |x|`, for the
+    /// solution to count as verified; mesh refinement refines until its error estimate is
+    /// below it.
+    pub mesh_tolerance: f64,
     /// Tolerance of the dense verification for variable bounds, relative to the variable's
     /// scale (`Variable::scale`, e.g. the limit itself): a bound counts as met when its
     /// violation is at most `max(tolerance, bound_tolerance * scale)`. 0 (the default): the
@@ -112,6 +117,13 @@ pub struct SolverOptions {
     /// 41 -> 40; `triple_integrator_jerk.toml` refined 45 -> 37 (52 with `round_tol` 1e-4 as
     /// well: which of the two helps depends on the problem).
     pub bound_peak_fraction: f64,
+    /// Refine the mesh instead of adding check points when `refine` is set: hp refinement
+    /// (Legendre–Gauss–Radau intervals of their own degrees, see [`crate::Grid::mesh`]) from
+    /// the transcription's grid until the solution is verified at `mesh_tolerance`.
+    pub adaptive_mesh: bool,
+    /// Most meshes refined after the first with `adaptive_mesh` (the mesh budget): when it is
+    /// spent the last solution is returned, unverified, and its reason says so.
+    pub max_meshes: usize,
     /// Raise the number of knots when check points stop helping.
     pub mesh_refinement: bool,
     /// Upper limit of knots for mesh refinement.
@@ -147,6 +159,7 @@ impl Default for SolverOptions {
             check_points: 0,
             refine: false,
             tolerance: 1e-6,
+            mesh_tolerance: 1e-6,
             bound_tolerance: 0.0,
             path_tolerances: Vec::new(),
             refine_mu_init: 1e-5,
@@ -154,6 +167,8 @@ impl Default for SolverOptions {
             max_rounds: 8,
             points_per_round: 64,
             bound_peak_fraction: 1.0,
+            adaptive_mesh: false,
+            max_meshes: 12,
             mesh_refinement: true,
             max_knots: 200,
             dense_factor: 20,
@@ -239,6 +254,7 @@ impl SolverOptions {
             }
         };
         positive("tolerance", self.tolerance)?;
+        positive("mesh_tolerance", self.mesh_tolerance)?;
         positive("refine_mu_init", self.refine_mu_init)?;
         let non_negative = |v: f64| v.is_finite() && v >= 0.0;
         within(

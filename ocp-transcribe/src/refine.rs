@@ -50,6 +50,9 @@ impl<'m> Compiled<'m> {
         mut timings: Timings,
         started: Instant,
     ) -> Result<OcpSolution, TranscribeError> {
+        if opts.refine && opts.adaptive_mesh {
+            return crate::mesh::solve_adaptive(self, tr, opts, previous, timings, started);
+        }
         let Compiled {
             model,
             kf,
@@ -130,7 +133,7 @@ impl<'m> Compiled<'m> {
                 || !res.status.is_success() && rounds.len() > 1;
             if done {
                 return Ok(finish(
-                    model, verifier, sol, rounds, iterations, timings, started,
+                    model, verifier, opts, sol, rounds, iterations, timings, started,
                 ));
             }
             // Refine: check points at the worst dense samples of each violated constraint; if
@@ -151,7 +154,7 @@ impl<'m> Compiled<'m> {
                 best_violation = v;
             } else if !added {
                 return Ok(finish(
-                    model, verifier, sol, rounds, iterations, timings, started,
+                    model, verifier, opts, sol, rounds, iterations, timings, started,
                 ));
             }
             prev = Some(sol);
@@ -172,19 +175,27 @@ fn round_options(opts: &SolverOptions, warm_round: bool, tight: bool) -> Cow<'_,
     nlp
 }
 
-/// The returned solution: its re-simulation, rounds, iterations and timings.
+/// The returned solution: its re-simulation, verdict, rounds, iterations and timings.
+#[allow(clippy::too_many_arguments)]
 fn finish(
     model: &Model,
     verifier: &Verifier,
+    opts: &SolverOptions,
     mut sol: OcpSolution,
     rounds: Vec<Round>,
     iterations: usize,
     mut timings: Timings,
     started: Instant,
 ) -> OcpSolution {
-    let (defect, per_state) = verifier.resimulate(model, &sol);
-    sol.verification.defect_resimulated = defect;
-    sol.verification.defect_per_state = per_state;
+    crate::verify::conclude(model, verifier, opts, &mut sol);
+    sol.mesh_history = vec![crate::solution::MeshRound {
+        intervals: sol.mesh_intervals().len(),
+        points: sol.s.len(),
+        max_error: sol.verification.max_defect_resimulated,
+        objective: sol.objective,
+        iterations,
+        solve_time_s: timings.solve_s,
+    }];
     sol.rounds = rounds;
     sol.iterations = iterations;
     timings.total_s = started.elapsed().as_secs_f64();
@@ -230,7 +241,7 @@ pub(crate) fn uniform_check_points(model: &Model, k: usize) -> Vec<CheckPoint> {
 
 /// Check points at the worst dense samples (local maxima of the violation) of each violated
 /// path constraint and variable bound.
-fn worst_samples(
+pub(crate) fn worst_samples(
     model: &Model,
     sol: &OcpSolution,
     samples: &DenseSamples,
@@ -300,7 +311,7 @@ fn peaks(v: &[f64], interval: &[usize], level: f64) -> Vec<(f64, usize)> {
 }
 
 /// Drops the check points that repeat an earlier one (same constraint, same time).
-fn dedup_check_points(cps: &mut Vec<CheckPoint>) {
+pub(crate) fn dedup_check_points(cps: &mut Vec<CheckPoint>) {
     let mut out: Vec<CheckPoint> = Vec::new();
     for cp in cps.iter() {
         if !out

@@ -78,6 +78,26 @@ pub struct Verification {
     pub defect_resimulated: f64,
     /// Per state, `x_sim(tf) - x(tf)`.
     pub defect_per_state: Vec<f64>,
+    /// Largest relative state defect of the re-simulation at the grid points (every mesh
+    /// point among them): `max |x_sim(t_j) - x_j| / (1 + |x_j|)` over states and points, where
+    /// `x_sim` integrates the dynamics adaptively (RK45, tolerance 1e-3 of
+    /// [`crate::SolverOptions::mesh_tolerance`], at most 1e-10) from the initial state under
+    /// the interpolated controls.
+    #[serde(default)]
+    pub max_defect_resimulated: f64,
+    /// Largest violation of the final conditions (the states' final bounds) by the
+    /// re-simulated final state, relative to `1 + |x|`.
+    #[serde(default)]
+    pub final_violation_resimulated: f64,
+    /// True only when the NLP solved, the re-simulation reproduces the states at every
+    /// grid point within `mesh_tolerance` (relative to `1 + |x|`) and meets the final
+    /// conditions as closely, and the bounds and path constraints hold on the dense samples
+    /// within their accepted levels (`tolerance`, in each constraint's own units).
+    #[serde(default)]
+    pub verified: bool,
+    /// Why the solution is not verified (empty when it is).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub reason: String,
 }
 
 /// One round of the refinement loop.
@@ -95,6 +115,34 @@ pub struct Round {
     pub objective: f64,
     /// Verified dense violation after the round.
     pub max_violation_dense: f64,
+}
+
+/// One interval of the mesh, in time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MeshInterval {
+    /// Start.
+    pub t0: f64,
+    /// End.
+    pub t1: f64,
+    /// Degree of the state polynomial on it.
+    pub degree: usize,
+}
+
+/// One mesh of the refinement: its size, error estimate and solve.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeshRound {
+    /// Mesh intervals.
+    pub intervals: usize,
+    /// Grid points (collocation points and the final point).
+    pub points: usize,
+    /// Largest relative re-simulation defect at the grid points (the error estimate).
+    pub max_error: f64,
+    /// Objective.
+    pub objective: f64,
+    /// NLP iterations on this mesh.
+    pub iterations: usize,
+    /// NLP solve time on this mesh, seconds.
+    pub solve_time_s: f64,
 }
 
 /// Raw NLP data of the solution, for warm starts.
@@ -135,6 +183,9 @@ pub struct OcpSolution {
     pub method: Method,
     /// Mesh (segment ends) in normalised time; the grid points for pseudospectral.
     pub mesh: Vec<f64>,
+    /// The degree of each mesh interval (the mesh method; empty otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub mesh_degrees: Vec<usize>,
     /// Grid points in normalised time `s in [0, 1]`.
     pub s: Vec<f64>,
     /// Initial time.
@@ -165,11 +216,52 @@ pub struct OcpSolution {
     pub verification: Verification,
     /// The refinement rounds (one entry per solve).
     pub rounds: Vec<Round>,
+    /// Per mesh solved, its size, error estimate and solve (one entry without mesh
+    /// refinement).
+    #[serde(default)]
+    pub mesh_history: Vec<MeshRound>,
     /// NLP data for warm starts.
     pub nlp: NlpData,
 }
 
 impl OcpSolution {
+    /// The mesh intervals in time with the degree of their state polynomials: one interval
+    /// of degree N for Chebyshev–Lobatto, a segment each (degree 2 for trapezoidal, 3 for
+    /// Hermite–Simpson) for the local methods.
+    pub fn mesh_intervals(&self) -> Vec<MeshInterval> {
+        let t = |s: f64| self.t0 + (self.tf - self.t0) * s;
+        match self.method {
+            Method::ChebyshevLobatto => vec![MeshInterval {
+                t0: self.t0,
+                t1: self.tf,
+                degree: self.s.len().saturating_sub(1),
+            }],
+            Method::Mesh => self
+                .mesh
+                .windows(2)
+                .zip(&self.mesh_degrees)
+                .map(|(w, &degree)| MeshInterval {
+                    t0: t(w[0]),
+                    t1: t(w[1]),
+                    degree,
+                })
+                .collect(),
+            Method::Trapezoidal | Method::HermiteSimpson => self
+                .mesh
+                .windows(2)
+                .map(|w| MeshInterval {
+                    t0: t(w[0]),
+                    t1: t(w[1]),
+                    degree: if self.method == Method::Trapezoidal {
+                        2
+                    } else {
+                        3
+                    },
+                })
+                .collect(),
+        }
+    }
+
     /// The grid the solution lives on.
     pub fn grid(&self) -> Grid {
         match self.method {
@@ -177,6 +269,8 @@ impl OcpSolution {
                 .unwrap_or_else(|| Grid::trapezoidal(self.mesh.clone())),
             Method::Trapezoidal => Grid::trapezoidal(self.mesh.clone()),
             Method::HermiteSimpson => Grid::hermite_simpson(self.mesh.clone()),
+            Method::Mesh => Grid::mesh(&self.mesh, &self.mesh_degrees)
+                .unwrap_or_else(|| Grid::trapezoidal(self.s.clone())),
         }
     }
 
@@ -215,6 +309,14 @@ impl OcpSolution {
         if grid.method == Method::ChebyshevLobatto {
             // Pseudospectral states are the polynomial interpolant too (rates not needed).
             return Some(grid.interpolate_state(&traj.values, &traj.values, s));
+        }
+        if grid.method == Method::Mesh {
+            // States: the interval's polynomial; controls: through its collocation points.
+            return Some(if is_state {
+                grid.interpolate_state(&traj.values, &traj.values, s)
+            } else {
+                grid.interpolate(&traj.values, s)
+            });
         }
         Some(if is_state && traj.rates.len() == traj.values.len() {
             let g: Vec<f64> = traj.rates.iter().map(|r| r * (self.tf - self.t0)).collect();
@@ -261,6 +363,11 @@ impl OcpSolution {
             Method::ChebyshevLobatto => true,
             Method::Trapezoidal => self.mesh.len() == n,
             Method::HermiteSimpson => self.mesh.len() >= 2 && 2 * self.mesh.len() - 1 == n,
+            Method::Mesh => {
+                self.mesh.len() == self.mesh_degrees.len() + 1
+                    && self.mesh_degrees.iter().sum::<usize>() + 1 == n
+                    && Grid::mesh(&self.mesh, &self.mesh_degrees).is_some()
+            }
         };
         if !mesh_ok {
             return Err(SolutionError::MeshMismatch {
