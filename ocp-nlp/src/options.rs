@@ -60,6 +60,9 @@ pub enum LinearSolverChoice {
     Auto,
     /// faer's sparse LDLᵀ with AMD ordering.
     SparseLdlt,
+    /// Sparse LBLᵀ with AMD ordering and Bunch–Kaufman 1x1/2x2 pivoting inside the
+    /// supernodes (faer's intranode LBLᵀ).
+    SparseLblt,
     /// faer's dense Bunch–Kaufman.
     DenseBunchKaufman,
 }

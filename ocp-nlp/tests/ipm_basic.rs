@@ -54,6 +54,7 @@ fn hs071_reaches_the_published_optimum_with_ipopt_multipliers() {
 fn hs071_with_every_linear_solver_and_mu_strategy() {
     for ls in [
         LinearSolverChoice::SparseLdlt,
+        LinearSolverChoice::SparseLblt,
         LinearSolverChoice::DenseBunchKaufman,
     ] {
         for mu in [MuStrategy::Monotone, MuStrategy::Adaptive] {

@@ -629,6 +629,7 @@ fn empty_problem_after_removing_fixed_variables() {
     p.x_u = vec![1.0, 2.0];
     for choice in [
         ocp_nlp::LinearSolverChoice::SparseLdlt,
+        ocp_nlp::LinearSolverChoice::SparseLblt,
         ocp_nlp::LinearSolverChoice::DenseBunchKaufman,
     ] {
         let opts = Options {

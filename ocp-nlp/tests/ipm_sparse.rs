@@ -99,6 +99,7 @@ fn zero_curvature_states_with_sparse_and_dense_factorisations() {
         let mut costs = Vec::new();
         for choice in [
             LinearSolverChoice::SparseLdlt,
+            LinearSolverChoice::SparseLblt,
             LinearSolverChoice::DenseBunchKaufman,
         ] {
             if choice == LinearSolverChoice::DenseBunchKaufman && n_stages > 200 {
@@ -124,8 +125,8 @@ fn zero_curvature_states_with_sparse_and_dense_factorisations() {
             "N = {n_stages}: {}",
             costs[0]
         );
-        if costs.len() == 2 {
-            assert!((costs[0] - costs[1]).abs() < 1e-9 * costs[1]);
+        for c in &costs[1..] {
+            assert!((costs[0] - c).abs() < 1e-9 * c);
         }
     }
 }

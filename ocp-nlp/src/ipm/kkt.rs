@@ -13,7 +13,9 @@ use std::time::Instant;
 
 use thiserror::Error;
 
-use crate::linalg::{new_solver, FactorError, Inertia, LowerPattern, SymmetricSolver};
+use crate::linalg::{
+    new_solver_of, FactorError, Inertia, LowerPattern, SolverKind, SymmetricSolver,
+};
 use crate::options::{LinearSolverChoice, Options};
 
 /// The KKT matrix, its factorisation and the perturbation state.
@@ -52,7 +54,7 @@ pub(crate) struct Kkt {
     /// What the analysis was made for (see [`Kkt::fits`]).
     hess_pattern: Vec<(usize, usize)>,
     jac_pattern: Vec<(usize, usize)>,
-    dense: bool,
+    kind: SolverKind,
 }
 
 /// Degeneracy status of the Jacobian, as Ipopt's perturbation handler keeps it.
@@ -90,12 +92,14 @@ pub(crate) enum KktFailure {
     Linalg(FactorError),
 }
 
-/// Whether a KKT matrix of dimension `dim` is factorised dense.
-fn use_dense(dim: usize, opts: &Options) -> bool {
+/// The factorisation of a KKT matrix of dimension `dim`.
+fn solver_kind(dim: usize, opts: &Options) -> SolverKind {
     match opts.linear_solver {
-        LinearSolverChoice::Auto => dim <= opts.dense_max_dim,
-        LinearSolverChoice::SparseLdlt => false,
-        LinearSolverChoice::DenseBunchKaufman => true,
+        LinearSolverChoice::Auto if dim <= opts.dense_max_dim => SolverKind::DenseBunchKaufman,
+        LinearSolverChoice::Auto => SolverKind::SparseLdlt,
+        LinearSolverChoice::SparseLdlt => SolverKind::SparseLdlt,
+        LinearSolverChoice::SparseLblt => SolverKind::SparseLblt,
+        LinearSolverChoice::DenseBunchKaufman => SolverKind::DenseBunchKaufman,
     }
 }
 
@@ -118,9 +122,11 @@ impl Kkt {
         let diag_slot = slot[..dim].to_vec();
         let hess_slot = slot[dim..dim + hess.len()].to_vec();
         let jac_slot = slot[dim + hess.len()..].to_vec();
-        let dense = use_dense(dim, opts);
-        let mut solver = new_solver(dense);
+        let kind = solver_kind(dim, opts);
+        let mut solver = new_solver_of(kind);
         solver.analyze(&pattern).map_err(KktFailure::Linalg)?;
+        let signs: Vec<i8> = (0..dim).map(|i| if i < n { 1 } else { -1 }).collect();
+        solver.set_pivot_signs(&signs);
         let zero_pivot_without_dc = solver.bare_pivots().iter().any(|&i| i >= n);
         let nnz = pattern.nnz();
         Ok(Kkt {
@@ -147,7 +153,7 @@ impl Kkt {
             zero_pivot_without_dc,
             hess_pattern: hess.to_vec(),
             jac_pattern: jac.to_vec(),
-            dense,
+            kind,
         })
     }
 
@@ -161,7 +167,7 @@ impl Kkt {
         opts: &Options,
     ) -> bool {
         (self.n, self.m) == (n, m)
-            && self.dense == use_dense(n + m, opts)
+            && self.kind == solver_kind(n + m, opts)
             && self.hess_pattern == hess
             && self.jac_pattern == jac
     }

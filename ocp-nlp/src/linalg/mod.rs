@@ -7,10 +7,12 @@
 //! factor by Sylvester's law of inertia), and solves with the current factor.
 
 mod dense;
+mod lblt;
 mod simplicial;
 mod sparse;
 
 pub use dense::DenseBunchKaufman;
+pub use lblt::SparseLblt;
 pub use sparse::SparseLdlt;
 
 use thiserror::Error;
@@ -166,6 +168,15 @@ pub trait SymmetricSolver {
     fn bare_pivots(&self) -> &[usize] {
         &[]
     }
+    /// The expected sign of each index's pivot (`+1` for the primal, `-1` for the dual rows
+    /// of a KKT matrix): where a factorisation pivots statically, it perturbs a zero pivot in
+    /// this direction. The others ignore it.
+    fn set_pivot_signs(&mut self, _signs: &[i8]) {}
+    /// Pivots perturbed statically in the last factorisation (their solves need the
+    /// caller's iterative refinement against the unperturbed matrix).
+    fn static_pivots(&self) -> usize {
+        0
+    }
 }
 
 /// The inverse of the ordering `perm` (`perm[new] = old`): `inv[old] = new`; an error if
@@ -244,10 +255,30 @@ fn block_inertia(diag: &[f64], subdiag: Option<&[f64]>, tiny: f64) -> Inertia {
 
 /// Which factorisation the interior-point solver uses (see `Options::linear_solver`).
 pub fn new_solver(dense: bool) -> Box<dyn SymmetricSolver> {
-    if dense {
-        Box::new(DenseBunchKaufman::default())
+    new_solver_of(if dense {
+        SolverKind::DenseBunchKaufman
     } else {
-        Box::new(SparseLdlt::default())
+        SolverKind::SparseLdlt
+    })
+}
+
+/// The factorisations behind [`SymmetricSolver`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolverKind {
+    /// [`DenseBunchKaufman`].
+    DenseBunchKaufman,
+    /// [`SparseLdlt`] (no pivoting).
+    SparseLdlt,
+    /// [`SparseLblt`] (Bunch–Kaufman pivoting inside supernodes).
+    SparseLblt,
+}
+
+/// A new, unanalysed solver of this kind.
+pub fn new_solver_of(kind: SolverKind) -> Box<dyn SymmetricSolver> {
+    match kind {
+        SolverKind::DenseBunchKaufman => Box::new(DenseBunchKaufman::default()),
+        SolverKind::SparseLdlt => Box::new(SparseLdlt::default()),
+        SolverKind::SparseLblt => Box::new(SparseLblt::default()),
     }
 }
 
