@@ -28,7 +28,7 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side, Spec};
 
 /// Rounds of static pivoting per factorisation (each perturbs all zero pivots found).
-const STATIC_ROUNDS: usize = 4;
+const STATIC_ROUNDS: usize = 8;
 
 /// Most refinement steps of a solve after static pivoting.
 const REFINEMENT_STEPS: usize = 10;
@@ -190,6 +190,7 @@ impl SymmetricSolver for SparseLblt {
             st.factor_numeric(pattern);
             // Zero 1x1 pivots (in the factor's order) and what they are in the matrix.
             let mut bad = Vec::new();
+            let mut contaminated = false;
             let n = pattern.dim;
             let mut j = 0;
             while j < n {
@@ -208,13 +209,17 @@ impl SymmetricSolver for SparseLblt {
                 }
                 let i = st.original(j);
                 let tiny = 16.0 * f64::EPSILON * st.row_max[i];
-                if !st.diag[j].is_finite() || st.diag[j].abs() <= tiny {
+                // Only the zero pivots themselves: the pivots after them that are not finite
+                // are their consequences, and are judged in the next round.
+                if st.diag[j].abs() <= tiny {
                     bad.push(i);
+                } else if !st.diag[j].is_finite() {
+                    contaminated = true;
                 }
                 j += 1;
             }
             if bad.is_empty() {
-                if st.l_values.iter().any(|v| !v.is_finite()) {
+                if contaminated || st.l_values.iter().any(|v| !v.is_finite()) {
                     return Err(FactorError::Singular { index: 0 });
                 }
                 self.factored = true;

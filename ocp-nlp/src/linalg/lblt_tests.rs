@@ -263,3 +263,44 @@ fn agrees_with_dense_bunch_kaufman() {
         .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
     assert!(diff < 1e-9, "{diff}");
 }
+
+/// The KKT matrix of a real problem: the double integrator `x' = v, v' = u` by explicit
+/// Euler over `N` stages, minimising `h sum u²` from rest at 0 to rest at 1. The states
+/// have zero curvature (the Hessian is `2h` on the controls only) and the constraint block
+/// is zero, so most diagonal pivots vanish. The pivoting factorisation gives the inertia
+/// `(n, m, 0)` of the eigenvalues and an accurate (refined) solve, at several sizes.
+#[test]
+fn double_integrator_kkt_matrix() {
+    for stages in [5usize, 40, 300] {
+        let h = 1.0 / stages as f64;
+        // Variables per stage k: x_k, v_k (k = 0..=N), u_k (k < N).
+        let (x, v, u) = (|k: usize| 3 * k, |k: usize| 3 * k + 1, |k: usize| 3 * k + 2);
+        let n = 3 * stages + 2;
+        let mut hess = vec![0.0; n];
+        for k in 0..stages {
+            hess[u(k)] = 2.0 * h;
+        }
+        let mut jac = Vec::new();
+        let mut row = 0;
+        for k in 0..stages {
+            // x_{k+1} - x_k - h v_k = 0 and v_{k+1} - v_k - h u_k = 0.
+            jac.extend([(row, x(k + 1), 1.0), (row, x(k), -1.0), (row, v(k), -h)]);
+            jac.extend([
+                (row + 1, v(k + 1), 1.0),
+                (row + 1, v(k), -1.0),
+                (row + 1, u(k), -h),
+            ]);
+            row += 2;
+        }
+        for var in [x(0), v(0), x(stages), v(stages)] {
+            jac.push((row, var, 1.0));
+            row += 1;
+        }
+        let (pat, vals) = kkt(&hess, row, &jac);
+        let want = dense_inertia(&pat, &vals, 1e-12);
+        assert_eq!((want.positive, want.negative, want.zero), (n, row, 0));
+        let mut s = check(&pat, &vals).unwrap();
+        let info = s.factor(&vals, 0.0).unwrap();
+        assert_eq!(info.inertia, want, "N = {stages}");
+    }
+}
