@@ -55,13 +55,19 @@ pub enum ScalingMethod {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LinearSolverChoice {
-    /// Dense Bunch–Kaufman up to `dense_max_dim` rows, sparse LDLᵀ above.
+    /// Dense Bunch–Kaufman up to `dense_max_dim` rows, sparse LDLᵀ above. The unpivoted
+    /// LDLᵀ stays the sparse default by measurement: against `SparseLblt`, run side by side
+    /// on the same machine, it took fewer or as many iterations (brachistochrone CGL
+    /// N + 1 = 35: 52 against 55; `thesis itee` 100 against 119; wafer case 1 39 against
+    /// 40, case 2 38 against 38; 6-axis 18 against 22) at a third to a quarter of the time.
     #[default]
     Auto,
     /// faer's sparse LDLᵀ with AMD ordering.
     SparseLdlt,
-    /// Sparse LBLᵀ with AMD ordering and Bunch–Kaufman 1x1/2x2 pivoting inside the
-    /// supernodes (faer's intranode LBLᵀ).
+    /// Sparse LBLᵀ with AMD ordering, Bunch–Kaufman 1x1/2x2 pivoting inside the supernodes
+    /// (faer's intranode LBLᵀ) and static pivoting with refined solves where a supernode
+    /// cannot pivot: factorises KKT matrices whose zero diagonals defeat the unpivoted
+    /// LDLᵀ, without `delta_c` (see [`crate::linalg::SparseLblt`]).
     SparseLblt,
     /// faer's dense Bunch–Kaufman.
     DenseBunchKaufman,
