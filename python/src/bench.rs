@@ -29,15 +29,30 @@ fn dubins() -> Ocp {
     ocp
 }
 
+/// CPU time of the calling thread (s): the clock of Python's `time.thread_time()`.
+fn thread_time() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec; the clock id is a constant of the platform.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    if rc != 0 {
+        return f64::NAN;
+    }
+    ts.tv_sec as f64 + 1e-9 * ts.tv_nsec as f64
+}
+
 /// Benchmark reference (not API): prepares the README's Dubins car at `knots` CGL points
 /// (refined), solves it once, then for each speed of `speeds` sets it and re-solves, all in
-/// Rust; returns the wall time of each `set_parameter` + `solve` (s) and the final times.
+/// Rust; returns the thread CPU time and the wall time of each `set_parameter` + `solve` (s)
+/// and the final times.
 #[pyfunction]
 fn _rust_dubins_resolves(
     py: Python<'_>,
     knots: usize,
     speeds: Vec<f64>,
-) -> PyResult<(Vec<f64>, Vec<f64>)> {
+) -> PyResult<(Vec<f64>, Vec<f64>, Vec<f64>)> {
     without_gil(py, || -> Result<_, TranscribeError> {
         let opts = SolverOptions {
             refine: true,
@@ -45,16 +60,18 @@ fn _rust_dubins_resolves(
         };
         let mut car = dubins().prepare(&Transcription::chebyshev_lobatto(knots), &opts)?;
         car.solve()?;
-        let mut times = Vec::with_capacity(speeds.len());
+        let mut cpu = Vec::with_capacity(speeds.len());
+        let mut wall = Vec::with_capacity(speeds.len());
         let mut tfs = Vec::with_capacity(speeds.len());
         for v in speeds {
-            let t = Instant::now();
+            let (c, t) = (thread_time(), Instant::now());
             car.set_parameter("speed", v)?;
             let sol = car.solve()?;
-            times.push(t.elapsed().as_secs_f64());
+            wall.push(t.elapsed().as_secs_f64());
+            cpu.push(thread_time() - c);
             tfs.push(sol.tf);
         }
-        Ok((times, tfs))
+        Ok((cpu, wall, tfs))
     })
     .map_err(|e| ocp_error(e.to_string()))
 }

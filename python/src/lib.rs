@@ -20,7 +20,7 @@ mod solution;
 mod thesis;
 
 create_exception!(
-    _ocp,
+    ocp,
     OcpError,
     PyException,
     "An error of ocp: an invalid model, options or file, or a failed transcription; the message \

@@ -186,9 +186,11 @@ pub fn solver_options(refine: bool, kwargs: Option<&Bound<'_, PyDict>>) -> PyRes
                     o.running_cost = match v.extract::<String>()?.as_str() {
                         "quadrature" => RunningCost::Quadrature,
                         "state" => RunningCost::State,
-                        other => return Err(PyValueError::new_err(format!(
+                        other => {
+                            return Err(PyValueError::new_err(format!(
                             "option running_cost {other:?}: expected \"quadrature\" or \"state\""
-                        ))),
+                        )))
+                        }
                     }
                 }
                 "max_memory" => o.max_memory = count(&key, &v)? as u64,

@@ -76,10 +76,21 @@ impl PyProblem {
         if let Some((_, e)) = self.vars.iter().find(|(n, _)| n == name) {
             return Ok(e.clone());
         }
-        let names = self.variable_names();
-        if names.iter().any(|n| n == name) {
-            return Ok(Expr::symbol(name));
+        if let Ok(m) = self.ocp.build() {
+            let vars = m
+                .states
+                .iter()
+                .chain(&m.controls)
+                .chain(&m.parameters)
+                .chain(&m.der_vars);
+            if let Some(v) = vars.into_iter().find(|v| v.name == name) {
+                return Ok(v.symbol.clone());
+            }
+            if let Some(q) = m.fixed_parameters.iter().find(|q| q.name == name) {
+                return Ok(q.symbol.clone());
+            }
         }
+        let names = self.variable_names();
         Err(PyKeyError::new_err(format!(
             "no variable named {name:?}; the problem has: {}",
             names.join(", ")

@@ -135,7 +135,7 @@ impl PySolution {
         self.sol.controls.iter().map(|t| t.name.clone()).collect()
     }
 
-    /// Optimised and fixed parameters by name.
+    /// The optimised parameters by name (the fixed ones are `Prepared.parameters`).
     #[getter]
     fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
