@@ -368,6 +368,33 @@ fn ten_million_knots_are_refused_within_a_second() {
 }
 
 #[test]
+fn a_solve_that_fails_removes_the_plot_directory_it_created_but_never_an_earlier_one() {
+    let dir = out_dir("plotfail");
+    let fresh = dir.join("new-plots");
+    let earlier = dir.join("earlier-plots");
+    std::fs::create_dir_all(&earlier).unwrap();
+    for plots in [&fresh, &earlier] {
+        let out = ocp_solve(
+            &problems().join("double_integrator.toml"),
+            &["--knots", "10000000", "--plot", path(plots)],
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains("10000000 knots"), "{err}");
+    }
+    assert!(
+        !fresh.exists(),
+        "the failed run left {} behind",
+        fresh.display()
+    );
+    assert!(
+        earlier.is_dir(),
+        "the failed run removed the user's directory"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn a_billion_check_points_are_refused_within_a_second() {
     let (code, err, elapsed) = refused("double_integrator_vlimit.toml", &["--check-points", "1e9"]);
     assert_eq!(code, Some(1), "{err}");

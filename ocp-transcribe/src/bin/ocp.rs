@@ -223,7 +223,9 @@ fn check_output_file(flag: &'static str, path: &Path) -> Result<(), CliError> {
 }
 
 /// Creates the plot directory `dir` if needed, before the solve, and checks it can be written.
-fn check_output_dir(dir: &Path) -> Result<(), CliError> {
+/// Returns a guard that removes the directory again if this run created it and ends before
+/// writing into it (a failed solve leaves no empty directory behind).
+fn check_output_dir(dir: &Path) -> Result<CreatedDir, CliError> {
     let fail = |reason: String| CliError::OutputPath {
         flag: "plot",
         path: dir.to_path_buf(),
@@ -232,8 +234,29 @@ fn check_output_dir(dir: &Path) -> Result<(), CliError> {
     if dir.exists() && !dir.is_dir() {
         return Err(fail("is a file, not a directory".into()));
     }
+    let created = CreatedDir((!dir.exists()).then(|| dir.to_path_buf()));
     std::fs::create_dir_all(dir).map_err(|e| fail(format!("cannot be created: {e}")))?;
-    probe_dir(dir).map_err(fail)
+    probe_dir(dir).map_err(fail)?;
+    Ok(created)
+}
+
+/// A directory this run created, removed on drop while still empty unless [`CreatedDir::keep`]
+/// was called.
+struct CreatedDir(Option<PathBuf>);
+
+impl CreatedDir {
+    fn keep(mut self) {
+        self.0 = None;
+    }
+}
+
+impl Drop for CreatedDir {
+    fn drop(&mut self) {
+        if let Some(dir) = &self.0 {
+            // remove_dir refuses a directory that is not empty: nothing written is lost.
+            std::fs::remove_dir(dir).ok();
+        }
+    }
 }
 
 /// Writes `contents` to `path` whole or not at all: into a temporary file beside it, then
@@ -299,9 +322,7 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
             check_output_file(flag, p)?;
         }
     }
-    if let Some(dir) = &plot {
-        check_output_dir(dir)?;
-    }
+    let plot_dir = plot.as_deref().map(check_output_dir).transpose()?;
     let model = problem.ocp.build()?;
     let hints = &problem.solve;
     let method_name = method
@@ -407,6 +428,9 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
                 write(&dir.join(format!("{}.svg", t.name)), svg)?;
             }
         }
+    }
+    if let Some(dir) = plot_dir {
+        dir.keep();
     }
     if v.verified {
         println!("VERIFIED");
