@@ -4,7 +4,7 @@
 //! The estimate counts the buffers that grow with the grid: the grid's operators (dense for
 //! Chebyshev–Lobatto: `(N + 1)^2` differentiation entries), the NLP's vectors, the nonzeros of
 //! its Jacobian and Hessian (pattern, values, scatter coefficients and the solver's copies) and
-//! the check points' interpolated rows, times [`SOLVER_FACTOR`] for the linear solver's
+//! the check points' interpolated rows, times a factor of 3 for the linear solver's
 //! matrices and factor. Measured peaks (`ocp solve`, resident set) are 0.7 to 1.3 times the
 //! estimate: brachistochrone trapezoidal 20 000 / 50 000 knots 202 / 495 MB (estimates 300 /
 //! 750 MB), Hermite–Simpson 20 000 knots 439 MB (600 MB), Chebyshev–Lobatto 400 knots 137 MB
