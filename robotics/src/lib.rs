@@ -34,7 +34,9 @@
 //!   (6.18)-(6.22) as `ocp-core` models, with dense checks of a motion given as a function of
 //!   time; [`pvd`]: the path-velocity-decomposition baseline for the wafer robot;
 //! - [`shaping`]: ZV, ZVD, EI and SI shapers, zero-time-delay shaping (Chapters 3-4);
-//!   [`flexible`]: the flexible payload and the residual-vibration simulator (Chapter 6).
+//!   [`flexible`]: the flexible payload and the residual-vibration simulator (Chapter 6);
+//! - [`flexjoint`]: the flexible-joint robot (2.1a)-(2.1b), its 1 kHz simulator and the
+//!   identification of Section 3.4 (Chapters 2-3).
 //!
 //! Everything that describes the robot is generic over [`Scalar`] (`f64`, `Dual`, `HyperDual`,
 //! `Expr`), so one code path gives numbers for simulation, exact derivatives, and symbolic
@@ -68,6 +70,7 @@ pub mod drives;
 pub mod dynamics;
 pub mod error;
 pub mod flexible;
+pub mod flexjoint;
 pub mod ik;
 pub mod itee;
 pub mod kinematics;
