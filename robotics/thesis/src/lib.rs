@@ -32,6 +32,8 @@
 
 pub mod ch6;
 pub mod cli;
+pub mod control;
+pub mod control_rbf;
 pub mod error;
 pub mod files;
 pub mod motion;
