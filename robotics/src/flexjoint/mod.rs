@@ -12,10 +12,14 @@
 //!
 //! **The joint's mode.** Joint `i`'s mode is its link oscillating against its locked motor
 //! with the other joints held, linearised at the reference pose [`REFERENCE_POSE`]:
-//! `f_i = √(K_i / M_ii(q_ref)) / 2π`, `ζ_i = D_i / (2 √(K_i M_ii(q_ref)))`. [`FlexPlant::reference`]
-//! chooses `K`, `D` so that these are Table 3.1's values; [`FlexPlant::joint_modes`] computes
-//! them back from the plant. The identification of [`ident`] excites one joint at a time,
-//! so it measures the same single-joint mode (up to the small coupling to the other joints).
+//! `f_i = √(K_i / M_ii(q_ref)) / 2π`, `ζ_i = D_i / (2 √(K_i M_ii(q_ref)))`.
+//! [`FlexPlant::reference`] chooses `K`, `D` so that these are Table 3.1's values;
+//! [`FlexPlant::joint_modes`] computes them back from the plant. With every joint flexible the
+//! same linearisation has coupled modes ([`locked_motor_modes`]), and the strong inertial
+//! coupling of this arm (joints 2-3, and 1-4-6 at the reference pose) moves them far from the
+//! single-joint values; no diagonal `K` can place the coupled modes of joints 2 and 3 at 4.7
+//! and 5.9 Hz (for a 2 x 2 block the frequency ratio is at least `√((1+c)/(1-c))`, `c` the
+//! normalised inertial coupling), so Table 3.1 is matched by the single-joint modes.
 //!
 //! **True vs nominal** (Section 2.5, [`FlexPlant::nominal`]; our choices, documented here):
 //! the nominal model has a payload of 7 kg instead of 10 kg with its centre of gravity at
@@ -44,9 +48,10 @@ pub const TABLE_3_1_DAMPING: [f64; 6] = [0.11, 0.12, 0.07, 0.14, 0.23, 0.14];
 /// The reference pose (rad) at which the joint modes are defined: arm forward, elbow slightly
 /// raised, wrist bent by -1 rad (away from the wrist singularity q5 = 0).
 pub const REFERENCE_POSE: [f64; 6] = [0.0, 0.2, 0.1, 0.0, -1.0, 0.0];
-/// The TCP the laser tracker measures: a point on link 6 (link coordinates, m), 0.2 m out of
-/// the flange along its normal.
-pub const TCP_POINT: [f64; 3] = [0.2, 0.0, 0.0];
+/// The TCP the laser tracker measures: a point on link 6 (link coordinates, m), 0.15 m out of
+/// the flange along its normal and 0.1 m off the joint-6 axis (as on a welding gun), so every
+/// joint's motion moves it.
+pub const TCP_POINT: [f64; 3] = [0.15, 0.0, 0.1];
 /// Number of joints.
 pub const JOINTS: usize = 6;
 
@@ -181,7 +186,7 @@ impl FlexPlant {
     }
 
     /// Joint `i`'s locked-motor mode at `q` (see the module doc): frequencies (Hz) and
-    /// damping ratios.
+    /// damping ratios, in joint order.
     pub fn joint_modes(&self, q: &[f64]) -> Result<(Vec<f64>, Vec<f64>), RoboticsError> {
         let m = mass_matrix(&self.chain, q)?;
         let mut f = Vec::with_capacity(JOINTS);
@@ -190,6 +195,19 @@ impl FlexPlant {
             let mi = m[i][i];
             f.push((self.stiffness[i] / mi).sqrt() / (2.0 * PI));
             z.push(self.damping[i] / (2.0 * (self.stiffness[i] * mi).sqrt()));
+        }
+        Ok((f, z))
+    }
+
+    /// The coupled locked-motor modes at `q` ([`locked_motor_modes`]) in joint order of their
+    /// assignment: frequencies (Hz) and modal damping ratios.
+    pub fn coupled_modes(&self, q: &[f64]) -> Result<(Vec<f64>, Vec<f64>), RoboticsError> {
+        let modes = locked_motor_modes(&self.chain, q, &self.stiffness, &self.damping)?;
+        let mut f = vec![0.0; JOINTS];
+        let mut z = vec![0.0; JOINTS];
+        for m in modes {
+            f[m.joint] = m.f_hz;
+            z[m.joint] = m.zeta;
         }
         Ok((f, z))
     }
@@ -281,6 +299,165 @@ impl FlexPlant {
     }
 }
 
+/// A coupled mode of the locked-motor linearisation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mode {
+    /// Natural frequency (Hz).
+    pub f_hz: f64,
+    /// Modal damping ratio `φᵀ D φ / 2ω`.
+    pub zeta: f64,
+    /// The joint it belongs to (largest kinetic-energy share, one-to-one).
+    pub joint: usize,
+    /// The mass-normalised shape φ.
+    pub shape: Vec<f64>,
+}
+
+/// Eigenvalues and eigenvectors (the columns of the returned matrix) of a symmetric matrix,
+/// by the cyclic Jacobi method.
+pub fn symmetric_eigen(a: &[Vec<f64>]) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let n = a.len();
+    let mut m = a.to_vec();
+    let mut v = vec![vec![0.0; n]; n];
+    for (i, row) in v.iter_mut().enumerate() {
+        row[i] = 1.0;
+    }
+    for _sweep in 0..100 {
+        let mut off = 0.0;
+        let mut diag = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                if i == j {
+                    diag += m[i][j] * m[i][j];
+                } else {
+                    off += m[i][j] * m[i][j];
+                }
+            }
+        }
+        if off <= 1e-30 * diag.max(1e-300) {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                if m[p][q].abs() < 1e-300 {
+                    continue;
+                }
+                let theta = (m[q][q] - m[p][p]) / (2.0 * m[p][q]);
+                let t = if theta == 0.0 {
+                    1.0
+                } else {
+                    theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt())
+                };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for k in 0..n {
+                    let (mkp, mkq) = (m[k][p], m[k][q]);
+                    m[k][p] = c * mkp - s * mkq;
+                    m[k][q] = s * mkp + c * mkq;
+                }
+                for k in 0..n {
+                    let (mpk, mqk) = (m[p][k], m[q][k]);
+                    m[p][k] = c * mpk - s * mqk;
+                    m[q][k] = s * mpk + c * mqk;
+                }
+                for row in v.iter_mut() {
+                    let (vp, vq) = (row[p], row[q]);
+                    row[p] = c * vp - s * vq;
+                    row[q] = s * vp + c * vq;
+                }
+            }
+        }
+    }
+    ((0..n).map(|i| m[i][i]).collect(), v)
+}
+
+/// The coupled locked-motor modes at `q` for stiffness `k` and damping `d` (module doc).
+pub fn locked_motor_modes(
+    chain: &Chain,
+    q: &[f64],
+    k: &[f64],
+    d: &[f64],
+) -> Result<Vec<Mode>, RoboticsError> {
+    let m = mass_matrix(chain, q)?;
+    let n = m.len();
+    // Cholesky M = L Lᵀ, then A = L⁻¹ K L⁻ᵀ (K diagonal).
+    let mut l = vec![vec![0.0; n]; n];
+    for j in 0..n {
+        let mut s = m[j][j];
+        for p in 0..j {
+            s -= l[j][p] * l[j][p];
+        }
+        if s.is_nan() || s <= 0.0 {
+            return Err(RoboticsError::NotPositiveDefinite { index: j, value: s });
+        }
+        l[j][j] = s.sqrt();
+        for i in j + 1..n {
+            let mut s = m[i][j];
+            for p in 0..j {
+                s -= l[i][p] * l[j][p];
+            }
+            l[i][j] = s / l[j][j];
+        }
+    }
+    // Linv = L⁻¹ by forward substitution.
+    let mut linv = vec![vec![0.0; n]; n];
+    for c in 0..n {
+        for i in 0..n {
+            let mut s = if i == c { 1.0 } else { 0.0 };
+            for p in 0..i {
+                s -= l[i][p] * linv[p][c];
+            }
+            linv[i][c] = s / l[i][i];
+        }
+    }
+    let mut a = vec![vec![0.0; n]; n];
+    for i in 0..n {
+        for j in 0..n {
+            a[i][j] = (0..n).map(|p| linv[i][p] * k[p] * linv[j][p]).sum();
+        }
+    }
+    let (vals, vecs) = symmetric_eigen(&a);
+    let mut modes: Vec<(f64, Vec<f64>)> = (0..n)
+        .map(|c| {
+            // φ = L⁻ᵀ v.
+            let phi: Vec<f64> = (0..n)
+                .map(|i| (0..n).map(|p| linv[p][i] * vecs[p][c]).sum())
+                .collect();
+            (vals[c].max(0.0).sqrt(), phi)
+        })
+        .collect();
+    modes.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // Energy shares and the greedy one-to-one assignment.
+    let mut pairs = Vec::with_capacity(n * n);
+    for (c, (_, phi)) in modes.iter().enumerate() {
+        for i in 0..n {
+            let mphi: f64 = (0..n).map(|p| m[i][p] * phi[p]).sum();
+            pairs.push(((phi[i] * mphi).abs(), i, c));
+        }
+    }
+    pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut joint_of = vec![usize::MAX; n];
+    let mut taken = vec![false; n];
+    for (_, i, c) in pairs {
+        if joint_of[c] == usize::MAX && !taken[i] {
+            joint_of[c] = i;
+            taken[i] = true;
+        }
+    }
+    Ok(modes
+        .into_iter()
+        .zip(joint_of)
+        .map(|((w, phi), joint)| {
+            let dd: f64 = (0..n).map(|i| d[i] * phi[i] * phi[i]).sum();
+            Mode {
+                f_hz: w / (2.0 * PI),
+                zeta: dd / (2.0 * w),
+                joint,
+                shape: phi,
+            }
+        })
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -295,6 +472,32 @@ mod tests {
                 "{f:?}"
             );
             assert!((z[i] / TABLE_3_1_DAMPING[i] - 1.0).abs() < 0.25, "{z:?}");
+        }
+    }
+
+    #[test]
+    fn coupled_modes_solve_the_generalised_eigenproblem() {
+        let p = FlexPlant::reference().unwrap();
+        let m = mass_matrix(&p.chain, &REFERENCE_POSE).unwrap();
+        let modes =
+            locked_motor_modes(&p.chain, &REFERENCE_POSE, &p.stiffness, &p.damping).unwrap();
+        let mut joints: Vec<usize> = modes.iter().map(|m| m.joint).collect();
+        joints.sort_unstable();
+        assert_eq!(joints, (0..JOINTS).collect::<Vec<_>>());
+        for md in &modes {
+            let w2 = (2.0 * PI * md.f_hz).powi(2);
+            let phi = &md.shape;
+            let mut norm = 0.0;
+            for i in 0..JOINTS {
+                let mphi: f64 = (0..JOINTS).map(|j| m[i][j] * phi[j]).sum();
+                norm += phi[i] * mphi;
+                let res = p.stiffness[i] * phi[i] - w2 * mphi;
+                assert!(
+                    res.abs() < 1e-6 * p.stiffness[i].max(1.0),
+                    "mode {md:?}: {res}"
+                );
+            }
+            assert!((norm - 1.0).abs() < 1e-9, "{norm}");
         }
     }
 

@@ -124,6 +124,17 @@ pub enum Command {
         #[arg(long)]
         plot: Option<PathBuf>,
     },
+    /// Chapters 2 and 3 on the flexible-joint 6-axis robot: tracking controllers
+    /// (feedforward + PID, backstepping exact and nominal, neuroadaptive), identification and
+    /// zero-time-delay shaping for smooth settling.
+    Control {
+        /// Write the JSON result here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Write the plots into this directory.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
     /// Loads and checks a URDF and prints its serial chain (joints, axes, limits, masses);
     /// exit code 2 for an unreadable or invalid file.
     Robot {
@@ -151,7 +162,8 @@ pub fn check_outputs(command: &Command) -> Result<()> {
         Command::Wafer { json, plot, .. }
         | Command::Sixaxis { json, plot, .. }
         | Command::Poses { json, plot }
-        | Command::Itee { json, plot, .. } => (json, plot),
+        | Command::Itee { json, plot, .. }
+        | Command::Control { json, plot } => (json, plot),
         Command::Table53 { json, .. } | Command::Shapers { json } | Command::Robot { json, .. } => {
             (json, &None)
         }
@@ -262,6 +274,18 @@ pub fn run(command: Command) -> Result<()> {
             }
             if let Some(dir) = plot {
                 for f in itee_plots(&run, &dir)? {
+                    println!("wrote {}", dir.join(f).display());
+                }
+            }
+        }
+        Command::Control { json, plot } => {
+            let run = crate::control_cli::run_control()?;
+            print!("{}", crate::control_cli::control_text(&run.report));
+            if let Some(p) = json {
+                write_json(&p, &run.report)?;
+            }
+            if let Some(dir) = plot {
+                for f in crate::control_cli::control_plots(&run, &dir)? {
                     println!("wrote {}", dir.join(f).display());
                 }
             }

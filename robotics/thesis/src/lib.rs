@@ -17,6 +17,8 @@
 //! directly: [`wafer`] (Section 5.4, wafer robot), [`sixaxis`] (Section 5.4, 6-axis robot, and
 //! the solver settings every 6-axis run uses), [`table53`] (the grid of Table 5.3, in parallel),
 //! [`ch6`] (Chapters 3, 4 and 6: shapers, the ITEE problem and the robustness study),
+//! [`control_cli`] (`thesis control`, Chapters 2-3 on the flexible-joint robot: [`control`],
+//! [`control_rbf`], [`control_settle`]),
 //! [`report`] (`thesis all`) and [`robot`] (`thesis robot`: a URDF checked and described).
 //! [`cli`] parses the command line; [`svg`] and [`files`] write the outputs; [`motion`] reads a solved model's joint motion for the library's checks.
 //!
@@ -33,7 +35,9 @@
 pub mod ch6;
 pub mod cli;
 pub mod control;
+pub mod control_cli;
 pub mod control_rbf;
+pub mod control_settle;
 pub mod error;
 pub mod files;
 pub mod motion;

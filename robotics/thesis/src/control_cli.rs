@@ -1,0 +1,347 @@
+//! `thesis control [--json OUT] [--plot DIR]`: Chapters 2 and 3 on the flexible-joint robot,
+//! the JSON report and its summary lines ([`crate::control`], [`crate::control_settle`]).
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use robotics::flexjoint::{FlexPlant, REFERENCE_POSE};
+use serde::Serialize;
+
+use crate::control::{
+    run_chapter2, tcp_motion, Chapter2, ControllerReport, NeuroSettings, PidTuning,
+};
+use crate::control_settle::{
+    run_identification, run_settling, Identification, Settling, SettlingRun,
+};
+use crate::error::Result;
+use crate::files::{create_dir, write_text};
+
+/// The nominal model's differences from the plant (Section 2.5).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NominalModel {
+    /// Payload mass of the nominal model (kg; the plant's: 10).
+    pub payload_kg: f64,
+    /// Its centre of gravity along link 6's x (m; the plant's: 0.10).
+    pub payload_com_x_m: f64,
+    /// Nominal / true stiffness.
+    pub stiffness_factor: f64,
+    /// Nominal / true damping.
+    pub damping_factor: f64,
+    /// Whether the nominal model has friction and transmission error (it does not).
+    pub friction_modelled: bool,
+}
+
+/// The plant's modal values.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlantReport {
+    /// The joint modes (single-joint, locked motor) at the reference pose (Hz).
+    pub joint_frequencies_hz: Vec<f64>,
+    /// Their damping ratios.
+    pub damping_ratios: Vec<f64>,
+    /// The coupled locked-motor modes, by joint assignment (Hz).
+    pub coupled_frequencies_hz: Vec<f64>,
+    /// Their modal damping ratios.
+    pub coupled_damping_ratios: Vec<f64>,
+    /// The reference pose (rad).
+    pub reference_pose: Vec<f64>,
+    /// K (N m/rad).
+    pub stiffness: Vec<f64>,
+    /// D (N m s/rad).
+    pub damping: Vec<f64>,
+    /// The nominal model.
+    pub nominal: NominalModel,
+}
+
+/// The Chapter 2 reference.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ReferenceReport {
+    /// Duration (s).
+    pub duration_s: f64,
+    /// Peak TCP speed (m/s).
+    pub peak_tcp_speed_mps: f64,
+    /// Peak TCP acceleration (m/s²).
+    pub peak_tcp_accel_mps2: f64,
+}
+
+/// The RBF network.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RbfReport {
+    /// Neurons U.
+    pub neurons: usize,
+    /// Dimension of X.
+    pub input_dim: usize,
+    /// PCA components k.
+    pub pca_components: usize,
+    /// Share of the variance of X they explain.
+    pub explained_variance: f64,
+    /// Largest Frobenius norms of `W_1` and `W_2` during iteration 2.
+    pub max_weight_norms: [f64; 2],
+    /// The adaptation settings.
+    pub settings: NeuroSettings,
+}
+
+/// `thesis control`'s JSON.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ControlReport {
+    /// The plant.
+    pub plant: PlantReport,
+    /// The reference.
+    pub reference: ReferenceReport,
+    /// The four controllers.
+    pub controllers: Vec<ControllerReport>,
+    /// The benchmark's tuning.
+    pub pid: PidTuning,
+    /// The network.
+    pub rbf: RbfReport,
+    /// Section 3.4's identification.
+    pub identification: Identification,
+    /// Figs. 3.12-3.14's settling study.
+    pub settling: Settling,
+}
+
+/// Everything a plot needs besides the report.
+pub struct ControlRun {
+    /// The report.
+    pub report: ControlReport,
+    /// Chapter 2's runs.
+    pub chapter2: Chapter2,
+    /// The settling runs: unshaped, conventional SI, ZTD SI.
+    pub settling: Vec<SettlingRun>,
+}
+
+/// Runs Chapters 2 and 3 on the flexible-joint robot.
+pub fn run_control() -> Result<ControlRun> {
+    let truth = FlexPlant::reference()?;
+    let nominal = FlexPlant::nominal(&truth)?;
+    let ns = NeuroSettings::default();
+    let c2 = run_chapter2(&truth, &nominal, &ns)?;
+    let (jf, jz) = truth.joint_modes(&REFERENCE_POSE)?;
+    let (cf, cz) = truth.coupled_modes(&REFERENCE_POSE)?;
+    let (mut vmax, mut amax) = (0.0f64, 0.0f64);
+    let steps = (c2.reference.duration / 1e-3).round() as usize;
+    for k in 0..=steps {
+        let m = tcp_motion(&truth, &c2.reference.at(k as f64 * 1e-3))?;
+        let n = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        vmax = vmax.max(n(m[1]));
+        amax = amax.max(n(m[2]));
+    }
+    let identification = run_identification(&truth)?;
+    let (settling, runs) = run_settling(&truth)?;
+    let report = ControlReport {
+        plant: PlantReport {
+            joint_frequencies_hz: jf,
+            damping_ratios: jz,
+            coupled_frequencies_hz: cf,
+            coupled_damping_ratios: cz,
+            reference_pose: REFERENCE_POSE.to_vec(),
+            stiffness: truth.stiffness.clone(),
+            damping: truth.damping.clone(),
+            nominal: NominalModel {
+                payload_kg: 7.0,
+                payload_com_x_m: 0.06,
+                stiffness_factor: 0.8,
+                damping_factor: 0.7,
+                friction_modelled: false,
+            },
+        },
+        reference: ReferenceReport {
+            duration_s: c2.reference.duration,
+            peak_tcp_speed_mps: vmax,
+            peak_tcp_accel_mps2: amax,
+        },
+        controllers: c2.runs.iter().map(|r| r.report.clone()).collect(),
+        pid: c2.pid,
+        rbf: RbfReport {
+            neurons: c2.rbf.centres.len(),
+            input_dim: c2.rbf.mean.len(),
+            pca_components: c2.rbf.basis.len(),
+            explained_variance: c2.rbf.explained_variance,
+            max_weight_norms: c2.weight_norms,
+            settings: ns,
+        },
+        identification,
+        settling,
+    };
+    Ok(ControlRun {
+        report,
+        chapter2: c2,
+        settling: runs,
+    })
+}
+
+/// The summary lines `thesis control` prints.
+pub fn control_text(r: &ControlReport) -> String {
+    let mut s = String::new();
+    let f2 = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.2}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let _ = writeln!(
+        s,
+        "plant joint modes (Hz): {}; damping: {}",
+        f2(&r.plant.joint_frequencies_hz),
+        f2(&r.plant.damping_ratios)
+    );
+    let _ = writeln!(
+        s,
+        "reference: {:.2} s, peak TCP speed {:.2} m/s, acceleration {:.1} m/s²",
+        r.reference.duration_s, r.reference.peak_tcp_speed_mps, r.reference.peak_tcp_accel_mps2
+    );
+    for c in &r.controllers {
+        let _ = writeln!(
+            s,
+            "{:<21} max |e| {:9.4} mm (x {:.4}, y {:.4}, z {:.4}), rms x {:.4} y {:.4} z {:.4} mm, peak torque ratio {:.3}",
+            c.name, c.max_error_norm_mm, c.max_error_mm.x, c.max_error_mm.y, c.max_error_mm.z,
+            c.rms_error_mm.x, c.rms_error_mm.y, c.rms_error_mm.z, c.peak_motor_torque_ratio
+        );
+    }
+    let _ = writeln!(
+        s,
+        "RBF: {} neurons on X in R^{}, {} PCA components explain {:.3}; max |W1|_F {:.3}, |W2|_F {:.3}",
+        r.rbf.neurons, r.rbf.input_dim, r.rbf.pca_components, r.rbf.explained_variance,
+        r.rbf.max_weight_norms[0], r.rbf.max_weight_norms[1]
+    );
+    let id = &r.identification;
+    let _ = writeln!(
+        s,
+        "identification (Hz): {}; damping: {} (plant joint modes above; coupled modes {})",
+        f2(&id.frequencies_hz),
+        f2(&id.damping_ratios),
+        f2(&r.plant.coupled_frequencies_hz)
+    );
+    let st = &r.settling;
+    for (name, m) in [
+        ("unshaped", &st.unshaped),
+        ("ztd_si", &st.ztd_si),
+        ("conventional_si", &st.conventional_si),
+    ] {
+        let _ = writeln!(
+            s,
+            "settling {name:<16} overshoot {:.3} mm, delay {:+.4} s, settled (1 mm) at {:.3} s",
+            m.overshoot_mm, m.delay_s, m.settling_time_s
+        );
+    }
+    let _ = writeln!(s, "ZTD path deviation {:.2e} mm", st.path_deviation_mm);
+    s
+}
+
+/// Writes one CSV table: a header and rows.
+fn csv(
+    dir: &Path,
+    name: &str,
+    header: &str,
+    rows: impl Iterator<Item = Vec<f64>>,
+) -> Result<String> {
+    let mut s = String::from(header);
+    s.push('\n');
+    for r in rows {
+        let line: Vec<String> = r.iter().map(|x| format!("{x:.9e}")).collect();
+        s.push_str(&line.join(","));
+        s.push('\n');
+    }
+    write_text(&dir.join(name), &s)?;
+    Ok(name.to_string())
+}
+
+/// Writes the data of the Figs. 2.3-2.8, 3.8-3.10 and 3.12-3.14 analogues into `dir` as CSV
+/// tables (one per figure; the report's plotting draws them), returning the file names.
+pub fn control_plots(run: &ControlRun, dir: &Path) -> Result<Vec<String>> {
+    create_dir(dir)?;
+    let c2 = &run.chapter2;
+    let truth = FlexPlant::reference()?;
+    let ts: Vec<f64> = c2.runs[0].t.clone();
+    let mut files = Vec::new();
+    files.push(csv(
+        dir,
+        "fig2_3_reference.csv",
+        "t_s,q1,q2,q3,q4,q5,q6,tcp_x_m,tcp_y_m,tcp_z_m",
+        ts.iter().map(|&t| {
+            let d = c2.reference.at(t);
+            let p = tcp_motion(&truth, &d)
+                .map(|m| m[0])
+                .unwrap_or([f64::NAN; 3]);
+            let mut r = vec![t];
+            r.extend(&d[0]);
+            r.extend(p);
+            r
+        }),
+    )?);
+    files.push(csv(
+        dir,
+        "fig2_4_tcp_acceleration.csv",
+        "t_s,ax_mps2,ay_mps2,az_mps2",
+        ts.iter().map(|&t| {
+            let a = tcp_motion(&truth, &c2.reference.at(t))
+                .map(|m| m[2])
+                .unwrap_or([f64::NAN; 3]);
+            vec![t, a[0], a[1], a[2]]
+        }),
+    )?);
+    files.push(csv(
+        dir,
+        "fig2_5_manifold.csv",
+        "z1,z2",
+        c2.rbf.projected.iter().cloned(),
+    )?);
+    files.push(csv(
+        dir,
+        "fig2_5_centres.csv",
+        "mu1,mu2,width",
+        c2.rbf
+            .centres
+            .iter()
+            .map(|c| vec![c[0], c.get(1).copied().unwrap_or(0.0), c2.rbf.width]),
+    )?);
+    for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+        let fig = 6 + axis;
+        files.push(csv(
+            dir,
+            &format!("fig2_{fig}_error_{name}.csv"),
+            "t_s,feedforward_pid_mm,iteration1_mm,iteration2_mm",
+            (0..ts.len()).map(|k| {
+                vec![
+                    ts[k],
+                    c2.runs[0].error_mm[k][axis],
+                    c2.runs[2].error_mm[k][axis],
+                    c2.runs[3].error_mm[k][axis],
+                ]
+            }),
+        )?);
+    }
+    for f in &run.report.identification.fits {
+        files.push(csv(
+            dir,
+            &format!("fig3_9_joint{}_fit.csv", f.joint + 1),
+            "t_s,velocity_rad_s,fitted_rad_s",
+            (0..f.t.len()).map(|k| vec![f.t[k], f.velocity[k], f.fitted[k]]),
+        )?);
+    }
+    files.push(csv(
+        dir,
+        "fig3_10_pose_mean_frequencies.csv",
+        "pose,mean_frequency_hz",
+        run.report
+            .identification
+            .pose_mean_frequencies_hz
+            .iter()
+            .enumerate()
+            .map(|(i, f)| vec![i as f64, *f]),
+    )?);
+    let s = &run.settling;
+    files.push(csv(
+        dir,
+        "fig3_12_settling.csv",
+        "t_s,command_x,command_y,command_z,unshaped_x,unshaped_y,unshaped_z,conventional_x,conventional_y,conventional_z,ztd_x,ztd_y,ztd_z",
+        (0..s[0].t.len()).map(|k| {
+            let mut r = vec![s[0].t[k]];
+            r.extend(s[0].command[k]);
+            for run in s {
+                r.extend(run.tcp.get(k).copied().unwrap_or([f64::NAN; 3]));
+            }
+            r
+        }),
+    )?);
+    Ok(files)
+}
