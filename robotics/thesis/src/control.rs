@@ -531,7 +531,7 @@ impl Default for NeuroSettings {
         NeuroSettings {
             neurons: 50,
             pca_components: 2,
-            f: [20000.0, 20000.0],
+            f: [20000.0, 5000.0],
             kappa: [1.0, 1.0],
             gamma: [1e-3, 1e-3],
         }
@@ -685,6 +685,8 @@ mod tests {
             c.weight_norms
         );
         assert!(c.rbf.explained_variance > 0.5 && c.rbf.centres.len() == 50);
+        let peak = c.runs[3].report.peak_motor_torque_ratio;
+        assert!(peak < 1.0, "iteration 2 within the torque limits: {peak}");
     }
 
     #[test]

@@ -345,3 +345,82 @@ pub fn control_plots(run: &ControlRun, dir: &Path) -> Result<Vec<String>> {
     )?);
     Ok(files)
 }
+
+/// The `thesis all` report's section for Chapters 2-3 on the flexible-joint robot: runs the
+/// study, writes `control.json` and the figure data under `control/`, returns the markdown.
+pub fn control_section(out: &Path) -> Result<String> {
+    let run = run_control()?;
+    let r = &run.report;
+    print!("{}", control_text(r));
+    crate::files::write_json(&out.join("control.json"), r)?;
+    let files = control_plots(&run, &out.join("control"))?;
+    let f2 = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.2}"))
+            .collect::<Vec<_>>()
+            .join(" / ")
+    };
+    let mut md = String::from(
+        "## Flexible-joint robot: tracking control and smooth settling (Chapters 2, 3)\n\n",
+    );
+    let _ = writeln!(
+        md,
+        "The M-16iB/20-class robot with flexible joints (2.1a)-(2.1b), `robotics::flexjoint`: K, D set so that each joint's locked-motor mode at the reference pose has Table 3.1's values, plant {} Hz, damping {} (with every joint flexible the coupled modes are {} Hz). Nominal model: payload 7 kg at 0.06 m instead of 10 kg at 0.10 m, stiffness ×0.8, damping ×0.7, no friction or transmission error. Simulated at 1 kHz with a zero-order hold (RK4, 4 steps per sample).\n",
+        f2(&r.plant.joint_frequencies_hz),
+        f2(&r.plant.damping_ratios),
+        f2(&r.plant.coupled_frequencies_hz)
+    );
+    let _ = writeln!(
+        md,
+        "Reference: {:.1} s, peak TCP speed {:.2} m/s, acceleration {:.1} m/s². Benchmark PID bandwidth {:.1} rad/s (the best of a grid on the nominal plant). RBF: {} neurons on X ∈ R^{}, {} PCA components ({:.1} % of the variance), largest weight norms |W1| = {:.2}, |W2| = {:.2}.\n",
+        r.reference.duration_s, r.reference.peak_tcp_speed_mps, r.reference.peak_tcp_accel_mps2,
+        r.pid.omega, r.rbf.neurons, r.rbf.input_dim, r.rbf.pca_components,
+        100.0 * r.rbf.explained_variance, r.rbf.max_weight_norms[0], r.rbf.max_weight_norms[1]
+    );
+    md.push_str("| controller | max |e| (mm) | max x / y / z (mm) | rms x / y / z (mm) | peak torque ratio |\n|---|---|---|---|---|\n");
+    for c in &r.controllers {
+        let _ = writeln!(
+            md,
+            "| {} | {:.4} | {:.4} / {:.4} / {:.4} | {:.4} / {:.4} / {:.4} | {:.3} |",
+            c.name,
+            c.max_error_norm_mm,
+            c.max_error_mm.x,
+            c.max_error_mm.y,
+            c.max_error_mm.z,
+            c.rms_error_mm.x,
+            c.rms_error_mm.y,
+            c.rms_error_mm.z,
+            c.peak_motor_torque_ratio
+        );
+    }
+    let id = &r.identification;
+    let _ = writeln!(
+        md,
+        "\nIdentification (Section 3.4, from the laser tracker by (3.13), FFT then least squares): {} Hz, damping {}; mean over the joints at three poses: {} Hz. The fits see the coupled vibration of the whole arm, so they differ from the single-joint modes above.\n",
+        f2(&id.frequencies_hz),
+        f2(&id.damping_ratios),
+        f2(&id.pose_mean_frequencies_hz)
+    );
+    let st = &r.settling;
+    md.push_str(
+        "| settling | overshoot (mm) | delay (s) | settled within 1 mm (s) |\n|---|---|---|---|\n",
+    );
+    for (name, m) in [
+        ("unshaped", &st.unshaped),
+        ("ZTD SI", &st.ztd_si),
+        ("conventional SI", &st.conventional_si),
+    ] {
+        let _ = writeln!(
+            md,
+            "| {name} | {:.3} | {:+.4} | {:.3} |",
+            m.overshoot_mm, m.delay_s, m.settling_time_s
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nSI shaper A = {:.4?}, t = {:.4?} s, t_acc = {} s; the ZTD command's largest distance from the unshaped path: {:.1e} mm. Figure data (CSV): {}.\n",
+        st.shaper_amplitudes, st.shaper_times, st.t_acc_s, st.path_deviation_mm,
+        files.iter().map(|f| format!("`control/{f}`")).collect::<Vec<_>>().join(", ")
+    );
+    Ok(md)
+}

@@ -32,7 +32,7 @@ use robotics::flexjoint::ident::{fit_free_vibration, joint_velocities_from_tcp};
 use robotics::flexjoint::sim::{
     simulate, tcp_position, Controller, Measurement, SimSettings, Trace,
 };
-use robotics::flexjoint::{FlexPlant, JOINTS, REFERENCE_POSE, TCP_POINT};
+use robotics::flexjoint::{locked_motor_modes, FlexPlant, JOINTS, REFERENCE_POSE, TCP_POINT};
 use robotics::ik::{inverse_kinematics, IkTarget};
 use robotics::kinematics::frame_pose;
 use robotics::shaping::{design_si, Shaper, SiSettings};
@@ -141,15 +141,47 @@ pub struct JointFit {
 
 /// Identifies joint `i`'s mode at pose `q0`.
 pub fn identify_joint(plant: &FlexPlant, q0: &[f64], i: usize) -> Result<JointFit> {
-    let (move_s, free_s, amp): (f64, f64, f64) = (0.2, 0.8, 0.1);
+    let mut dir = vec![0.0; JOINTS];
+    dir[i] = 1.0;
+    identify_along(plant, q0, i, &dir, 0.2)
+}
+
+/// Identifies the coupled mode of joint `i` at `q0` (see [`FlexPlant::coupled_modes`]) by a
+/// rapid move along its mode shape (scaled to 0.1 rad on its largest joint), so that the free
+/// vibration is that mode alone.
+pub fn identify_coupled_mode(plant: &FlexPlant, q0: &[f64], i: usize) -> Result<JointFit> {
+    let modes = locked_motor_modes(&plant.chain, q0, &plant.stiffness, &plant.damping)?;
+    let m = modes
+        .iter()
+        .find(|m| m.joint == i)
+        .ok_or(RoboticsError::Integration { t: 0.0 })?;
+    let big = m.shape.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let dir: Vec<f64> = m.shape.iter().map(|x| x / big).collect();
+    let lead = (0..JOINTS)
+        .max_by(|&a, &b| dir[a].abs().total_cmp(&dir[b].abs()))
+        .unwrap_or(i);
+    let mut fit = identify_along(plant, q0, lead, &dir, (0.7 / m.f_hz).min(0.2))?;
+    fit.joint = i;
+    Ok(fit)
+}
+
+/// A rapid move along `dir` ending at `q0`, then the fit of joint `i`'s estimated velocity.
+fn identify_along(
+    plant: &FlexPlant,
+    q0: &[f64],
+    i: usize,
+    dir: &[f64],
+    move_s: f64,
+) -> Result<JointFit> {
+    let (free_s, amp): (f64, f64) = (0.8, 0.1);
     let n = ((move_s + free_s) / 1e-3).round() as usize + 1;
     let q: Vec<Vec<f64>> = (0..n)
         .map(|k| {
             let tau = (k as f64 * 1e-3 / move_s).min(1.0);
             let s = tau.powi(3) * (10.0 - 15.0 * tau + 6.0 * tau * tau);
-            let mut q = q0.to_vec();
-            q[i] += amp * (s - 1.0);
-            q
+            (0..JOINTS)
+                .map(|j| q0[j] + amp * (s - 1.0) * dir[j])
+                .collect()
         })
         .collect();
     let trace = run_servo(plant, with_rates(q, 1e-3))?;

@@ -1,5 +1,5 @@
 //! `thesis all`: every example, a progress line each, and `OUT/index.md` with the tables, the
-//! JSON results and the SVG plots of Chapters 3-6.
+//! JSON results and the SVG plots of Chapters 3-6, and the flexible-joint study of Chapters 2-3.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -27,6 +27,7 @@ fn build_report(out: &Path) -> Result<()> {
     md.push_str(&wafer_section(out)?);
     md.push_str(&sixaxis_section(out)?);
     md.push_str(&chapter6_section(out)?);
+    md.push_str(&crate::control_cli::control_section(out)?);
     write_text(&out.join("index.md"), &md)
 }
 
