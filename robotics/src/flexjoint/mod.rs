@@ -200,14 +200,16 @@ impl FlexPlant {
     }
 
     /// The coupled locked-motor modes at `q` ([`locked_motor_modes`]) in joint order of their
-    /// assignment: frequencies (Hz) and modal damping ratios.
+    /// assignment, with the frequencies (Hz) and damping ratios of the damped eigenvalues
+    /// ([`damped_modes`]).
     pub fn coupled_modes(&self, q: &[f64]) -> Result<(Vec<f64>, Vec<f64>), RoboticsError> {
         let modes = locked_motor_modes(&self.chain, q, &self.stiffness, &self.damping)?;
+        let damped = damped_modes(&self.chain, q, &self.stiffness, &self.damping, &modes)?;
         let mut f = vec![0.0; JOINTS];
         let mut z = vec![0.0; JOINTS];
-        for m in modes {
-            f[m.joint] = m.f_hz;
-            z[m.joint] = m.zeta;
+        for (m, (fd, zd)) in modes.iter().zip(damped) {
+            f[m.joint] = fd;
+            z[m.joint] = zd;
         }
         Ok((f, z))
     }
@@ -458,6 +460,146 @@ pub fn locked_motor_modes(
         .collect())
 }
 
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Cx(f64, f64);
+
+impl Cx {
+    fn add(self, o: Cx) -> Cx {
+        Cx(self.0 + o.0, self.1 + o.1)
+    }
+    fn sub(self, o: Cx) -> Cx {
+        Cx(self.0 - o.0, self.1 - o.1)
+    }
+    fn mul(self, o: Cx) -> Cx {
+        Cx(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
+    }
+    fn conj(self) -> Cx {
+        Cx(self.0, -self.1)
+    }
+    fn abs2(self) -> f64 {
+        self.0 * self.0 + self.1 * self.1
+    }
+    fn div(self, o: Cx) -> Cx {
+        let d = o.abs2();
+        Cx(
+            (self.0 * o.0 + self.1 * o.1) / d,
+            (self.1 * o.0 - self.0 * o.1) / d,
+        )
+    }
+}
+
+/// Solves the complex system `a x = b` by Gaussian elimination with partial pivoting.
+fn solve_complex(mut a: Vec<Vec<Cx>>, mut b: Vec<Cx>) -> Option<Vec<Cx>> {
+    let n = b.len();
+    for c in 0..n {
+        let p = (c..n).max_by(|&i, &j| a[i][c].abs2().total_cmp(&a[j][c].abs2()))?;
+        if a[p][c].abs2() == 0.0 || a[p][c].abs2().is_nan() {
+            return None;
+        }
+        a.swap(p, c);
+        b.swap(p, c);
+        for r in c + 1..n {
+            let f = a[r][c].div(a[c][c]);
+            for k in c..n {
+                a[r][k] = a[r][k].sub(f.mul(a[c][k]));
+            }
+            b[r] = b[r].sub(f.mul(b[c]));
+        }
+    }
+    for c in (0..n).rev() {
+        let mut s = b[c];
+        for k in c + 1..n {
+            s = s.sub(a[c][k].mul(b[k]));
+        }
+        b[c] = s.div(a[c][c]);
+    }
+    Some(b)
+}
+
+/// The damped modes of the locked-motor linearisation: the complex eigenvalues of
+/// `[[0, I], [-M⁻¹K, -M⁻¹D]]` nearest each undamped mode of [`locked_motor_modes`], by
+/// Rayleigh-quotient inverse iteration started from that mode. Returns, per mode of
+/// `modes` (same order), the natural frequency `|λ| / 2π` (Hz) and damping `-Re λ / |λ|`:
+/// with non-proportional damping these are what a free vibration shows.
+pub fn damped_modes(
+    chain: &Chain,
+    q: &[f64],
+    k: &[f64],
+    d: &[f64],
+    modes: &[Mode],
+) -> Result<Vec<(f64, f64)>, RoboticsError> {
+    let m = mass_matrix(chain, q)?;
+    let n = m.len();
+    // M⁻¹K and M⁻¹D column by column.
+    let mut mk = vec![vec![0.0; n]; n];
+    let mut md = vec![vec![0.0; n]; n];
+    for c in 0..n {
+        let mut e = vec![0.0; n];
+        e[c] = 1.0;
+        let x = ident::solve_dense(&m, &e)?;
+        for r in 0..n {
+            mk[r][c] = x[r] * k[c];
+            md[r][c] = x[r] * d[c];
+        }
+    }
+    let mut a = vec![vec![0.0; 2 * n]; 2 * n];
+    for i in 0..n {
+        a[i][n + i] = 1.0;
+        for j in 0..n {
+            a[n + i][j] = -mk[i][j];
+            a[n + i][n + j] = -md[i][j];
+        }
+    }
+    let apply = |x: &[Cx]| -> Vec<Cx> {
+        (0..2 * n)
+            .map(|r| (0..2 * n).fold(Cx(0.0, 0.0), |s, c| s.add(Cx(a[r][c], 0.0).mul(x[c]))))
+            .collect()
+    };
+    let mut out = Vec::with_capacity(modes.len());
+    for mode in modes {
+        let w = 2.0 * PI * mode.f_hz;
+        let z = mode.zeta.min(0.9);
+        let mut sigma = Cx(-z * w, w * (1.0 - z * z).sqrt());
+        let mut x: Vec<Cx> = mode.shape.iter().map(|p| Cx(*p, 0.0)).collect();
+        x.extend(mode.shape.iter().map(|p| sigma.mul(Cx(*p, 0.0))));
+        for _ in 0..30 {
+            let shifted: Vec<Vec<Cx>> = (0..2 * n)
+                .map(|r| {
+                    (0..2 * n)
+                        .map(|c| {
+                            let v = Cx(a[r][c], 0.0);
+                            if r == c {
+                                v.sub(sigma)
+                            } else {
+                                v
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            let Some(y) = solve_complex(shifted, x.clone()) else {
+                break; // σ is an eigenvalue to working precision
+            };
+            let norm = y.iter().map(|v| v.abs2()).sum::<f64>().sqrt();
+            x = y.iter().map(|v| Cx(v.0 / norm, v.1 / norm)).collect();
+            let ax = apply(&x);
+            let num = x
+                .iter()
+                .zip(&ax)
+                .fold(Cx(0.0, 0.0), |s, (xi, ai)| s.add(xi.conj().mul(*ai)));
+            let next = num; // xᴴx = 1
+            let done = next.sub(sigma).abs2() < 1e-24 * next.abs2();
+            sigma = next;
+            if done {
+                break;
+            }
+        }
+        let mag = sigma.abs2().sqrt();
+        out.push((mag / (2.0 * PI), -sigma.0 / mag));
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -498,6 +640,25 @@ mod tests {
                 );
             }
             assert!((norm - 1.0).abs() < 1e-9, "{norm}");
+        }
+    }
+
+    #[test]
+    fn damped_modes_match_the_exact_values_under_stiffness_proportional_damping() {
+        // D = α K: the modes stay real, ζ_k = α ω_k / 2 exactly.
+        let p = FlexPlant::reference().unwrap();
+        let alpha = 0.004;
+        let d: Vec<f64> = p.stiffness.iter().map(|k| alpha * k).collect();
+        let modes = locked_motor_modes(&p.chain, &REFERENCE_POSE, &p.stiffness, &d).unwrap();
+        let damped = damped_modes(&p.chain, &REFERENCE_POSE, &p.stiffness, &d, &modes).unwrap();
+        for (m, (f, z)) in modes.iter().zip(damped) {
+            let w = 2.0 * PI * m.f_hz;
+            assert!((f / m.f_hz - 1.0).abs() < 1e-9, "{f} vs {}", m.f_hz);
+            assert!(
+                (z - alpha * w / 2.0).abs() < 1e-9,
+                "{z} vs {}",
+                alpha * w / 2.0
+            );
         }
     }
 

@@ -206,10 +206,11 @@ pub fn control_text(r: &ControlReport) -> String {
     let id = &r.identification;
     let _ = writeln!(
         s,
-        "identification (Hz): {}; damping: {} (plant joint modes above; coupled modes {})",
+        "identification of the coupled modes (Hz): {}; damping: {}; plant coupled modes: {} Hz, damping {}",
         f2(&id.frequencies_hz),
         f2(&id.damping_ratios),
-        f2(&r.plant.coupled_frequencies_hz)
+        f2(&id.plant_frequencies_hz),
+        f2(&id.plant_damping_ratios)
     );
     let st = &r.settling;
     for (name, m) in [
@@ -396,9 +397,11 @@ pub fn control_section(out: &Path) -> Result<String> {
     let id = &r.identification;
     let _ = writeln!(
         md,
-        "\nIdentification (Section 3.4, from the laser tracker by (3.13), FFT then least squares): {} Hz, damping {}; mean over the joints at three poses: {} Hz. The fits see the coupled vibration of the whole arm, so they differ from the single-joint modes above.\n",
+        "\nIdentification (Section 3.4, from the laser tracker by (3.13), FFT then least squares) of each joint's coupled mode, excited along its shape: {} Hz, damping {}; the plant's coupled modes: {} Hz, damping {}; mean over the joints at three poses: {} Hz.\n",
         f2(&id.frequencies_hz),
         f2(&id.damping_ratios),
+        f2(&id.plant_frequencies_hz),
+        f2(&id.plant_damping_ratios),
         f2(&id.pose_mean_frequencies_hz)
     );
     let st = &r.settling;

@@ -10,10 +10,14 @@
 //! (`J_m ω² ≫ K/R²`), so after a motion each link rings against a practically locked motor:
 //! the joint mode of [`robotics::flexjoint`], which the identification therefore measures.
 //!
-//! Identification: per joint a rapid 0.1 rad rest-to-rest move of that joint alone (0.2 s,
-//! ending at the pose),
-//! then 0.8 s of free vibration measured by the laser tracker; joint velocities by (3.13), the
-//! fit (3.14)-(3.16) of joint i's estimated velocity. Repeated at several poses (Fig. 3.10).
+//! Identification: what is identified is each joint's coupled mode of the locked-motor
+//! linearisation ([`FlexPlant::coupled_modes`]; with every joint flexible the single-joint
+//! modes of Table 3.1 are not what a free vibration of this arm shows). Per joint a rapid
+//! rest-to-rest move along that mode's shape (0.1 rad on its largest joint, in 0.7 of its
+//! period, ending at the pose), then 0.8 s of free vibration measured by the laser tracker;
+//! joint velocities by (3.13), the fit (3.14)-(3.16) of the mode's largest joint. Repeated at
+//! three poses (Fig. 3.10). [`identify_joint`] is the thesis's literal experiment (one joint
+//! moved), whose fits mix the coupled modes.
 //!
 //! Settling: a straight TCP line (0.29 m in 0.5 s, trapezoidal speed with 0.15 s ramps, the
 //! orientation held), unshaped; with the SI shaper (Section 3.4's design) on the normalised arc
@@ -239,9 +243,9 @@ pub struct Identification {
     pub frequencies_hz: Vec<f64>,
     /// Identified damping ratios at the reference pose.
     pub damping_ratios: Vec<f64>,
-    /// The plant's joint modes at the reference pose (Hz), for comparison.
+    /// The plant's coupled mode of each joint at the reference pose (Hz), for comparison.
     pub plant_frequencies_hz: Vec<f64>,
-    /// The plant's damping ratios at the reference pose.
+    /// Their damping ratios (damped eigenvalues).
     pub plant_damping_ratios: Vec<f64>,
     /// The mean identified frequency of all joints at each pose of [`IDENT_POSES`] (Hz).
     pub pose_mean_frequencies_hz: Vec<f64>,
@@ -250,16 +254,16 @@ pub struct Identification {
     pub fits: Vec<JointFit>,
 }
 
-/// Identifies every joint at every pose of [`IDENT_POSES`] (in parallel).
+/// Identifies every joint's coupled mode at every pose of [`IDENT_POSES`] (in parallel).
 pub fn run_identification(plant: &FlexPlant) -> Result<Identification> {
     let jobs: Vec<(usize, usize)> = (0..IDENT_POSES.len())
         .flat_map(|p| (0..JOINTS).map(move |j| (p, j)))
         .collect();
     let fits: Vec<JointFit> = jobs
         .par_iter()
-        .map(|&(p, j)| identify_joint(plant, &IDENT_POSES[p], j))
+        .map(|&(p, j)| identify_coupled_mode(plant, &IDENT_POSES[p], j))
         .collect::<Result<_>>()?;
-    let (pf, pz) = plant.joint_modes(&REFERENCE_POSE)?;
+    let (pf, pz) = plant.coupled_modes(&REFERENCE_POSE)?;
     let pose_mean = (0..IDENT_POSES.len())
         .map(|p| {
             fits[p * JOINTS..(p + 1) * JOINTS]
