@@ -13,8 +13,8 @@ use crate::control::{
 use crate::control_settle::{
     run_identification, run_settling, Identification, Settling, SettlingRun,
 };
+use crate::doc::Block;
 use crate::error::Result;
-use crate::files::{create_dir, write_text};
 
 /// The nominal model's differences from the plant (Section 2.5).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -228,202 +228,94 @@ pub fn control_text(r: &ControlReport) -> String {
     s
 }
 
-/// Writes one CSV table: a header and rows.
-fn csv(
-    dir: &Path,
-    name: &str,
-    header: &str,
-    rows: impl Iterator<Item = Vec<f64>>,
-) -> Result<String> {
-    let mut s = String::from(header);
-    s.push('\n');
-    for r in rows {
-        let line: Vec<String> = r.iter().map(|x| format!("{x:.9e}")).collect();
-        s.push_str(&line.join(","));
-        s.push('\n');
-    }
-    write_text(&dir.join(name), &s)?;
-    Ok(name.to_string())
-}
-
-/// Writes the data of the Figs. 2.3-2.8, 3.8-3.10 and 3.12-3.14 analogues into `dir` as CSV
-/// tables (one per figure; the report's plotting draws them), returning the file names.
+/// Draws the Figs. 2.3-2.8, 3.8-3.10 and 3.12-3.14 analogues into `dir`
+/// ([`crate::control_figures`]), returning the file names.
 pub fn control_plots(run: &ControlRun, dir: &Path) -> Result<Vec<String>> {
-    create_dir(dir)?;
-    let c2 = &run.chapter2;
-    let truth = FlexPlant::reference()?;
-    let ts: Vec<f64> = c2.runs[0].t.clone();
-    let mut files = Vec::new();
-    files.push(csv(
-        dir,
-        "fig2_3_reference.csv",
-        "t_s,q1,q2,q3,q4,q5,q6,tcp_x_m,tcp_y_m,tcp_z_m",
-        ts.iter().map(|&t| {
-            let d = c2.reference.at(t);
-            let p = tcp_motion(&truth, &d)
-                .map(|m| m[0])
-                .unwrap_or([f64::NAN; 3]);
-            let mut r = vec![t];
-            r.extend(&d[0]);
-            r.extend(p);
-            r
-        }),
-    )?);
-    files.push(csv(
-        dir,
-        "fig2_4_tcp_acceleration.csv",
-        "t_s,ax_mps2,ay_mps2,az_mps2",
-        ts.iter().map(|&t| {
-            let a = tcp_motion(&truth, &c2.reference.at(t))
-                .map(|m| m[2])
-                .unwrap_or([f64::NAN; 3]);
-            vec![t, a[0], a[1], a[2]]
-        }),
-    )?);
-    files.push(csv(
-        dir,
-        "fig2_5_manifold.csv",
-        "z1,z2",
-        c2.rbf.projected.iter().cloned(),
-    )?);
-    files.push(csv(
-        dir,
-        "fig2_5_centres.csv",
-        "mu1,mu2,width",
-        c2.rbf
-            .centres
-            .iter()
-            .map(|c| vec![c[0], c.get(1).copied().unwrap_or(0.0), c2.rbf.width]),
-    )?);
-    for (axis, name) in ["x", "y", "z"].iter().enumerate() {
-        let fig = 6 + axis;
-        files.push(csv(
-            dir,
-            &format!("fig2_{fig}_error_{name}.csv"),
-            "t_s,feedforward_pid_mm,iteration1_mm,iteration2_mm",
-            (0..ts.len()).map(|k| {
-                vec![
-                    ts[k],
-                    c2.runs[0].error_mm[k][axis],
-                    c2.runs[2].error_mm[k][axis],
-                    c2.runs[3].error_mm[k][axis],
-                ]
-            }),
-        )?);
-    }
-    for f in &run.report.identification.fits {
-        files.push(csv(
-            dir,
-            &format!("fig3_9_joint{}_fit.csv", f.joint + 1),
-            "t_s,velocity_rad_s,fitted_rad_s",
-            (0..f.t.len()).map(|k| vec![f.t[k], f.velocity[k], f.fitted[k]]),
-        )?);
-    }
-    files.push(csv(
-        dir,
-        "fig3_10_pose_mean_frequencies.csv",
-        "pose,mean_frequency_hz",
-        run.report
-            .identification
-            .pose_mean_frequencies_hz
-            .iter()
-            .enumerate()
-            .map(|(i, f)| vec![i as f64, *f]),
-    )?);
-    let s = &run.settling;
-    files.push(csv(
-        dir,
-        "fig3_12_settling.csv",
-        "t_s,command_x,command_y,command_z,unshaped_x,unshaped_y,unshaped_z,conventional_x,conventional_y,conventional_z,ztd_x,ztd_y,ztd_z",
-        (0..s[0].t.len()).map(|k| {
-            let mut r = vec![s[0].t[k]];
-            r.extend(s[0].command[k]);
-            for run in s {
-                r.extend(run.tcp.get(k).copied().unwrap_or([f64::NAN; 3]));
-            }
-            r
-        }),
-    )?);
-    Ok(files)
+    Ok(crate::figures::names(
+        &crate::control_figures::control_figures(run, dir)?,
+    ))
 }
 
-/// The `thesis all` report's section for Chapters 2-3 on the flexible-joint robot: runs the
-/// study, writes `control.json` and the figure data under `control/`, returns the markdown.
-pub fn control_section(out: &Path) -> Result<String> {
+/// The `thesis all` report's blocks for Chapters 2-3 on the flexible-joint robot: runs the
+/// study, writes `control.json` and the figures, returns the report blocks.
+pub fn control_blocks(out: &Path) -> Result<Vec<Block>> {
     let run = run_control()?;
     let r = &run.report;
     print!("{}", control_text(r));
     crate::files::write_json(&out.join("control.json"), r)?;
-    let files = control_plots(&run, &out.join("control"))?;
+    let drawn = crate::control_figures::control_figures(&run, out)?;
     let f2 = |v: &[f64]| {
         v.iter()
             .map(|x| format!("{x:.2}"))
             .collect::<Vec<_>>()
             .join(" / ")
     };
-    let mut md = String::from(
-        "## Flexible-joint robot: tracking control and smooth settling (Chapters 2, 3)\n\n",
-    );
-    let _ = writeln!(
-        md,
-        "The M-16iB/20-class robot with flexible joints (2.1a)-(2.1b), `robotics::flexjoint`: K, D set so that each joint's locked-motor mode at the reference pose has Table 3.1's values, plant {} Hz, damping {} (with every joint flexible the coupled modes are {} Hz). Nominal model: payload 7 kg at 0.06 m instead of 10 kg at 0.10 m, stiffness ×0.8, damping ×0.7, no friction or transmission error. Simulated at 1 kHz with a zero-order hold (RK4, 4 steps per sample).\n",
-        f2(&r.plant.joint_frequencies_hz),
-        f2(&r.plant.damping_ratios),
-        f2(&r.plant.coupled_frequencies_hz)
-    );
-    let _ = writeln!(
-        md,
-        "Reference: {:.1} s, peak TCP speed {:.2} m/s, acceleration {:.1} m/s². Benchmark PID bandwidth {:.1} rad/s (the best of a grid on the nominal plant). RBF: {} neurons on X ∈ R^{}, {} PCA components ({:.1} % of the variance), largest weight norms |W1| = {:.2}, |W2| = {:.2}.\n",
-        r.reference.duration_s, r.reference.peak_tcp_speed_mps, r.reference.peak_tcp_accel_mps2,
-        r.pid.omega, r.rbf.neurons, r.rbf.input_dim, r.rbf.pca_components,
-        100.0 * r.rbf.explained_variance, r.rbf.max_weight_norms[0], r.rbf.max_weight_norms[1]
-    );
-    md.push_str("| controller | max |e| (mm) | max x / y / z (mm) | rms x / y / z (mm) | peak torque ratio |\n|---|---|---|---|---|\n");
-    for c in &r.controllers {
-        let _ = writeln!(
-            md,
-            "| {} | {:.4} | {:.4} / {:.4} / {:.4} | {:.4} / {:.4} / {:.4} | {:.3} |",
-            c.name,
-            c.max_error_norm_mm,
-            c.max_error_mm.x,
-            c.max_error_mm.y,
-            c.max_error_mm.z,
-            c.rms_error_mm.x,
-            c.rms_error_mm.y,
-            c.rms_error_mm.z,
-            c.peak_motor_torque_ratio
-        );
-    }
+    let mut b = vec![
+        Block::Heading {
+            level: 2,
+            text: "Chapters 2 and 3 on the flexible-joint robot: neuroadaptive tracking, identification, smooth settling".into(),
+            id: "chapter-2".into(),
+        },
+        Block::Para(format!(
+            "The M-16iB/20-class robot with flexible joints (2.1a)-(2.1b), `robotics::flexjoint`: K, D set so that each joint's locked-motor mode at the reference pose (the other joints held) has Table 3.1's values: plant {} Hz, damping {}. With every joint flexible the coupled modes are {} Hz. Nominal model: payload 7 kg at 0.06 m instead of 10 kg at 0.10 m, stiffness ×0.8, damping ×0.7, no friction or transmission error. Simulated at 1 kHz with a zero-order hold (RK4, 4 steps per sample). Reference: {:.1} s, peak TCP speed {:.2} m/s, acceleration {:.1} m/s². Benchmark PID bandwidth {:.1} rad/s (the best of a grid on the nominal plant). RBF: {} neurons on X ∈ R^{}, {} PCA components ({:.1} % of the variance), largest weight norms |W1| = {:.2}, |W2| = {:.2}.",
+            f2(&r.plant.joint_frequencies_hz),
+            f2(&r.plant.damping_ratios),
+            f2(&r.plant.coupled_frequencies_hz),
+            r.reference.duration_s, r.reference.peak_tcp_speed_mps, r.reference.peak_tcp_accel_mps2,
+            r.pid.omega, r.rbf.neurons, r.rbf.input_dim, r.rbf.pca_components,
+            100.0 * r.rbf.explained_variance, r.rbf.max_weight_norms[0], r.rbf.max_weight_norms[1]
+        )),
+        Block::Table {
+            head: ["controller", "max |e| (mm)", "max x / y / z (mm)", "rms x / y / z (mm)", "peak torque ratio"].iter().map(|s| s.to_string()).collect(),
+            rows: r.controllers.iter().map(|c| vec![
+                c.name.clone(),
+                format!("{:.4}", c.max_error_norm_mm),
+                format!("{:.4} / {:.4} / {:.4}", c.max_error_mm.x, c.max_error_mm.y, c.max_error_mm.z),
+                format!("{:.4} / {:.4} / {:.4}", c.rms_error_mm.x, c.rms_error_mm.y, c.rms_error_mm.z),
+                format!("{:.3}", c.peak_motor_torque_ratio),
+            ]).collect(),
+        },
+    ];
     let id = &r.identification;
-    let _ = writeln!(
-        md,
-        "\nIdentification (Section 3.4, from the laser tracker by (3.13), FFT then least squares) of each joint's coupled mode, excited along its shape: {} Hz, damping {}; the plant's coupled modes: {} Hz, damping {}; mean over the joints at three poses: {} Hz.\n",
-        f2(&id.frequencies_hz),
-        f2(&id.damping_ratios),
-        f2(&id.plant_frequencies_hz),
-        f2(&id.plant_damping_ratios),
-        f2(&id.pose_mean_frequencies_hz)
-    );
+    b.push(Block::Para(format!(
+        "Identification (Section 3.4, from the laser tracker by (3.13), FFT then least squares) of each joint's coupled mode, excited along its shape: {} Hz, damping {}; the plant's coupled modes: {} Hz, damping {}; mean over the joints at three poses: {} Hz.",
+        f2(&id.frequencies_hz), f2(&id.damping_ratios), f2(&id.plant_frequencies_hz), f2(&id.plant_damping_ratios), f2(&id.pose_mean_frequencies_hz)
+    )));
     let st = &r.settling;
-    md.push_str(
-        "| settling | overshoot (mm) | delay (s) | settled within 1 mm (s) |\n|---|---|---|---|\n",
-    );
-    for (name, m) in [
-        ("unshaped", &st.unshaped),
-        ("ZTD SI", &st.ztd_si),
-        ("conventional SI", &st.conventional_si),
-    ] {
-        let _ = writeln!(
-            md,
-            "| {name} | {:.3} | {:+.4} | {:.3} |",
-            m.overshoot_mm, m.delay_s, m.settling_time_s
-        );
-    }
-    let _ = writeln!(
-        md,
-        "\nSI shaper A = {:.4?}, t = {:.4?} s, t_acc = {} s; the ZTD command's largest distance from the unshaped path: {:.1e} mm. Figure data (CSV): {}.\n",
-        st.shaper_amplitudes, st.shaper_times, st.t_acc_s, st.path_deviation_mm,
-        files.iter().map(|f| format!("`control/{f}`")).collect::<Vec<_>>().join(", ")
-    );
-    Ok(md)
+    b.push(Block::Table {
+        head: [
+            "settling",
+            "overshoot (mm)",
+            "delay (s)",
+            "settled within 1 mm (s)",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        rows: [
+            ("unshaped", &st.unshaped),
+            ("ZTD SI", &st.ztd_si),
+            ("conventional SI", &st.conventional_si),
+        ]
+        .iter()
+        .map(|(n, m)| {
+            vec![
+                n.to_string(),
+                format!("{:.3}", m.overshoot_mm),
+                format!("{:+.4}", m.delay_s),
+                format!("{:.3}", m.settling_time_s),
+            ]
+        })
+        .collect(),
+    });
+    b.push(Block::Para(format!(
+        "SI shaper A = {:.4?}, t = {:.4?} s, t_acc = {} s; the ZTD command's largest distance from the unshaped path: {:.1e} mm.",
+        st.shaper_amplitudes, st.shaper_times, st.t_acc_s, st.path_deviation_mm
+    )));
+    b.extend(drawn.into_iter().map(Block::Figure));
+    b.push(Block::Files(vec![(
+        "control.json".into(),
+        "thesis control's result".into(),
+    )]));
+    Ok(b)
 }

@@ -1,6 +1,6 @@
 //! `thesis control --json OUT --plot DIR`: the JSON has the contract's keys and the study's
 //! claims hold in it (Table 3.1 modes, exact tracking, the second iteration's error, the
-//! zero-time-delay settling); the figure data are written.
+//! zero-time-delay settling); the figures are drawn.
 
 use std::process::Command;
 
@@ -91,9 +91,9 @@ fn thesis_control_writes_the_contract_json_and_figure_data() {
         assert!(s[k]["settling_time_s"].as_f64().unwrap() > 0.0, "{k}");
     }
     for f in [
-        "fig2_3_reference.csv",
-        "fig2_6_error_x.csv",
-        "fig3_12_settling.csv",
+        "fig2_3_reference.svg",
+        "fig2_6_error_x.svg",
+        "fig3_12_settling_z.svg",
     ] {
         assert!(plots.join(f).is_file(), "{f}");
     }
