@@ -179,7 +179,8 @@ fn new_plot_dir(command: &Command) -> Option<PathBuf> {
         Command::Wafer { plot, .. }
         | Command::Sixaxis { plot, .. }
         | Command::Poses { plot, .. }
-        | Command::Itee { plot, .. } => plot.clone().filter(|p| !p.exists()),
+        | Command::Itee { plot, .. }
+        | Command::Control { plot, .. } => plot.clone().filter(|p| !p.exists()),
         _ => None,
     }
 }

@@ -9,7 +9,7 @@ use crate::control::tcp_motion;
 use crate::control_cli::ControlRun;
 use crate::error::Result;
 use crate::figures::{write_figure, Drawn};
-use crate::plot::{Figure, Panel};
+use crate::plot::{Figure, Limit, Panel};
 
 /// Draws every figure into `dir`.
 pub fn control_figures(run: &ControlRun, dir: &Path) -> Result<Vec<Drawn>> {
@@ -64,44 +64,107 @@ pub fn control_figures(run: &ControlRun, dir: &Path) -> Result<Vec<Drawn>> {
         .iter()
         .map(|c| c.get(1).copied().unwrap_or(0.0))
         .collect();
-    out.push(write_figure(dir, "fig2_5_manifold.svg", &Figure::new("Fig. 2.5 analogue: low-dimensional manifold of the first iteration with the RBF centres")
-        .caption(&format!("Iteration 1's augmented states X ∈ R^42 (standardised) projected on their first two principal components ({:.1} % of the variance), and the {} centres placed uniformly by arc length along the projected curve; every width is {:.3} (the largest distance between adjacent centres).", 100.0 * c2.rbf.explained_variance, c2.rbf.centres.len(), c2.rbf.width))
-        .panel(Panel::new("principal component 1", "principal component 2").line("iteration 1 data", &z1, &z2).scatter("centres", &c1, &cc2)))?);
+    out.push(write_figure(
+        dir,
+        "fig2_5_manifold.svg",
+        &Figure::new("Fig. 2.5 analogue: manifold of iteration 1 with the RBF centres")
+            .caption(&format!(
+                "Iteration 1's augmented states X ∈ R^{} (each coordinate standardised, so the \
+                 axes are dimensionless) projected on their first two principal components \
+                 ({:.1} % of the variance), and the {} centres placed uniformly by arc length \
+                 along the projected curve; every width is {:.3} (the largest distance between \
+                 adjacent centres). The thesis draws the manifold of its experiment's data; ours \
+                 is of the simulated first iteration (nominal backstepping on the true plant).",
+                c2.rbf.mean.len(),
+                100.0 * c2.rbf.explained_variance,
+                c2.rbf.centres.len(),
+                c2.rbf.width
+            ))
+            .panel(
+                Panel::new(
+                    "principal component 1 of standardised X [-]",
+                    "principal component 2 of standardised X [-]",
+                )
+                .line("iteration 1 data", &z1, &z2)
+                .scatter("RBF centres", &c1, &cc2),
+            ),
+    )?);
     // Figs. 2.6-2.8: the tracking errors.
+    // The runs in the JSON's order: benchmark, exact, nominal (iteration 1), iteration 2.
+    let (bench, first, second) = (0, 2, 3);
     for (axis, name) in ["X", "Y", "Z"].iter().enumerate() {
         let e = |r: usize| -> Vec<f64> { c2.runs[r].error_mm.iter().map(|e| e[axis]).collect() };
-        let fig = Figure::new(&format!("Fig. 2.{} analogue: Cartesian tracking error in {name} direction", 6 + axis))
-            .caption("TCP error of the benchmark (nominal torque feedforward + PID), the neuroadaptive controller's first iteration (nominal backstepping) and its second iteration (online-trained RBF network), all on the true plant.")
-            .panel(Panel::new("t [s]", &format!("{name} error [mm]")).line("feedforward + PID", t, &e(0)).line("iteration 1", t, &e(2)).line("iteration 2", t, &e(3)));
+        let peak = |r: usize| e(r).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let fig = Figure::new(&format!(
+            "Fig. 2.{} analogue: Cartesian tracking error in {name} direction",
+            6 + axis
+        ))
+        .caption(&format!(
+            "Simulated TCP error in {name} (measured - desired) of the benchmark (nominal \
+             torque feedforward + PID), the neuroadaptive controller's first iteration (nominal \
+             backstepping) and its second iteration (online-trained RBF network), all on the \
+             true plant; largest |error| {:.3} / {:.3} / {:.4} mm. The thesis measured these \
+             on the real robot along its own reference; ours are simulations of the \
+             flexible-joint model with a nominal model that differs from the plant.",
+            peak(bench),
+            peak(first),
+            peak(second)
+        ))
+        .panel(
+            Panel::new("t [s]", &format!("{name} error [mm]"))
+                .line("feedforward + PID", t, &e(bench))
+                .line("iteration 1", t, &e(first))
+                .line("iteration 2", t, &e(second)),
+        );
         out.push(write_figure(
             dir,
             &format!("fig2_{}_error_{}.svg", 6 + axis, name.to_lowercase()),
             &fig,
         )?);
     }
-    // Figs. 3.8-3.9: the identification.
+    out.extend(chapter3_figures(run, dir)?);
+    Ok(out)
+}
+
+/// The Chapter 3 figures: identification (Figs. 3.8-3.10) and settling (Figs. 3.12-3.14).
+fn chapter3_figures(run: &ControlRun, dir: &Path) -> Result<Vec<Drawn>> {
+    let mut out = Vec::new();
     let id = &run.report.identification;
-    let mut p = Panel::new("t after the move [s]", "estimated velocity [rad/s]");
+    let mut p = Panel::new("t after the move [s]", "estimated joint velocity [rad/s]");
     for f in &id.fits {
         p = p.line(&format!("joint {}", f.joint + 1), &f.t, &f.velocity);
     }
-    out.push(write_figure(dir, "fig3_8_joint_velocities.svg", &Figure::new("Fig. 3.8 analogue: estimated joint velocity during the residual vibrations")
-        .caption("Velocity by (3.13) from the laser tracker after each joint's identification move (along its coupled mode's shape), at the reference pose.")
-        .panel(p))?);
+    out.push(write_figure(
+        dir,
+        "fig3_8_joint_velocities.svg",
+        &Figure::new("Fig. 3.8 analogue: estimated joint velocity during the residual vibrations")
+            .caption(
+                "Joint velocity by (3.13) from the simulated laser tracker's TCP positions \
+                 (angular velocity taken as zero), after each joint's identification move, at \
+                 the reference pose. Each curve is a separate experiment: the move excites that \
+                 joint's coupled mode along its shape, whereas the thesis moved one joint at a \
+                 time on the real robot.",
+            )
+            .panel(p),
+    )?);
     if let Some(f) = id.fits.first() {
         out.push(write_figure(
             dir,
             "fig3_9_fit.svg",
             &Figure::new("Fig. 3.9 analogue: estimated joint velocity and fitted free vibration")
                 .caption(&format!(
-                    "Joint {}: the estimated velocity and the fit (3.16), {:.3} Hz, damping {:.3}.",
+                    "Joint {}: the estimated velocity and the least-squares fit of (3.16) \
+                     (started from the DFT peak): {:.3} Hz, damping {:.3}; the plant's coupled \
+                     mode: {:.3} Hz, damping {:.3}.",
                     f.joint + 1,
                     f.f_hz,
-                    f.zeta
+                    f.zeta,
+                    id.plant_frequencies_hz.first().copied().unwrap_or(f64::NAN),
+                    id.plant_damping_ratios.first().copied().unwrap_or(f64::NAN)
                 ))
                 .panel(
-                    Panel::new("t [s]", "velocity [rad/s]")
-                        .line("estimated", &f.t, &f.velocity)
+                    Panel::new("t after the move [s]", "joint velocity [rad/s]")
+                        .line("estimated by (3.13)", &f.t, &f.velocity)
                         .dashed("fitted (3.16)", &f.t, &f.fitted),
                 ),
         )?);
@@ -109,27 +172,105 @@ pub fn control_figures(run: &ControlRun, dir: &Path) -> Result<Vec<Drawn>> {
     let poses: Vec<f64> = (1..=id.pose_mean_frequencies_hz.len())
         .map(|k| k as f64)
         .collect();
-    out.push(write_figure(dir, "fig3_10_frequency_distribution.svg", &Figure::new("Fig. 3.10 analogue: mean identified natural frequency at different poses")
-        .caption("The mean over the six joints of the identified frequencies at each identification pose.")
-        .panel(Panel::new("pose", "mean frequency [Hz]").scatter("poses", &poses, &id.pose_mean_frequencies_hz)))?);
-    // Figs. 3.12-3.14: settling.
+    out.push(write_figure(
+        dir,
+        "fig3_10_frequency_distribution.svg",
+        &Figure::new("Fig. 3.10 analogue: mean identified natural frequency at different poses")
+            .caption(&format!(
+                "The mean over the six joints of the identified frequencies at each of {} \
+                 identification poses: {}. The thesis repeated the estimation at more \
+                 positions of the real robot.",
+                poses.len(),
+                id.pose_mean_frequencies_hz
+                    .iter()
+                    .map(|f| format!("{f:.2} Hz"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+            .panel(
+                Panel::new("identification pose [no.]", "mean frequency [Hz]")
+                    .scatter("mean over the joints", &poses, &id.pose_mean_frequencies_hz)
+                    .x_range(0.5, poses.len() as f64 + 0.5),
+            ),
+    )?);
+    out.extend(settling_figures(run, dir)?);
+    Ok(out)
+}
+
+/// Figs. 3.12-3.14: the settling study.
+fn settling_figures(run: &ControlRun, dir: &Path) -> Result<Vec<Drawn>> {
     let names = ["unshaped", "conventional SI", "ZTD SI"];
-    for (fig_no, axis, label) in [(12, 2, "Z"), (13, 2, "Z"), (14, 1, "Y")] {
-        let mut p = Panel::new("t [s]", &format!("TCP {label} [mm]"));
+    let st = &run.report.settling;
+    let t3 = st.shaper_times.last().copied().unwrap_or(0.0);
+    let measures = format!(
+        "Overshoot past the target along the line: unshaped {:.2} mm, conventional SI {:.2} mm, \
+         ZTD SI {:.2} mm; the conventional command ends t₃ = {:.3} s late, the ZTD command \
+         {:.3} s early.",
+        st.unshaped.overshoot_mm,
+        st.conventional_si.overshoot_mm,
+        st.ztd_si.overshoot_mm,
+        t3,
+        -st.ztd_si.delay_s
+    );
+    let differs = format!(
+        "Simulated: the flexible-joint model under a stiff industrial-style joint servo, a \
+         straight 0.29 m TCP line in 0.5 s, SI shaper of Section 3.4 (4.5 Hz, damping 0.05) on \
+         the normalised arc length, t_acc = {} s; the thesis shows measurements of the real \
+         robot's motion.",
+        st.t_acc_s
+    );
+    let mm =
+        |v: &[[f64; 3]], axis: usize| -> Vec<f64> { v.iter().map(|c| 1e3 * c[axis]).collect() };
+    let mut out = Vec::new();
+    // Fig. 3.12: commands and motions, Z.
+    let mut cmds = Panel::new("t [s]", "commanded TCP Z [mm]").title("motion commands");
+    let mut meas = Panel::new("t [s]", "measured TCP Z [mm]").title("motions");
+    for (k, r) in run.settling.iter().enumerate() {
+        cmds = cmds.line(names[k], &r.t, &mm(&r.command, 2));
+        meas = meas.line(names[k], &r.t, &mm(&r.tcp, 2));
+    }
+    out.push(write_figure(
+        dir,
+        "fig3_12_commands_and_motions.svg",
+        &Figure::new("Fig. 3.12 analogue: motion command, unshaped motion and shaped motion (Z)")
+            .caption(&format!(
+                "Left: the TCP Z of the three joint commands (unshaped, conventional SI, ZTD SI); \
+             right: the resulting TCP Z. {measures} {differs}"
+            ))
+            .columns(2)
+            .panel(cmds)
+            .panel(meas),
+    )?);
+    // Figs. 3.13-3.14: the end of the motion, Z and Y.
+    for (fig_no, axis, label, half) in [(13, 2, "Z", 15.0), (14, 1, "Y", 30.0)] {
         let r0 = &run.settling[0];
-        let cmd: Vec<f64> = r0.command.iter().map(|c| 1e3 * c[axis]).collect();
-        p = p.dashed("unshaped command", &r0.t, &cmd);
+        let end = r0.command.last().map_or(0.0, |c| 1e3 * c[axis]);
+        let mut p = Panel::new("t [s]", &format!("TCP {label} [mm]")).dashed(
+            "unshaped command",
+            &r0.t,
+            &mm(&r0.command, axis),
+        );
+        p.limits.push(Limit {
+            name: "target ± 1 mm (settled)".into(),
+            values: vec![end + 1.0, end - 1.0],
+            vertical: false,
+        });
         for (k, r) in run.settling.iter().enumerate() {
-            let y: Vec<f64> = r.tcp.iter().map(|c| 1e3 * c[axis]).collect();
-            p = p.line(names[k], &r.t, &y);
+            p = p.line(names[k], &r.t, &mm(&r.tcp, axis));
         }
-        if fig_no == 13 {
-            let end = r0.command.last().map_or(0.0, |c| 1e3 * c[axis]);
-            p = p.x_range(0.3, 1.5).y_range(end - 25.0, end + 25.0);
-        }
-        out.push(write_figure(dir, &format!("fig3_{fig_no}_settling_{}.svg", label.to_lowercase()), &Figure::new(&format!("Fig. 3.{fig_no} analogue: TCP {label}, unshaped and shaped"))
-            .caption(&format!("The TCP under the industrial joint servo: unshaped, conventional SI (ends t₃ = {:.3} s late) and zero-time-delay SI on the normalised arc length (t_acc = {} s). Overshoot {:.2} / {:.2} / {:.2} mm.", run.report.settling.shaper_times.last().copied().unwrap_or(0.0), run.report.settling.t_acc_s, run.report.settling.unshaped.overshoot_mm, run.report.settling.conventional_si.overshoot_mm, run.report.settling.ztd_si.overshoot_mm))
-            .panel(p))?);
+        p = p.x_range(0.2, 1.6).y_range(end - half, end + half);
+        out.push(write_figure(
+            dir,
+            &format!("fig3_{fig_no}_settling_{}.svg", label.to_lowercase()),
+            &Figure::new(&format!(
+                "Fig. 3.{fig_no} analogue: effect of the ZTD shaping in {label} direction"
+            ))
+            .caption(&format!(
+                "The end of the motion in {label}: the TCP of the three commands against the \
+                 unshaped command. {measures} {differs}"
+            ))
+            .panel(p),
+        )?);
     }
     Ok(out)
 }

@@ -45,7 +45,7 @@ fn build_report(out: &Path) -> Result<()> {
     let ch2 = crate::control_cli::control_blocks(out)?;
     let doc = Doc {
         title: "Thesis examples (Zhao 2018), solved with ocp".into(),
-        intro: "Every figure of Chapters 3-6 that the computations here reproduce, numbered as the thesis numbers it (\"Fig. 5.10 analogue\"), with the tables of the runs behind them. Written by `thesis all`; the JSON results sit beside this file. Each caption says what the figure shows, which thesis figure it mirrors and how ours differs.".into(),
+        intro: "Every figure of Chapters 2-6 that the computations here reproduce, numbered as the thesis numbers it (\"Fig. 5.10 analogue\"), with the tables of the runs behind them. Written by `thesis all`; the JSON results sit beside this file. Each caption says what the figure shows, which thesis figure it mirrors and how ours differs.".into(),
         blocks: [ch2, ch3, ch4, ch5, ch6].concat(),
     };
     write_text(&out.join("index.md"), &doc.markdown())?;

@@ -4,6 +4,24 @@
 
 use std::process::Command;
 
+mod svgcheck;
+
+/// The figures `--plot` draws, with the thesis figure each mirrors.
+const FIGURES: [(&str, &str); 12] = [
+    ("fig2_3_reference.svg", "2.3"),
+    ("fig2_4_tcp_acceleration.svg", "2.4"),
+    ("fig2_5_manifold.svg", "2.5"),
+    ("fig2_6_error_x.svg", "2.6"),
+    ("fig2_7_error_y.svg", "2.7"),
+    ("fig2_8_error_z.svg", "2.8"),
+    ("fig3_8_joint_velocities.svg", "3.8"),
+    ("fig3_9_fit.svg", "3.9"),
+    ("fig3_10_frequency_distribution.svg", "3.10"),
+    ("fig3_12_commands_and_motions.svg", "3.12"),
+    ("fig3_13_settling_z.svg", "3.13"),
+    ("fig3_14_settling_y.svg", "3.14"),
+];
+
 #[test]
 fn thesis_control_writes_the_contract_json_and_figure_data() {
     let dir = std::env::temp_dir().join(format!("thesis_control_{}", std::process::id()));
@@ -90,12 +108,21 @@ fn thesis_control_writes_the_contract_json_and_figure_data() {
     for k in ["unshaped", "ztd_si", "conventional_si"] {
         assert!(s[k]["settling_time_s"].as_f64().unwrap() > 0.0, "{k}");
     }
-    for f in [
-        "fig2_3_reference.svg",
-        "fig2_6_error_x.svg",
-        "fig3_12_settling_z.svg",
-    ] {
-        assert!(plots.join(f).is_file(), "{f}");
+    let written: Vec<String> = std::fs::read_dir(&plots)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(written.len(), FIGURES.len(), "{written:?}");
+    for (f, number) in FIGURES {
+        let text = std::fs::read_to_string(plots.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        let fig = svgcheck::check_svg(f, &text);
+        assert_eq!(fig.number, number, "{f}");
+        assert!(
+            fig.texts
+                .iter()
+                .any(|t| t.starts_with(&format!("Fig. {number} analogue"))),
+            "{f}"
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -5,9 +5,10 @@ use std::path::Path;
 
 mod svgcheck;
 
-/// The thesis figures of Chapters 3-6 the report reproduces.
-const EXPECTED: [&str; 26] = [
-    "3.2", "3.5", "3.11", "4.3", "4.4", "4.5", "4.9", "4.12", "5.8", "5.9", "5.10", "5.11", "5.12",
+/// The thesis figures of Chapters 2-6 the report reproduces.
+const EXPECTED: [&str; 38] = [
+    "2.3", "2.4", "2.5", "2.6", "2.7", "2.8", "3.8", "3.9", "3.10", "3.12", "3.13", "3.14", "3.2",
+    "3.5", "3.11", "4.3", "4.4", "4.5", "4.9", "4.12", "5.8", "5.9", "5.10", "5.11", "5.12",
     "5.15", "5.16", "5.17", "5.18", "5.19", "5.20", "6.4", "6.5", "6.6", "6.7", "6.8", "6.9",
     "6.10",
 ];
@@ -78,7 +79,13 @@ fn the_report_names_every_figure_and_every_link_resolves() {
     assert_eq!(html.matches("<svg ").count(), svgs.len());
     assert!(roxmltree::Document::parse(&html.replace("<!DOCTYPE html>", "")).is_ok());
     // A table of contents by chapter.
-    for ch in ["chapter-3", "chapter-4", "chapter-5", "chapter-6"] {
+    for ch in [
+        "chapter-2",
+        "chapter-3",
+        "chapter-4",
+        "chapter-5",
+        "chapter-6",
+    ] {
         assert!(md.contains(&format!("(#{ch})")) && html.contains(&format!("href=\"#{ch}\"")));
     }
     // No dead links.
