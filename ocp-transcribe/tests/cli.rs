@@ -18,6 +18,57 @@ fn ocp_solve(file: &std::path::Path, args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// Whether the solve succeeded: exit 0 (verified) or 4 (solved, not verified).
+fn solved(out: &Output) -> bool {
+    matches!(out.status.code(), Some(0 | 4))
+}
+
+/// The last line of the standard output.
+fn last_line(out: &Output) -> String {
+    let text = String::from_utf8_lossy(&out.stdout);
+    text.lines().last().unwrap_or("").to_string()
+}
+
+#[test]
+fn a_raw_cart_pole_exits_4_with_the_reason_on_the_last_line() {
+    let out = ocp_solve(
+        &common::problem_path("cart_pole.toml"),
+        &["--no-refine", "--knots", "12"],
+    );
+    let last = last_line(&out);
+    assert_eq!(out.status.code(), Some(4), "{last}");
+    assert!(
+        last.starts_with("NOT VERIFIED (") && last.contains("re-simulated"),
+        "{last}"
+    );
+}
+
+#[test]
+fn the_default_solve_refines_the_mesh_to_the_exact_bang_bang_optimum() {
+    let dir = out_dir("default");
+    let json = dir.join("di.json");
+    let out = ocp_solve(
+        &common::problem_path("double_integrator.toml"),
+        &["--json", path(&json)],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", last_line(&out));
+    assert_eq!(last_line(&out), "VERIFIED");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["verified"], true);
+    assert!((v["tf"].as_f64().unwrap() - 2.0).abs() < 2e-6);
+    assert!(v["mesh"].as_array().unwrap().len() > 1);
+    assert!(v["mesh_history"].as_array().unwrap().len() > 1);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_smooth_problem_verifies_with_exit_0() {
+    let out = ocp_solve(&common::problem_path("lq_smooth.toml"), &["--no-refine"]);
+    assert_eq!(out.status.code(), Some(0), "{}", last_line(&out));
+    assert_eq!(last_line(&out), "VERIFIED");
+}
+
 /// A test's temporary path as an argument (the temporary directory's paths are UTF-8).
 fn path(p: &std::path::Path) -> &str {
     p.to_str().unwrap()
@@ -39,6 +90,7 @@ fn solve_writes_json_csv_and_plots() {
     let out = ocp_solve(
         &problems().join("double_integrator.toml"),
         &[
+            "--no-refine",
             "--knots",
             "16",
             "--method",
@@ -51,11 +103,7 @@ fn solve_writes_json_csv_and_plots() {
             plots_s,
         ],
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(solved(&out), "{}", String::from_utf8_lossy(&out.stderr));
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("status             Solved"), "{stdout}");
     let v: serde_json::Value =
@@ -67,9 +115,14 @@ fn solve_writes_json_csv_and_plots() {
         "tf",
         "iterations",
         "timings",
+        "verified",
+        "reason",
+        "max_defect_resimulated",
         "max_violation_knots",
         "max_violation_dense",
         "defect_resimulated",
+        "mesh",
+        "mesh_history",
         "knots",
         "times",
         "states",
@@ -116,7 +169,7 @@ fn the_summary_lists_states_and_controls_in_declaration_order() {
         &problems().join("brachistochrone.toml"),
         &["--knots", "10", "--json", path(&json)],
     );
-    assert!(out.status.success());
+    assert!(solved(&out));
     let text = std::fs::read_to_string(&json).unwrap();
     let states = &text[text.find("\"states\"").unwrap()..];
     let at = key_positions(states, &["x", "y", "v", "controls", "theta"]);
@@ -140,7 +193,7 @@ fn every_method_runs_from_the_command_line() {
             ],
         );
         let stdout = String::from_utf8_lossy(&out.stdout);
-        assert!(out.status.success(), "{method}: {stdout}");
+        assert!(solved(&out), "{method}: {stdout}");
         assert!(stdout.contains("refinement"), "{stdout}");
     }
 }
@@ -184,14 +237,17 @@ fn refined_run(
     name: &str,
 ) -> (serde_json::Value, String) {
     let json = dir.join(name);
-    let mut args = vec!["--refine", "--tolerance", "1e-3", "--json", path(&json)];
+    let mut args = vec![
+        "--refinement",
+        "check-points",
+        "--tolerance",
+        "1e-3",
+        "--json",
+        path(&json),
+    ];
     args.extend(extra);
     let out = ocp_solve(file, &args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(solved(&out), "{}", String::from_utf8_lossy(&out.stderr));
     let value = serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
     (value, String::from_utf8_lossy(&out.stdout).into_owned())
 }
@@ -312,6 +368,33 @@ fn ten_million_knots_are_refused_within_a_second() {
 }
 
 #[test]
+fn a_solve_that_fails_removes_the_plot_directory_it_created_but_never_an_earlier_one() {
+    let dir = out_dir("plotfail");
+    let fresh = dir.join("new-plots");
+    let earlier = dir.join("earlier-plots");
+    std::fs::create_dir_all(&earlier).unwrap();
+    for plots in [&fresh, &earlier] {
+        let out = ocp_solve(
+            &problems().join("double_integrator.toml"),
+            &["--knots", "10000000", "--plot", path(plots)],
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains("10000000 knots"), "{err}");
+    }
+    assert!(
+        !fresh.exists(),
+        "the failed run left {} behind",
+        fresh.display()
+    );
+    assert!(
+        earlier.is_dir(),
+        "the failed run removed the user's directory"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn a_billion_check_points_are_refused_within_a_second() {
     let (code, err, elapsed) = refused("double_integrator_vlimit.toml", &["--check-points", "1e9"]);
     assert_eq!(code, Some(1), "{err}");
@@ -334,11 +417,7 @@ fn max_memory_takes_a_size_and_rejects_a_bad_one() {
         &problems().join("double_integrator.toml"),
         &["--max-memory", "2G"],
     );
-    assert!(
-        ok.status.success(),
-        "{}",
-        String::from_utf8_lossy(&ok.stderr)
-    );
+    assert!(solved(&ok), "{}", String::from_utf8_lossy(&ok.stderr));
 }
 
 /// The files in `dir` whose name starts with a dot (temporary copies and probes).
@@ -422,13 +501,17 @@ fn outputs_replace_earlier_files_whole_and_leave_no_temporary_files() {
     std::fs::write(&json, "an earlier, longer file ".repeat(1000)).unwrap();
     let out = ocp_solve(
         &problems().join("double_integrator.toml"),
-        &["--knots", "12", "--json", path(&json), "--csv", path(&csv)],
+        &[
+            "--no-refine",
+            "--knots",
+            "12",
+            "--json",
+            path(&json),
+            "--csv",
+            path(&csv),
+        ],
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(solved(&out), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(v["knots"], 12);

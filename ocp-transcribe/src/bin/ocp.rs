@@ -2,15 +2,19 @@
 //!
 //! ```text
 //! ocp solve FILE.toml [--knots N] [--method chebyshev-lobatto|trapezoidal|hermite-simpson]
-//!     [--check-points K] [--refine] [--tolerance TOL] [--round-tol TOL] [--json OUT.json]
-//!     [--csv OUT.csv]
+//!     [--check-points K] [--no-refine] [--mesh-tol TOL] [--tolerance TOL] [--round-tol TOL]
+//!     [--json OUT.json] [--csv OUT.csv]
 //!     [--plot DIR] [--cost-state] [--verbose] [--max-memory SIZE]
 //! ```
 //!
-//! Exit status: 0 solved (or solved to the acceptable level), 1 the solver did not succeed
-//! or the transcription needs more memory than `--max-memory`, 2 bad input (problem file,
-//! options, output paths, checked before the solve), 3 an output could not be written after
-//! the solve. Every output is written to a temporary file beside it and renamed into place.
+//! The solve refines and verifies by default; `--no-refine` gives the raw solution on the
+//! given grid (still verified). The last line printed is `VERIFIED` or `NOT VERIFIED (reason)`.
+//!
+//! Exit status: 0 solved and verified, 4 solved but not verified (the reason is on the last
+//! line), 1 the solver did not succeed or the transcription needs more memory than
+//! `--max-memory`, 2 bad input (problem file, options, output paths, checked before the
+//! solve), 3 an output could not be written after the solve. Every output is written to a
+//! temporary file beside it and renamed into place.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -50,9 +54,25 @@ enum Command {
         /// (a count such as `64` or `1e3`).
         #[arg(long, value_parser = parse_count)]
         check_points: Option<usize>,
-        /// Refinement loop: check points at the worst dense samples, then more knots.
-        #[arg(long)]
+        /// Refine (the default; kept for older scripts).
+        #[arg(long, conflicts_with = "no_refine")]
         refine: bool,
+        /// The raw solve on the given grid: no refinement (the result is still verified).
+        #[arg(long)]
+        no_refine: bool,
+        /// How to refine: `mesh` (the default: hp mesh refinement until the re-simulation
+        /// meets --mesh-tol) or `check-points` (constraints imposed at the worst dense samples
+        /// between the knots of the given grid, then more knots).
+        #[arg(long, default_value = "mesh", value_parser = ["mesh", "check-points"])]
+        refinement: String,
+        /// Most mesh refinements with `--refinement mesh` (default 12); when spent, the last
+        /// solution is reported NOT VERIFIED with the reason.
+        #[arg(long)]
+        max_meshes: Option<usize>,
+        /// Accuracy asked of the trajectory: the re-simulated states must meet the grid points
+        /// within this, relative to 1 + |x| (default 1e-6).
+        #[arg(long)]
+        mesh_tol: Option<f64>,
         /// Tolerance of the dense verification (default 1e-6).
         #[arg(long)]
         tolerance: Option<f64>,
@@ -203,7 +223,9 @@ fn check_output_file(flag: &'static str, path: &Path) -> Result<(), CliError> {
 }
 
 /// Creates the plot directory `dir` if needed, before the solve, and checks it can be written.
-fn check_output_dir(dir: &Path) -> Result<(), CliError> {
+/// Returns a guard that removes the directory again if this run created it and ends before
+/// writing into it (a failed solve leaves no empty directory behind).
+fn check_output_dir(dir: &Path) -> Result<CreatedDir, CliError> {
     let fail = |reason: String| CliError::OutputPath {
         flag: "plot",
         path: dir.to_path_buf(),
@@ -212,8 +234,29 @@ fn check_output_dir(dir: &Path) -> Result<(), CliError> {
     if dir.exists() && !dir.is_dir() {
         return Err(fail("is a file, not a directory".into()));
     }
+    let created = CreatedDir((!dir.exists()).then(|| dir.to_path_buf()));
     std::fs::create_dir_all(dir).map_err(|e| fail(format!("cannot be created: {e}")))?;
-    probe_dir(dir).map_err(fail)
+    probe_dir(dir).map_err(fail)?;
+    Ok(created)
+}
+
+/// A directory this run created, removed on drop while still empty unless [`CreatedDir::keep`]
+/// was called.
+struct CreatedDir(Option<PathBuf>);
+
+impl CreatedDir {
+    fn keep(mut self) {
+        self.0 = None;
+    }
+}
+
+impl Drop for CreatedDir {
+    fn drop(&mut self) {
+        if let Some(dir) = &self.0 {
+            // remove_dir refuses a directory that is not empty: nothing written is lost.
+            std::fs::remove_dir(dir).ok();
+        }
+    }
 }
 
 /// Writes `contents` to `path` whole or not at all: into a temporary file beside it, then
@@ -237,6 +280,9 @@ fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<(), CliError> {
     written.map_err(fail)
 }
 
+/// Exit status of a solve that succeeded but whose solution is not verified.
+const NOT_VERIFIED: u8 = 4;
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
@@ -255,6 +301,10 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
         method,
         check_points,
         refine,
+        no_refine,
+        refinement,
+        max_meshes,
+        mesh_tol,
         tolerance,
         round_tol,
         bound_peak_fraction,
@@ -272,9 +322,7 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
             check_output_file(flag, p)?;
         }
     }
-    if let Some(dir) = &plot {
-        check_output_dir(dir)?;
-    }
+    let plot_dir = plot.as_deref().map(check_output_dir).transpose()?;
     let model = problem.ocp.build()?;
     let hints = &problem.solve;
     let method_name = method
@@ -288,11 +336,18 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
     let tr = Transcription { method, knots };
     let mut opts = SolverOptions {
         check_points: check_points.or(hints.check_points).unwrap_or(0),
-        refine: refine || hints.refine.unwrap_or(false),
+        refine: refine || !no_refine && hints.refine.unwrap_or(true),
+        adaptive_mesh: refinement == "mesh",
         ..SolverOptions::default()
     };
     if let Some(t) = tolerance.or(hints.tolerance) {
         opts.tolerance = t;
+    }
+    if let Some(m) = max_meshes {
+        opts.max_meshes = m;
+    }
+    if let Some(t) = mesh_tol {
+        opts.mesh_tolerance = t;
     }
     if let Some(t) = round_tol.or(hints.round_tol) {
         opts.round_tol = t;
@@ -315,9 +370,10 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
     let v = &sol.verification;
     println!("problem            {}", sol.problem);
     println!(
-        "method             {} ({} knots)",
-        method.name(),
-        sol.times.len()
+        "method             {} ({} knots, {} mesh intervals)",
+        sol.method.name(),
+        sol.times.len(),
+        sol.mesh_intervals().len()
     );
     println!("status             {:?}", sol.status);
     println!("objective          {:.10}", sol.objective);
@@ -340,7 +396,10 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
         "violation dense    {:.3e} ({} samples)",
         v.max_violation_dense, v.samples
     );
-    println!("defect resimulated {:.3e}", v.defect_resimulated);
+    println!(
+        "defect resimulated {:.3e} at tf, {:.3e} at worst grid point (relative to 1 + |x|)",
+        v.defect_resimulated, v.max_defect_resimulated
+    );
     if sol.rounds.len() > 1 || opts.refine {
         println!("refinement         {} solve(s)", sol.rounds.len());
         for (k, r) in sol.rounds.iter().enumerate() {
@@ -370,9 +429,19 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
             }
         }
     }
-    Ok(if sol.status.is_success() {
-        ExitCode::SUCCESS
+    if let Some(dir) = plot_dir {
+        dir.keep();
+    }
+    if v.verified {
+        println!("VERIFIED");
     } else {
+        println!("NOT VERIFIED ({})", v.reason);
+    }
+    Ok(if !sol.status.is_success() {
         ExitCode::from(1)
+    } else if !v.verified {
+        ExitCode::from(NOT_VERIFIED)
+    } else {
+        ExitCode::SUCCESS
     })
 }
