@@ -39,13 +39,17 @@ pub fn write_report(out: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Runs every example and writes the report into `out`: the robot examples of Chapter 5 and
-/// the vibration studies of Chapters 3, 4 and 6 run side by side (independent solves).
+/// Runs every example and writes the report into `out`: the robot examples of Chapter 5, the
+/// vibration studies of Chapters 3, 4 and 6 and the flexible-joint study of Chapters 2-3 run
+/// side by side (independent computations).
 fn build_report(out: &Path) -> Result<()> {
-    let (ch5, ch346) = rayon::join(|| chapter5(out), || chapters346(out));
+    let ((ch5, ch346), ch2) = rayon::join(
+        || rayon::join(|| chapter5(out), || chapters346(out)),
+        || crate::control_cli::control_blocks(out),
+    );
     let ch5 = ch5?;
     let (ch3, ch4, ch6) = ch346?;
-    let ch2 = crate::control_cli::control_blocks(out)?;
+    let ch2 = ch2?;
     let doc = Doc {
         title: "Thesis examples (Zhao 2018), solved with ocp".into(),
         intro: "Every figure of Chapters 2-6 that the computations here reproduce, numbered as the thesis numbers it (\"Fig. 5.10 analogue\"), with the tables of the runs behind them. Written by `thesis all`; the JSON results sit beside this file. Each caption says what the figure shows, which thesis figure it mirrors and how ours differs.".into(),
