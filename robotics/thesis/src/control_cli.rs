@@ -220,8 +220,8 @@ pub fn control_text(r: &ControlReport) -> String {
     ] {
         let _ = writeln!(
             s,
-            "settling {name:<16} overshoot {:.3} mm, delay {:+.4} s, settled (1 mm) at {:.3} s",
-            m.overshoot_mm, m.delay_s, m.settling_time_s
+            "settling {name:<16} overshoot {:.3} mm (whole run {:.3} mm), delay {:+.4} s, settled (1 mm) at {:.3} s",
+            m.overshoot_mm, m.peak_excursion_mm, m.delay_s, m.settling_time_s
         );
     }
     let _ = writeln!(s, "ZTD path deviation {:.2e} mm", st.path_deviation_mm);
@@ -278,7 +278,7 @@ pub fn control_blocks(out: &Path) -> Result<Vec<Block>> {
     ];
     let id = &r.identification;
     b.push(Block::Para(format!(
-        "Identification (Section 3.4, from the laser tracker by (3.13), FFT then least squares) of each joint's coupled mode, excited along its shape: {} Hz, damping {}; the plant's coupled modes: {} Hz, damping {}; mean over the joints at three poses: {} Hz.",
+        "Identification (Section 3.4, from the laser tracker by (3.13), FFT then least squares) of each joint's coupled mode, excited along its shape and fitted on its modal velocity (the velocities projected on the shape with the mass matrix): {} Hz, damping {}; the plant's coupled modes: {} Hz, damping {}; mean over the joints at three poses: {} Hz.",
         f2(&id.frequencies_hz), f2(&id.damping_ratios), f2(&id.plant_frequencies_hz), f2(&id.plant_damping_ratios), f2(&id.pose_mean_frequencies_hz)
     )));
     let st = &r.settling;
@@ -286,6 +286,7 @@ pub fn control_blocks(out: &Path) -> Result<Vec<Block>> {
         head: [
             "settling",
             "overshoot (mm)",
+            "peak excursion (mm)",
             "delay (s)",
             "settled within 1 mm (s)",
         ]
@@ -302,6 +303,7 @@ pub fn control_blocks(out: &Path) -> Result<Vec<Block>> {
             vec![
                 n.to_string(),
                 format!("{:.3}", m.overshoot_mm),
+                format!("{:.3}", m.peak_excursion_mm),
                 format!("{:+.4}", m.delay_s),
                 format!("{:.3}", m.settling_time_s),
             ]

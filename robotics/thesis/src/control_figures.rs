@@ -7,6 +7,7 @@ use robotics::flexjoint::{FlexPlant, JOINTS};
 
 use crate::control::tcp_motion;
 use crate::control_cli::ControlRun;
+use crate::control_settle::T_MOTION;
 use crate::error::Result;
 use crate::figures::{write_figure, Drawn};
 use crate::plot::{Figure, Limit, Panel};
@@ -130,32 +131,40 @@ pub fn control_figures(run: &ControlRun, dir: &Path) -> Result<Vec<Drawn>> {
 fn chapter3_figures(run: &ControlRun, dir: &Path) -> Result<Vec<Drawn>> {
     let mut out = Vec::new();
     let id = &run.report.identification;
-    let mut p = Panel::new("t after the move [s]", "estimated joint velocity [rad/s]");
-    for f in &id.fits {
-        p = p.line(&format!("joint {}", f.joint + 1), &f.t, &f.velocity);
-    }
-    out.push(write_figure(
-        dir,
-        "fig3_8_joint_velocities.svg",
-        &Figure::new("Fig. 3.8 analogue: estimated joint velocity during the residual vibrations")
-            .caption(
-                "Joint velocity by (3.13) from the simulated laser tracker's TCP positions \
-                 (angular velocity taken as zero), after each joint's identification move, at \
-                 the reference pose. Each curve is a separate experiment: the move excites that \
-                 joint's coupled mode along its shape, whereas the thesis moved one joint at a \
-                 time on the real robot.",
+    if let Some(f) = id.fits.first() {
+        let mut p = Panel::new("t after the move [s]", "estimated joint velocity [rad/s]");
+        for j in 0..JOINTS {
+            let v: Vec<f64> = f.joint_velocities.iter().map(|v| v[j]).collect();
+            p = p.line(&format!("joint {}", j + 1), &f.t, &v);
+        }
+        out.push(write_figure(
+            dir,
+            "fig3_8_joint_velocities.svg",
+            &Figure::new(
+                "Fig. 3.8 analogue: estimated joint velocity during one of the residual vibrations",
             )
+            .caption(&format!(
+                "Every joint's velocity by (3.13) from the simulated laser tracker's TCP \
+                 positions (angular velocity taken as zero) after the identification move \
+                 along joint {}'s coupled mode, at the reference pose. The thesis moved one \
+                 joint at a time on the real robot; here each move follows a coupled mode's \
+                 shape, and the fit uses the modal velocity (Fig. 3.9 analogue).",
+                f.joint + 1
+            ))
             .panel(p),
-    )?);
+        )?);
+    }
     if let Some(f) = id.fits.first() {
         out.push(write_figure(
             dir,
             "fig3_9_fit.svg",
             &Figure::new("Fig. 3.9 analogue: estimated joint velocity and fitted free vibration")
                 .caption(&format!(
-                    "Joint {}: the estimated velocity and the least-squares fit of (3.16) \
-                     (started from the DFT peak): {:.3} Hz, damping {:.3}; the plant's coupled \
-                     mode: {:.3} Hz, damping {:.3}.",
+                    "Joint {}'s coupled mode: its modal velocity (the joint velocities by \
+                     (3.13) projected on the mode shape with the mass matrix, on the largest \
+                     joint's scale) and the least-squares fit of (3.16) started from the DFT \
+                     peak: {:.3} Hz, damping {:.3}; the plant's coupled mode: {:.3} Hz, \
+                     damping {:.3}. The thesis fits one joint's velocity.",
                     f.joint + 1,
                     f.f_hz,
                     f.zeta,
@@ -163,8 +172,8 @@ fn chapter3_figures(run: &ControlRun, dir: &Path) -> Result<Vec<Drawn>> {
                     id.plant_damping_ratios.first().copied().unwrap_or(f64::NAN)
                 ))
                 .panel(
-                    Panel::new("t after the move [s]", "joint velocity [rad/s]")
-                        .line("estimated by (3.13)", &f.t, &f.velocity)
+                    Panel::new("t after the move [s]", "modal velocity [rad/s]")
+                        .line("estimated by (3.13), modal filter", &f.t, &f.velocity)
                         .dashed("fitted (3.16)", &f.t, &f.fitted),
                 ),
         )?);
@@ -203,18 +212,23 @@ fn settling_figures(run: &ControlRun, dir: &Path) -> Result<Vec<Drawn>> {
     let st = &run.report.settling;
     let t3 = st.shaper_times.last().copied().unwrap_or(0.0);
     let measures = format!(
-        "Overshoot past the target along the line: unshaped {:.2} mm, conventional SI {:.2} mm, \
-         ZTD SI {:.2} mm; the conventional command ends t₃ = {:.3} s late, the ZTD command \
-         {:.3} s early.",
+        "Overshoot past the target along the line after the command ends (over the whole run): \
+         unshaped {:.2} ({:.2}) mm, conventional SI {:.2} ({:.2}) mm, ZTD SI {:.2} ({:.2}) mm; \
+         the conventional command ends t₃ = {:.3} s late, the ZTD command {:.3} s early.",
         st.unshaped.overshoot_mm,
+        st.unshaped.peak_excursion_mm,
         st.conventional_si.overshoot_mm,
+        st.conventional_si.peak_excursion_mm,
         st.ztd_si.overshoot_mm,
+        st.ztd_si.peak_excursion_mm,
         t3,
         -st.ztd_si.delay_s
     );
     let differs = format!(
         "Simulated: the flexible-joint model under a stiff industrial-style joint servo, a \
-         straight 0.29 m TCP line in 0.5 s, SI shaper of Section 3.4 (4.5 Hz, damping 0.05) on \
+         straight 0.29 m TCP line along (0.2, 0.05, -0.2) m in 0.5 s (mostly radial and down: \
+         a line along Y turns the base, whose 3.2 Hz mode lies below the shaper's 3.6-5.4 Hz \
+         band), SI shaper of Section 3.4 (4.5 Hz, damping 0.05) on \
          the normalised arc length, t_acc = {} s; the thesis shows measurements of the real \
          robot's motion.",
         st.t_acc_s
@@ -242,9 +256,29 @@ fn settling_figures(run: &ControlRun, dir: &Path) -> Result<Vec<Drawn>> {
             .panel(meas),
     )?);
     // Figs. 3.13-3.14: the end of the motion, Z and Y.
-    for (fig_no, axis, label, half) in [(13, 2, "Z", 15.0), (14, 1, "Y", 30.0)] {
+    for (fig_no, axis, label) in [(13, 2, "Z"), (14, 1, "Y")] {
         let r0 = &run.settling[0];
         let end = r0.command.last().map_or(0.0, |c| 1e3 * c[axis]);
+        // The zoom: every run's largest distance from the target after 0.45 s, plus 20 %.
+        let half = 1.2
+            * run
+                .settling
+                .iter()
+                .flat_map(|r| r.t.iter().zip(&r.tcp))
+                .filter(|(t, _)| **t >= 0.45 && **t <= 1.6)
+                .fold(2.0f64, |m, (_, p)| m.max((1e3 * p[axis] - end).abs()));
+        let ends = [&st.unshaped, &st.conventional_si, &st.ztd_si].map(|m| T_MOTION + m.delay_s);
+        let residual: Vec<f64> = run
+            .settling
+            .iter()
+            .zip(ends)
+            .map(|(r, e)| {
+                r.t.iter()
+                    .zip(&r.tcp)
+                    .filter(|(t, _)| **t >= e)
+                    .fold(0.0f64, |m, (_, p)| m.max((1e3 * p[axis] - end).abs()))
+            })
+            .collect();
         let mut p = Panel::new("t [s]", &format!("TCP {label} [mm]")).dashed(
             "unshaped command",
             &r0.t,
@@ -267,7 +301,21 @@ fn settling_figures(run: &ControlRun, dir: &Path) -> Result<Vec<Drawn>> {
             ))
             .caption(&format!(
                 "The end of the motion in {label}: the TCP of the three commands against the \
-                 unshaped command. {measures} {differs}"
+                 unshaped command. Largest |TCP {label} - target| after each command ends: \
+                 unshaped {:.2} mm, conventional SI {:.2} mm, ZTD SI {:.2} mm{}. {measures} \
+                 {differs}",
+                residual[0],
+                residual[1],
+                residual[2],
+                if residual[2] > residual[0] {
+                    format!(
+                        " (in {label} the ZTD command rings more than the unshaped one: its \
+                         compressed motion excites the base mode outside the shaper's band \
+                         harder; the thesis shows a reduction in {label})"
+                    )
+                } else {
+                    String::new()
+                }
             ))
             .panel(p),
         )?);

@@ -2,7 +2,7 @@
 //! and the smooth-settling study of Figs. 3.12-3.14.
 //!
 //! Both use an industrial-style joint controller ([`JointServo`]): a stiff motor-side PD
-//! (bandwidth 120 rad/s on the rotor inertia, critically damped) around a motor reference
+//! (bandwidth 400 rad/s on the rotor inertia, critically damped) around a motor reference
 //! `θ_d = R (q_c + K⁻¹ G(q_c))` (static deflection compensated), with rigid-body torque
 //! feedforward `J_m R q̈_c + R⁻¹ (M q̈_c + C q̇_c + G)`. Its compensation uses the robot's
 //! calibrated model (the true plant's inertia and stiffness, no friction): Chapter 3 is about
@@ -15,23 +15,30 @@
 //! modes of Table 3.1 are not what a free vibration of this arm shows). Per joint a rapid
 //! rest-to-rest move along that mode's shape (0.1 rad on its largest joint, in 0.7 of its
 //! period, ending at the pose), then 0.8 s of free vibration measured by the laser tracker;
-//! joint velocities by (3.13), the fit (3.14)-(3.16) of the mode's largest joint. Repeated at
-//! three poses (Fig. 3.10). [`identify_joint`] is the thesis's literal experiment (one joint
+//! joint velocities by (3.13), then the fit (3.14)-(3.16) of the modal velocity
+//! `η̇ = φᵀ M(q₀) q̇ / φᵀ M(q₀) φ` (a modal filter with the mode's shape φ scaled to 1 on its
+//! largest joint: the other modes that the move and the non-proportional damping excite are
+//! projected out). Repeated at three poses (Fig. 3.10). [`identify_joint`] is the thesis's literal experiment (one joint
 //! moved), whose fits mix the coupled modes.
 //!
-//! Settling: a straight TCP line (0.29 m in 0.5 s, trapezoidal speed with 0.15 s ramps, the
-//! orientation held), unshaped; with the SI shaper (Section 3.4's design) on the normalised arc
+//! Settling: a straight TCP line (0.29 m along (0.2, 0.05, -0.2) m in 0.5 s, trapezoidal
+//! speed with 0.15 s ramps, the orientation held), unshaped; mostly radial and down, it rings
+//! the coupled modes of joints 2-3 rather than the 3.2 Hz base-rotation mode, which lies below
+//! the SI shaper's 3.6-5.4 Hz band (along (0, 0.25, -0.15) m the ZTD command's TCP overshoots
+//! during the motion almost as far as the unshaped one's: 19.2 mm against 20.2 mm). The study
+//! runs with the SI shaper (Section 3.4's design) on the normalised arc
 //! length (3.10), conventional (ends t_3 late) and zero-time-delay (3.11)-(3.12) with
 //! `t_acc = 0.2 s`. Joint commands by inverse kinematics of the shaped arc length, so every
 //! command stays on the unshaped path. Overshoot: the largest excursion of the TCP past the
-//! target along the motion direction, after the command ends; settling time: from the motion
+//! target along the motion direction, after the command ends (peak excursion: the same over the
+//! whole run, while the command still moves too); settling time: from the motion
 //! start until the TCP stays within 1 mm of the target (the thesis's "settled").
 
 // Index loops mirror the matrix formulas (i, j, k as in the equations).
 #![allow(clippy::needless_range_loop)]
 
 use rayon::prelude::*;
-use robotics::dynamics::{gravity_torques, rnea};
+use robotics::dynamics::{gravity_torques, mass_matrix, rnea};
 use robotics::flexjoint::ident::{fit_free_vibration, joint_velocities_from_tcp};
 use robotics::flexjoint::sim::{
     simulate, tcp_position, Controller, Measurement, SimSettings, Trace,
@@ -45,8 +52,9 @@ use serde::Serialize;
 
 use crate::error::Result;
 
-/// Bandwidth of the servo's motor loop (rad/s).
-pub const SERVO_BANDWIDTH: f64 = 120.0;
+/// Bandwidth of the servo's motor loop (rad/s): about six times the highest coupled mode
+/// (10.9 Hz), so the motors are practically locked while the links ring.
+pub const SERVO_BANDWIDTH: f64 = 400.0;
 
 /// The industrial-style joint controller tracking a tabulated joint command.
 pub struct JointServo {
@@ -133,8 +141,11 @@ pub struct JointFit {
     pub joint: usize,
     /// Times from the start of the free vibration (s).
     pub t: Vec<f64>,
-    /// Joint i's velocity by (3.13) (rad/s).
+    /// The fitted signal (rad/s): joint i's velocity by (3.13), or for a coupled mode its
+    /// modal velocity on joint i's scale.
     pub velocity: Vec<f64>,
+    /// Every joint's velocity by (3.13) (rad/s), `[sample][joint]`.
+    pub joint_velocities: Vec<Vec<f64>>,
     /// Fitted frequency (Hz).
     pub f_hz: f64,
     /// Fitted damping ratio.
@@ -147,7 +158,7 @@ pub struct JointFit {
 pub fn identify_joint(plant: &FlexPlant, q0: &[f64], i: usize) -> Result<JointFit> {
     let mut dir = vec![0.0; JOINTS];
     dir[i] = 1.0;
-    identify_along(plant, q0, i, &dir, 0.2)
+    identify_along(plant, q0, i, &dir, 0.2, false)
 }
 
 /// Identifies the coupled mode of joint `i` at `q0` (see [`FlexPlant::coupled_modes`]) by a
@@ -164,18 +175,20 @@ pub fn identify_coupled_mode(plant: &FlexPlant, q0: &[f64], i: usize) -> Result<
     let lead = (0..JOINTS)
         .max_by(|&a, &b| dir[a].abs().total_cmp(&dir[b].abs()))
         .unwrap_or(i);
-    let mut fit = identify_along(plant, q0, lead, &dir, (0.7 / m.f_hz).min(0.2))?;
+    let mut fit = identify_along(plant, q0, lead, &dir, (0.7 / m.f_hz).min(0.2), true)?;
     fit.joint = i;
     Ok(fit)
 }
 
-/// A rapid move along `dir` ending at `q0`, then the fit of joint `i`'s estimated velocity.
+/// A rapid move along `dir` ending at `q0`, then the fit of joint `i`'s estimated velocity or,
+/// if `modal`, of the modal velocity `dirᵀ M(q0) q̇ / dirᵀ M(q0) dir`.
 fn identify_along(
     plant: &FlexPlant,
     q0: &[f64],
     i: usize,
     dir: &[f64],
     move_s: f64,
+    modal: bool,
 ) -> Result<JointFit> {
     let (free_s, amp): (f64, f64) = (0.8, 0.1);
     let n = ((move_s + free_s) / 1e-3).round() as usize + 1;
@@ -207,7 +220,18 @@ fn identify_along(
         1e-3,
     )?;
     let t: Vec<f64> = (0..qs.len()).map(|k| k as f64 * 1e-3).collect();
-    let vi: Vec<f64> = v.iter().map(|v| v[i]).collect();
+    let vi: Vec<f64> = if modal {
+        let m = mass_matrix(&plant.chain, q0)?;
+        let mdir: Vec<f64> = (0..JOINTS)
+            .map(|r| (0..JOINTS).map(|c| m[r][c] * dir[c]).sum())
+            .collect();
+        let norm: f64 = (0..JOINTS).map(|r| dir[r] * mdir[r]).sum::<f64>() / dir[i];
+        v.iter()
+            .map(|v| (0..JOINTS).map(|r| mdir[r] * v[r]).sum::<f64>() / norm)
+            .collect()
+    } else {
+        v.iter().map(|v| v[i]).collect()
+    };
     let fit = fit_free_vibration(&t, &vi, 1.5, 15.0)?;
     let w0 = 2.0 * std::f64::consts::PI * fit.f_hz;
     let wd = w0 * (1.0 - fit.zeta * fit.zeta).sqrt();
@@ -223,6 +247,7 @@ fn identify_along(
         joint: i,
         t,
         velocity: vi,
+        joint_velocities: v,
         f_hz: fit.f_hz,
         zeta: fit.zeta,
         fitted,
@@ -289,6 +314,9 @@ pub fn run_identification(plant: &FlexPlant) -> Result<Identification> {
 pub struct SettlingMeasures {
     /// Largest excursion past the target along the motion direction after the command ends (mm).
     pub overshoot_mm: f64,
+    /// Largest excursion past the target along the motion direction over the whole run, also
+    /// while the command still moves (mm).
+    pub peak_excursion_mm: f64,
     /// When the command ends, minus when the unshaped command ends (s); <= 0: no delay.
     pub delay_s: f64,
     /// From the motion start until the TCP stays within 1 mm of the target (s).
@@ -328,8 +356,9 @@ pub struct SettlingRun {
 }
 
 /// The motion of the study: length, duration, ramp time, settle window.
-const LINE: [f64; 3] = [0.0, 0.25, -0.15];
-const T_MOTION: f64 = 0.5;
+const LINE: [f64; 3] = [0.2, 0.05, -0.2];
+/// Duration of the unshaped motion (s).
+pub const T_MOTION: f64 = 0.5;
 const T_RAMP: f64 = 0.15;
 const T_SETTLE: f64 = 2.0;
 /// `t_acc` of Section 3.4.
@@ -393,12 +422,13 @@ pub fn run_settling(plant: &FlexPlant) -> Result<(Settling, Vec<SettlingRun>)> {
             let len = LINE.iter().map(|x| x * x).sum::<f64>().sqrt();
             let u = LINE.map(|x| x / len);
             let dist = |p: &[f64; 3]| (0..3).map(|i| (p[i] - p1[i]).powi(2)).sum::<f64>().sqrt();
-            let mut over = 0.0f64;
+            let (mut over, mut peak) = (0.0f64, 0.0f64);
             let mut settle = 0.0;
             for (j, p) in trace.tcp.iter().enumerate() {
                 let t = trace.t[j];
+                let past: f64 = (0..3).map(|i| (p[i] - p1[i]) * u[i]).sum();
+                peak = peak.max(past);
                 if t >= end {
-                    let past: f64 = (0..3).map(|i| (p[i] - p1[i]) * u[i]).sum();
                     over = over.max(past);
                 }
                 if dist(p) > 1e-3 {
@@ -420,6 +450,7 @@ pub fn run_settling(plant: &FlexPlant) -> Result<(Settling, Vec<SettlingRun>)> {
             Ok((
                 SettlingMeasures {
                     overshoot_mm: 1e3 * over,
+                    peak_excursion_mm: 1e3 * peak,
                     delay_s: end - T_MOTION,
                     settling_time_s: settle,
                 },
@@ -464,6 +495,10 @@ mod tests {
             s.ztd_si.overshoot_mm <= 2.0 / 3.0 * s.unshaped.overshoot_mm,
             "{s:?}"
         );
+        assert!(
+            s.ztd_si.peak_excursion_mm <= 2.0 / 3.0 * s.unshaped.peak_excursion_mm,
+            "the ZTD command's TCP overshoots while it moves: {s:?}"
+        );
         assert!(s.ztd_si.delay_s <= 0.0, "{s:?}");
         assert!(
             (s.conventional_si.delay_s - s.shaper_times[2]).abs() < 1e-12,
@@ -471,5 +506,31 @@ mod tests {
         );
         assert!(s.path_deviation_mm < 1e-3, "{s:?}");
         assert_eq!(runs.len(), 3);
+    }
+
+    #[test]
+    fn identification_recovers_the_coupled_modes() {
+        let p = FlexPlant::reference().unwrap();
+        let id = run_identification(&p).unwrap();
+        assert_eq!(id.frequencies_hz.len(), JOINTS);
+        for j in 0..JOINTS {
+            let df = id.frequencies_hz[j] / id.plant_frequencies_hz[j] - 1.0;
+            let dz = id.damping_ratios[j] / id.plant_damping_ratios[j] - 1.0;
+            assert!(
+                df.abs() < 0.05,
+                "joint {}: frequency off by {df:.3}: {id:?}",
+                j + 1
+            );
+            assert!(
+                dz.abs() < 0.15,
+                "joint {}: damping off by {dz:.3}: {id:?}",
+                j + 1
+            );
+        }
+        assert_eq!(id.pose_mean_frequencies_hz.len(), IDENT_POSES.len());
+        assert!(id
+            .fits
+            .iter()
+            .all(|f| f.joint_velocities.len() == f.t.len()));
     }
 }

@@ -49,6 +49,10 @@ fn thesis_control_writes_the_contract_json_and_figure_data() {
     for (fi, t) in f.iter().zip(table31) {
         assert!((fi.as_f64().unwrap() / t - 1.0).abs() < 0.10, "{f:?}");
     }
+    let table31_damping = [0.11, 0.12, 0.07, 0.14, 0.23, 0.14];
+    for (zi, t) in z.iter().zip(table31_damping) {
+        assert!((zi.as_f64().unwrap() / t - 1.0).abs() < 0.25, "{z:?}");
+    }
     for key in ["duration_s", "peak_tcp_speed_mps", "peak_tcp_accel_mps2"] {
         assert!(
             v["reference"][key].as_f64().unwrap() > 0.0,
@@ -99,9 +103,26 @@ fn thesis_control_writes_the_contract_json_and_figure_data() {
             .len(),
         6
     );
+    let id = &v["identification"];
+    for j in 0..6 {
+        let rel = |a: &str, b: &str| id[a][j].as_f64().unwrap() / id[b][j].as_f64().unwrap() - 1.0;
+        let (df, dz) = (
+            rel("frequencies_hz", "plant_frequencies_hz"),
+            rel("damping_ratios", "plant_damping_ratios"),
+        );
+        assert!(
+            df.abs() < 0.05 && dz.abs() < 0.15,
+            "joint {}: {df} {dz}",
+            j + 1
+        );
+    }
+    let norms = v["rbf"]["max_weight_norms"].as_array().unwrap();
+    assert!(norms.iter().all(|w| w.as_f64().unwrap().is_finite()));
     let s = &v["settling"];
     let over = |k: &str| s[k]["overshoot_mm"].as_f64().unwrap();
     assert!(over("ztd_si") <= 2.0 / 3.0 * over("unshaped"));
+    let peak = |k: &str| s[k]["peak_excursion_mm"].as_f64().unwrap();
+    assert!(peak("ztd_si") <= 2.0 / 3.0 * peak("unshaped"));
     assert!(s["ztd_si"]["delay_s"].as_f64().unwrap() <= 0.0);
     assert!(s["conventional_si"]["delay_s"].as_f64().unwrap() > 0.17);
     assert!(s["path_deviation_mm"].as_f64().unwrap() < 1e-3);
