@@ -17,6 +17,8 @@
 //! directly: [`wafer`] (Section 5.4, wafer robot), [`sixaxis`] (Section 5.4, 6-axis robot, and
 //! the solver settings every 6-axis run uses), [`table53`] (the grid of Table 5.3, in parallel),
 //! [`ch6`] (Chapters 3, 4 and 6: shapers, the ITEE problem and the robustness study),
+//! [`control_cli`] (`thesis control`, Chapters 2-3 on the flexible-joint robot: [`control`],
+//! [`control_rbf`], [`control_settle`], [`control_figures`]),
 //! [`report`] (`thesis all`) and [`robot`] (`thesis robot`: a URDF checked and described).
 //! [`cli`] parses the command line; [`plot`] draws figures (plotters, SVG), [`figures`]
 //! holds the thesis figures, [`doc`] renders the report as Markdown and HTML, and [`files`]
@@ -34,6 +36,11 @@
 
 pub mod ch6;
 pub mod cli;
+pub mod control;
+pub mod control_cli;
+pub mod control_figures;
+pub mod control_rbf;
+pub mod control_settle;
 pub mod doc;
 pub mod error;
 pub mod figures;
