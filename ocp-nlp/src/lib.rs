@@ -78,7 +78,9 @@ pub mod validated;
 
 pub use error::{BoundError, BoundOn, Matrix, NlpError};
 pub use ipm::KktCache;
-pub use options::{Algorithm, LinearSolverChoice, MuStrategy, Options, Output, ScalingMethod};
+pub use options::{
+    Algorithm, LinearSolverChoice, MuStrategy, Options, Output, ScalingMethod, WarmStartMu,
+};
 pub use problem::{EvalError, EvalResult, IterationInfo, NlpProblem};
 pub use result::{Solution, Statistics, Status};
 pub use symbolic::{SymbolicNlp, SymbolicNlpError};
@@ -112,9 +114,11 @@ pub fn solve<P: NlpProblem + ?Sized>(
 ///
 /// The interior-point solver pushes the start into the interior by `warm_start_bound_push`
 /// and the bound multipliers above `warm_start_mult_bound_push`; the constraint multipliers
-/// are taken as given (no least-squares estimate). A warm start pays off with a small
-/// `mu_init` (e.g. 1e-6 near a solution: HS071 from its solution then takes 2 iterations);
-/// with the default 0.1 the barrier first pulls the iterate back towards the centre.
+/// are taken as given (no least-squares estimate). The barrier parameter starts at the warm
+/// point's average complementarity (at most `mu_init`; [`WarmStartMu::Complementarity`], the
+/// default): HS071 from its solution then takes 1 iteration. With [`WarmStartMu::MuInit`]
+/// (Ipopt's rule) a warm start pays off only with a small `mu_init`; with the default 0.1 the
+/// barrier first pulls the iterate back towards the centre.
 pub fn solve_warm<P: NlpProblem + ?Sized>(
     problem: &mut P,
     opts: &Options,

@@ -64,6 +64,24 @@ pub enum LinearSolverChoice {
     DenseBunchKaufman,
 }
 
+/// The barrier parameter a warm-started interior-point solve starts from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WarmStartMu {
+    /// `mu_init`, as Ipopt's `warm_start_init_point` (which leaves choosing a small `mu_init`
+    /// to the caller).
+    MuInit,
+    /// The average complementarity `s'z / (number of bounds)` of the warm point, kept
+    /// within [the termination floor, `mu_init`]; the bound multipliers are raised to at
+    /// least `min(warm_start_mult_bound_push, mu / s)` and the distances to the bounds
+    /// pushed (by `warm_start_bound_push`) to at most `mu / z`, so that a previous optimum
+    /// restarts near the central path of its final mu. A warm point outside its bounds (a
+    /// constraint added since, violated) or without bound multipliers falls back to
+    /// `MuInit`.
+    #[default]
+    Complementarity,
+}
+
 /// Where the iteration log goes when `print_level > 0`.
 #[derive(Clone, Default)]
 pub enum Output {
@@ -176,6 +194,9 @@ pub struct Options {
     pub warm_start_bound_push: f64,
     /// Smallest bound multiplier accepted from a warm start (1e-3).
     pub warm_start_mult_bound_push: f64,
+    /// The barrier parameter of a warm start (not an Ipopt option; default the warm point's
+    /// average complementarity, at most `mu_init`).
+    pub warm_start_mu: WarmStartMu,
 
     // ---- safeguards and line search ----
     /// kappa_Sigma: bound multipliers are kept within this factor of mu / slack (1e10).
@@ -307,6 +328,7 @@ impl Default for Options {
             bound_relax_factor: 1e-8,
             warm_start_bound_push: 1e-3,
             warm_start_mult_bound_push: 1e-3,
+            warm_start_mu: WarmStartMu::Complementarity,
             kappa_sigma: 1e10,
             theta_max_fact: 1e4,
             theta_min_fact: 1e-4,

@@ -45,9 +45,10 @@ def popen_rss(cmd, log_path=None):
         if time.time() > deadline:
             p.kill()
             pid, status, ru = os.wait4(p.pid, 0)
+            status = None
             break
         time.sleep(0.01)
-    p.returncode = os.waitstatus_to_exitcode(status)
+    p.returncode = "timeout" if status is None else os.waitstatus_to_exitcode(status)
     wall = time.perf_counter() - t
     err.close()
     out_f.seek(0)
@@ -95,7 +96,8 @@ def run_ipopt(nl, log, sense):
     try:
         r = json.loads(out.strip().splitlines()[-1])
     except (ValueError, IndexError):
-        r = {"status": f"crashed rc={rc}", "iterations": -1, "objective": math.nan, "time_s": wall,
+        what = f"no result within {TIMEOUT_S} s" if rc == "timeout" else f"crashed rc={rc}"
+        r = {"status": what, "iterations": -1, "objective": math.nan, "time_s": wall,
              "rss_before_solve_mb": math.nan}
     r["rss_mb"] = rss
     r["solved"] = r["status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
@@ -114,7 +116,8 @@ def run_ours(nl, log, extra):
         r.pop("x", None)
         r["time_s"] = r.pop("solve_time_s")
     except (OSError, ValueError):
-        r = {"status": f"crashed rc={rc}", "iterations": -1, "objective": math.nan, "time_s": wall}
+        what = f"no result within {TIMEOUT_S} s" if rc == "timeout" else f"crashed rc={rc}"
+        r = {"status": what, "iterations": -1, "objective": math.nan, "time_s": wall}
     r["rss_mb"] = rss
     r["solved"] = r["status"] in ("solved", "solved_to_acceptable_level", "Solved",
                                   "SolvedToAcceptableLevel")
@@ -175,6 +178,7 @@ def main():
                 key = f"{name}_{size}"
                 lg = (lambda ext: os.path.join(a.logs, f"{key}.{ext}.log")) if a.logs else (lambda e: "")
                 ours = run_ours(nl, lg("ours"), a.opts.split())
+                ours["sense"] = sense
                 if a.ours_only and key in cache:
                     ip = cache[key]
                 elif a.ours_only:
@@ -236,14 +240,17 @@ def write_table(rows, out, opts):
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     lines += [fmt_row(r) for r in rows]
-    both = [r for r in rows if r[4] is not None]
-    if both:
+    with_ip = [r for r in rows if r[4] is not None]
+    # Totals and ratios over the instances both solvers solved.
+    both = [r for r in with_ip if r[3]["solved"] and r[4]["solved"]]
+    if with_ip:
         it_o = sum(r[3]["iterations"] for r in both)
         it_i = sum(r[4]["iterations"] for r in both)
-        solved_o = sum(r[3]["solved"] for r in both)
-        solved_i = sum(r[4]["solved"] for r in both)
-        lines += ["", f"Solved: ours {solved_o} of {len(both)}, Ipopt {solved_i} of {len(both)}. "
-                      f"Total iterations: ours {it_o}, Ipopt {it_i} (ratio {it_o / max(it_i, 1):.2f})."]
+        solved_o = sum(r[3]["solved"] for r in with_ip)
+        solved_i = sum(r[4]["solved"] for r in with_ip)
+        lines += ["", f"Solved: ours {solved_o} of {len(with_ip)}, Ipopt {solved_i} of {len(with_ip)}. "
+                      f"Total iterations over the {len(both)} instances both solved: ours {it_o}, "
+                      f"Ipopt {it_i} (ratio {it_o / max(it_i, 1):.2f})."]
         # Largest size of each problem: geometric mean of the time ratio.
         largest = {}
         for r in both:
@@ -256,9 +263,15 @@ def write_table(rows, out, opts):
                          f"{label}: {g:.2f}, {g2:.2f}.")
         worse = [f"{r[0]}_{r[1]}" for r in both if r[3]["iterations"] > 2 * r[4]["iterations"]]
         lines.append("Instances above 2x Ipopt's iterations: " + (", ".join(worse) or "none") + ".")
-        worse_f = [f"{r[0]}_{r[1]}" for r in both if r[4]["solved"] and
-                   abs(r[3]["objective"] - r[4]["objective"]) > 1e-6 * max(1, abs(r[4]["objective"]))]
-        lines.append("Instances whose objective differs from Ipopt's by more than 1e-6 (relative): "
+        def gap(r):
+            """Ours minus Ipopt's objective, relative, positive where ours is worse."""
+            d = (r[3]["objective"] - r[4]["objective"]) * r[3].get("sense", 1)
+            return d / max(1.0, abs(r[4]["objective"]))
+
+        better = [f"{r[0]}_{r[1]}" for r in both if gap(r) < -1e-6]
+        worse_f = [f"{r[0]}_{r[1]}" for r in both if gap(r) > 1e-6]
+        lines.append("Ours at a better optimum than Ipopt's (by more than 1e-6, relative): "
+                     + (", ".join(better) or "none") + "; at a worse one: "
                      + (", ".join(worse_f) or "none") + ".")
     text = "\n".join(lines) + "\n"
     print(text)

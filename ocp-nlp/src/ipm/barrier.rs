@@ -49,11 +49,15 @@ impl MuState {
     }
 }
 
+/// Lower bound of mu: below it, the termination test cannot tell the difference.
+pub(crate) fn mu_floor(o: &Options) -> f64 {
+    (o.tol.min(o.compl_inf_tol) / (o.barrier_tol_factor + 1.0)).max(o.mu_min)
+}
+
 impl Ipm<'_> {
     /// Lower bound of mu: below it, the termination test cannot tell the difference.
     fn mu_floor(&self) -> f64 {
-        let o = self.opts;
-        (o.tol.min(o.compl_inf_tol) / (o.barrier_tol_factor + 1.0)).max(o.mu_min)
+        mu_floor(self.opts)
     }
 
     fn set_mu(&mut self, mu: f64) {

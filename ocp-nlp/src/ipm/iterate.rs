@@ -44,26 +44,37 @@ impl Bounds {
 
     /// Pushes `w` strictly inside: Ipopt's bound_push / bound_frac rule (kappa_1, kappa_2).
     pub fn push_inside(&self, w: &mut [f64], k1: f64, k2: f64, range: std::ops::Range<usize>) {
+        self.push_inside_capped(w, k1, k2, range, |_| (f64::INFINITY, f64::INFINITY));
+    }
+
+    /// [`Bounds::push_inside`] with the distances to the lower and upper bound each pushed to
+    /// at most `cap(i)` (for a centred warm start: `mu / z`), but never less than
+    /// [`Bounds::move_if_too_close`]'s `eps^(3/4) max(1, |bound|)`, so that `w` stays strictly
+    /// inside in floating point.
+    pub fn push_inside_capped(
+        &self,
+        w: &mut [f64],
+        k1: f64,
+        k2: f64,
+        range: std::ops::Range<usize>,
+        cap: impl Fn(usize) -> (f64, f64),
+    ) {
+        let eps = f64::EPSILON.powf(0.75);
         for i in range {
+            let (cap_l, cap_u) = cap(i);
             let (l, u) = (self.lower[i], self.upper[i]);
             let (hl, hu) = (self.has_l[i], self.has_u[i]);
             let pl = if hl {
                 let p = k1 * l.abs().max(1.0);
-                if hu {
-                    p.min(k2 * (u - l))
-                } else {
-                    p
-                }
+                let p = if hu { p.min(k2 * (u - l)) } else { p };
+                p.min(cap_l.max(eps * l.abs().max(1.0)))
             } else {
                 0.0
             };
             let pu = if hu {
                 let p = k1 * u.abs().max(1.0);
-                if hl {
-                    p.min(k2 * (u - l))
-                } else {
-                    p
-                }
+                let p = if hl { p.min(k2 * (u - l)) } else { p };
+                p.min(cap_u.max(eps * u.abs().max(1.0)))
             } else {
                 0.0
             };

@@ -23,7 +23,7 @@ mod scaling;
 
 use std::time::Instant;
 
-use crate::options::Options;
+use crate::options::{Options, WarmStartMu};
 use crate::problem::NlpProblem;
 use crate::result::{Solution, Statistics, Status};
 use crate::validated::ValidatedNlp;
@@ -404,19 +404,22 @@ pub(crate) fn solve<P: NlpProblem + ?Sized>(
     let mut nlp = Reformulated::new(problem, nlp, opts);
     let scaling = nlp.compute_scaling(&x0, opts);
     nlp.set_scaling(scaling, opts);
-    let (b, it) = starting_point(&mut nlp, &x0, warm, opts);
-    let run = run_original(&mut nlp, b, it, opts, warm.is_none(), cache, start);
+    let (b, it, mu0) = starting_point(&mut nlp, &x0, warm, opts);
+    let run = run_original(&mut nlp, b, it, mu0, opts, warm.is_none(), cache, start);
     assemble_solution(&mut nlp, &run, start)
 }
 
-/// The starting iterate: x pushed inside its bounds, slacks = g(x0) pushed inside theirs,
-/// and the bound multipliers (`bound_mult_init_val`, or the warm start's).
+/// The starting iterate and barrier parameter: x pushed inside its bounds, slacks = g(x0)
+/// pushed inside theirs, and the bound multipliers (`bound_mult_init_val`, or the warm
+/// start's). A warm start with [`WarmStartMu::Complementarity`] starts at the average
+/// complementarity of its unpushed point (see [`warm_mu`]) and pushes each distance to a
+/// bound only up to `mu / z`, so that the pushes do not undo a previous optimum.
 fn starting_point<P: NlpProblem + ?Sized>(
     nlp: &mut Reformulated<'_, P>,
     x0: &[f64],
     warm: Option<&WarmStart>,
     opts: &Options,
-) -> (Bounds, Iterate) {
+) -> (Bounds, Iterate, f64) {
     let m = nlp.data.m;
     let nw = nlp.n();
     let nf = nlp.free.len();
@@ -425,18 +428,6 @@ fn starting_point<P: NlpProblem + ?Sized>(
     let mut w = vec![0.0; nw];
     nlp.w_from_x(x0, g_ok.then_some(&g0[..]), &mut w);
     let b = Bounds::new(nlp.lower(), nlp.upper());
-    let (k1, k2) = if warm.is_some() {
-        (opts.warm_start_bound_push, opts.warm_start_bound_push)
-    } else {
-        (opts.bound_push, opts.bound_frac)
-    };
-    b.push_inside(&mut w, k1, k2, 0..nf);
-    let (s1, s2) = if warm.is_some() {
-        (opts.warm_start_bound_push, opts.warm_start_bound_push)
-    } else {
-        (opts.slack_bound_push, opts.slack_bound_frac)
-    };
-    b.push_inside(&mut w, s1, s2, nf..nw);
     let mut it = Iterate {
         w,
         y: vec![0.0; m],
@@ -451,23 +442,68 @@ fn starting_point<P: NlpProblem + ?Sized>(
             it.zu[i] = opts.bound_mult_init_val;
         }
     }
-    if let Some(ws) = warm {
-        warm_multipliers(nlp, &b, ws, opts, &mut it);
+    let mut mu0 = opts.mu_init;
+    let Some(ws) = warm else {
+        b.push_inside(&mut it.w, opts.bound_push, opts.bound_frac, 0..nf);
+        b.push_inside(
+            &mut it.w,
+            opts.slack_bound_push,
+            opts.slack_bound_frac,
+            nf..nw,
+        );
+        return (b, it, mu0);
+    };
+    let k = opts.warm_start_bound_push;
+    let mut centred = false;
+    if opts.warm_start_mu == WarmStartMu::Complementarity {
+        warm_multipliers(nlp, &b, ws, 0.0, &mut it);
+        if let Some(mu) = warm_mu(&b, &it, opts) {
+            mu0 = mu;
+            centre_multipliers(&b, &mut it, mu0, opts.warm_start_mult_bound_push);
+            let (zl, zu) = (&it.zl, &it.zu);
+            let cap = |i: usize| (mu0 / zl[i], mu0 / zu[i]);
+            b.push_inside_capped(&mut it.w, k, k, 0..nw, cap);
+            centred = true;
+        }
     }
-    (b, it)
+    if !centred {
+        warm_multipliers(nlp, &b, ws, opts.warm_start_mult_bound_push, &mut it);
+        b.push_inside(&mut it.w, k, k, 0..nw);
+    }
+    (b, it, mu0)
+}
+
+/// Raises each bound multiplier of a warm start to at least `min(floor, mu / s)` (`floor`
+/// where the distance `s` to the bound is 0): inactive bounds get their central value, not
+/// the floor, so that their complementarity matches `mu`.
+fn centre_multipliers(b: &Bounds, it: &mut Iterate, mu: f64, floor: f64) {
+    let n = it.w.len();
+    let (mut sl, mut su) = (vec![0.0; n], vec![0.0; n]);
+    b.slacks(&it.w, &mut sl, &mut su);
+    let lift = |z: &mut f64, s: f64| {
+        let least = if s > 0.0 { floor.min(mu / s) } else { floor };
+        *z = z.max(least);
+    };
+    for i in 0..n {
+        if b.has_l[i] {
+            lift(&mut it.zl[i], sl[i]);
+        }
+        if b.has_u[i] {
+            lift(&mut it.zu[i], su[i]);
+        }
+    }
 }
 
 /// The warm start's multipliers in the scaled interior-point form, the bound multipliers
-/// kept above `warm_start_mult_bound_push`.
+/// kept above `floor`.
 fn warm_multipliers<P: NlpProblem + ?Sized>(
     nlp: &Reformulated<'_, P>,
     b: &Bounds,
     ws: &WarmStart,
-    opts: &Options,
+    floor: f64,
     it: &mut Iterate,
 ) {
     let sf = nlp.scaling.f;
-    let floor = opts.warm_start_mult_bound_push;
     for (k, &j) in nlp.free.iter().enumerate() {
         it.zl[k] = if b.has_l[k] {
             (ws.z_l[j] * sf).max(floor)
@@ -491,6 +527,41 @@ fn warm_multipliers<P: NlpProblem + ?Sized>(
     }
 }
 
+/// The barrier parameter matching a warm start: the average complementarity of `it` (a
+/// distance to a bound counted as 0 where `w` is on it), within [the termination floor of
+/// mu, `mu_init`]. `None` where there is nothing to match: no bounds, no bound multipliers
+/// in the warm start, or a point outside its bounds (e.g. constraints added since the
+/// previous solve, violated there, which need the larger `mu_init`). Measured: averaging
+/// over the bounds met instead, and keeping the small mu with the violated ones, took the
+/// refinement rounds of `thesis itee` (new check points, violated) from 100 to 135
+/// iterations at N+1 = 15 and moved the robust variant to another optimum.
+fn warm_mu(b: &Bounds, it: &Iterate, opts: &Options) -> Option<f64> {
+    let n = it.w.len();
+    let (mut sl, mut su) = (vec![0.0; n], vec![0.0; n]);
+    b.slacks(&it.w, &mut sl, &mut su);
+    let mut sum = 0.0;
+    for i in 0..n {
+        if b.has_l[i] {
+            if sl[i] < 0.0 {
+                return None;
+            }
+            sum += sl[i] * it.zl[i];
+        }
+        if b.has_u[i] {
+            if su[i] < 0.0 {
+                return None;
+            }
+            sum += su[i] * it.zu[i];
+        }
+    }
+    let nb = b.n_l + b.n_u;
+    let floor = barrier::mu_floor(opts);
+    if nb == 0 || !sum.is_finite() || sum <= 0.0 {
+        return None;
+    }
+    Some((sum / nb as f64).clamp(floor.min(opts.mu_init), opts.mu_init))
+}
+
 /// How the run on the original problem ended.
 struct RunResult {
     outcome: Outcome,
@@ -500,14 +571,15 @@ struct RunResult {
     dual_unscaled: f64,
 }
 
-/// Runs the interior-point method on the original problem from `it` (least-squares
-/// constraint multipliers first if `ls_multipliers`), with the KKT analysis from `cache`
-/// and left there.
+/// Runs the interior-point method on the original problem from `it` at barrier parameter
+/// `mu0` (least-squares constraint multipliers first if `ls_multipliers`), with the KKT
+/// analysis from `cache` and left there.
 #[allow(clippy::too_many_arguments)]
 fn run_original<P: NlpProblem + ?Sized>(
     nlp: &mut Reformulated<'_, P>,
     b: Bounds,
     it: Iterate,
+    mu0: f64,
     opts: &Options,
     ls_multipliers: bool,
     cache: &mut KktCache,
@@ -515,17 +587,7 @@ fn run_original<P: NlpProblem + ?Sized>(
 ) -> RunResult {
     let inner: &mut dyn Inner = nlp;
     let reuse = cache.0.take();
-    match Ipm::new(
-        inner,
-        opts,
-        b,
-        it.clone(),
-        opts.mu_init,
-        false,
-        0,
-        start,
-        reuse,
-    ) {
+    match Ipm::new(inner, opts, b, it.clone(), mu0, false, 0, start, reuse) {
         Ok(mut ipm) => {
             if ls_multipliers {
                 ipm.least_squares_multipliers();
