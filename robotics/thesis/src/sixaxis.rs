@@ -7,6 +7,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use ocp_core::Model;
+use ocp_nlp::WarmStartMu;
 use ocp_transcribe::{OcpSolution, Solve, SolverOptions, Transcription, Verification};
 use robotics::kinematics::link_poses;
 use robotics::models::{m16ib20, m16ib20_drives, m16ib20_spheres};
@@ -105,8 +106,9 @@ pub fn solve_sixaxis(s: &SixAxisSettings, knots: usize, refine: bool) -> Result<
 /// Verifies a raw run: `None` if its own dense verification already meets the tolerance (it is
 /// then the verified result); otherwise the refinement loop (check points at the worst
 /// samples, then more knots) starts warm from it, with at most `max_rounds` rounds of at most
-/// `round_iter` NLP iterations each. The time is the whole computation, the raw solve's
-/// included.
+/// `round_iter` NLP iterations each (warm-started at the barrier parameter of
+/// `ocp_nlp::WarmStartMu::MuInit` for μ = 0, of the default rule otherwise). The time is the
+/// whole computation, the raw solve's included.
 pub fn verify_sixaxis(
     s: &SixAxisSettings,
     knots: usize,
@@ -122,6 +124,15 @@ pub fn verify_sixaxis(
     }
     opts.max_rounds = max_rounds;
     opts.nlp.max_iter = round_iter;
+    // μ = 0 leaves the jerk free off the active arcs (a flat valley): there the first warm
+    // round's re-solve from mu_init moves the raw optimum along the valley, which the next
+    // rounds' check points then solve from better. Measured over Table 5.3's verifications
+    // (`cargo run --release -p thesis --example warm_mu`): at μ = 0, 5 of 18 pass with
+    // `MuInit` (1013 iterations), 4 with `Complementarity` (598); at μ > 0 all 24 pass with
+    // either, in 581 and 466 iterations.
+    if s.mu == 0.0 {
+        opts.nlp.warm_start_mu = WarmStartMu::MuInit;
+    }
     let sol = ocp_transcribe::solve_warm(
         &model,
         &Transcription::chebyshev_lobatto(knots),
