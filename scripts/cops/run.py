@@ -31,14 +31,34 @@ OURS = os.environ.get("OCP_NLP", os.path.join(ROOT, "target", "release", "ocp-nl
 TIMEOUT_S = 900
 
 
+def vm_hwm_mb(pid="self"):
+    """Peak resident memory (VmHWM) of a live process in MB, NaN if unreadable (e.g. exited)."""
+    try:
+        with open(f"/proc/{pid}/status") as fh:
+            for line in fh:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024
+    except (OSError, ValueError):
+        pass
+    return math.nan
+
+
 def popen_rss(cmd, log_path=None):
-    """Runs cmd, reaped with wait4 for its own peak RSS: (returncode, stdout, RSS MB, wall s)."""
+    """Runs cmd: (returncode, stdout, peak RSS MB, wall s). The peak is the child's VmHWM, read
+    every 2 ms while it runs (it is a high-water mark, so only growth in the last 2 ms is
+    missed); wait4's ru_maxrss is no use here, as Linux carries the parent's RSS at the fork
+    over the exec (a child of a 300 MB Python reports at least 300 MB). ru_maxrss only where no
+    sample was taken."""
     t = time.perf_counter()
     err = open(log_path, "w") if log_path else open(os.devnull, "w")
     out_f = tempfile.TemporaryFile(mode="w+")
     p = subprocess.Popen(cmd, stdout=out_f, stderr=err, text=True)
     deadline = time.time() + TIMEOUT_S
+    hwm = math.nan
     while True:
+        h = vm_hwm_mb(p.pid)
+        if math.isfinite(h):
+            hwm = h if not math.isfinite(hwm) else max(hwm, h)
         pid, status, ru = os.wait4(p.pid, os.WNOHANG)
         if pid:
             break
@@ -47,21 +67,19 @@ def popen_rss(cmd, log_path=None):
             pid, status, ru = os.wait4(p.pid, 0)
             status = None
             break
-        time.sleep(0.01)
+        time.sleep(0.002)
     p.returncode = "timeout" if status is None else os.waitstatus_to_exitcode(status)
     wall = time.perf_counter() - t
     err.close()
     out_f.seek(0)
     out = out_f.read()
     out_f.close()
-    return p.returncode, out, ru.ru_maxrss / 1024, wall
+    return p.returncode, out, hwm if math.isfinite(hwm) else ru.ru_maxrss / 1024, wall
 
 
 def ipopt_child(nl, log, sense):
     """In the child process: solve nl with CasADi's Ipopt, print one JSON line. CasADi
     minimises the negated objective of a maximisation: `sense` -1 maps it back."""
-    import resource
-
     import casadi as ca
 
     b = ca.NlpBuilder()
@@ -73,7 +91,7 @@ def ipopt_child(nl, log, sense):
         opts["ipopt.file_print_level"] = 5
         opts["ipopt.print_level"] = 0
     s = ca.nlpsol("s", "ipopt", nlp, opts)
-    base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    base = vm_hwm_mb()  # not getrusage: that counts the parent's RSS at the fork
     t = time.perf_counter()
     r = s(x0=b.x_init, lbx=b.x_lb, ubx=b.x_ub, lbg=b.g_lb, ubg=b.g_ub)
     wall = time.perf_counter() - t
