@@ -595,15 +595,21 @@ pub fn run_itee_with(knots: usize, robust_knots: usize, opts: &SolverOptions) ->
     let (_, sc, reference) = chapter6_reference(0.01)?;
     let tf = sc.duration();
     let s = IteeSettings::nominal(Payload::default(), tf);
-    let sol = solve_itee_with(&s, &reference, knots, opts)?;
-    let robust_sol = solve_itee_with(
-        &robust_settings(tf),
-        &reference,
-        robust_knots,
-        &robust_options(),
-    )?;
-
-    let mut runs = shaping_runs()?;
+    // The nominal and robust solves are independent: on two threads the robust one no longer
+    // waits for the nominal one's refinement rounds.
+    let (sol, (robust_sol, runs)) = rayon::join(
+        || solve_itee_with(&s, &reference, knots, opts),
+        || {
+            let robust = solve_itee_with(
+                &robust_settings(tf),
+                &reference,
+                robust_knots,
+                &robust_options(),
+            );
+            (robust, shaping_runs())
+        },
+    );
+    let (sol, robust_sol, mut runs) = (sol?, robust_sol?, runs?);
     runs.push(MethodRun::of_solution("ITEE-optimal", &sol)?);
     runs.push(MethodRun::of_solution("robust ITEE", &robust_sol)?);
     Ok(IteeRun {
