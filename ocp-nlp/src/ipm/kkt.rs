@@ -29,7 +29,8 @@ pub(crate) struct Kkt {
     values: Vec<f64>,
     solver: Box<dyn SymmetricSolver>,
     max_entry: f64,
-    deriv_scale: f64,
+    /// Scale of the zero-pivot tolerance (see [`Kkt::factor_once`]).
+    zero_scale: f64,
     /// Last nonzero delta_w that gave the right inertia.
     pub delta_w_last: f64,
     /// The perturbations of the current factorisation.
@@ -139,7 +140,7 @@ impl Kkt {
             values: vec![0.0; nnz],
             solver,
             max_entry: 0.0,
-            deriv_scale: 1.0,
+            zero_scale: 1.0,
             delta_w_last: 0.0,
             delta_w: 0.0,
             delta_c: 0.0,
@@ -175,7 +176,7 @@ impl Kkt {
     /// The analysis kept, the state of a previous solve forgotten: as [`Kkt::new`] returns it.
     pub fn reset(&mut self) {
         self.max_entry = 0.0;
-        self.deriv_scale = 1.0;
+        self.zero_scale = 1.0;
         self.delta_w_last = 0.0;
         self.delta_w = 0.0;
         self.delta_c = 0.0;
@@ -204,19 +205,30 @@ impl Kkt {
         }
         self.max_entry = self.values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         // Scale for zero pivots: the derivatives only (Sigma can be huge near active bounds
-        // without making the matrix nearly singular).
-        let h_max = hess.map_or(0.0, |h| h.iter().fold(0.0f64, |a, v| a.max(v.abs())));
-        self.deriv_scale = jac.iter().fold(h_max, |a, v| a.max(v.abs())).max(1.0);
+        // without making the matrix nearly singular). With constraints, the Jacobian only:
+        // the test is for a rank-deficient Jacobian, whose rows' pivots are then at rounding
+        // level relative to J, while a large Hessian (large multipliers times curvature)
+        // makes the legitimate pivots of the rows smaller, not larger: a row of an inequality
+        // whose slack has a huge Sigma gets a pivot of about -1/Sigma, which a tolerance
+        // relative to the Hessian counted as zero, so that every step took delta_c > 0
+        // (about 1/Sigma or more), a much distorted direction (COPS camshape). Without
+        // constraints, the Hessian's scale.
+        self.zero_scale = if self.m > 0 {
+            jac.iter().fold(1.0f64, |a, v| a.max(v.abs()))
+        } else {
+            hess.map_or(0.0, |h| h.iter().fold(0.0f64, |a, v| a.max(v.abs())))
+                .max(1.0)
+        };
     }
 
-    /// Zero pivots: at the level of rounding relative to the matrix, to detect a
-    /// rank-deficient Jacobian. With delta_c > 0 the constraint block cannot be singular and
-    /// the primal block is judged by the signs alone (tiny pivots are legitimate there: large
-    /// slacks make Sigma tiny), so only exact zeros count; the residual check of the solve
-    /// guards the accuracy.
+    /// Zero pivots: at the level of rounding relative to the Jacobian (or, without
+    /// constraints, the Hessian), to detect a rank-deficient Jacobian. With delta_c > 0 the
+    /// constraint block cannot be singular and the primal block is judged by the signs alone
+    /// (tiny pivots are legitimate there: large slacks make Sigma tiny), so only exact zeros
+    /// count; the residual check of the solve guards the accuracy.
     fn factor_once(&mut self, dw: f64, dc: f64) -> Result<Inertia, FactorError> {
         self.n_factor += 1;
-        let mut tol = 1e-14 * self.deriv_scale;
+        let mut tol = 1e-14 * self.zero_scale;
         if dc > 0.0 {
             tol = 0.0;
         } else if self.m == 0 && dw > 0.0 {
