@@ -25,32 +25,13 @@ import time
 import casadi as ca
 import numpy as np
 
+# Chebyshev-Lobatto points, differentiation matrix and Clenshaw-Curtis weights (thesis 5.3),
+# ascending on [-1, 1]: the one construction of the scripts.
+from casadi_cgl import cgl
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 OCP = os.path.join(ROOT, "target", "release", "ocp")
 PROBLEMS = os.path.join(ROOT, "examples", "problems")
-
-
-def cgl(n_points):
-    """Ascending Chebyshev-Lobatto points on [-1, 1], differentiation matrix, Clenshaw-Curtis
-    weights (the thesis's Section 5.3)."""
-    n = n_points - 1
-    z = np.array([math.sin(math.pi * (2 * i - n) / (2 * n)) for i in range(n_points)])
-    v = np.array([(0.5 if i in (0, n) else 1.0) * (-1) ** i for i in range(n_points)])
-    d = np.zeros((n_points, n_points))
-    for i in range(n_points):
-        for j in range(n_points):
-            if i != j:
-                d[i, j] = (v[j] / v[i]) / (z[i] - z[j])
-        d[i, i] = -d[i].sum()
-    w = np.zeros(n_points)
-    for j in range(n_points):
-        th = j * math.pi / n
-        s = 1.0
-        for k in range(1, n // 2 + 1):
-            b = 1.0 if 2 * k == n else 2.0
-            s -= b / (4 * k * k - 1) * math.cos(2 * k * th)
-        w[j] = (1.0 if j in (0, n) else 2.0) / n * s
-    return z, d, w
 
 
 INF = float("inf")
