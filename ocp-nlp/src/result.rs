@@ -31,6 +31,23 @@ impl Status {
     pub fn is_success(self) -> bool {
         matches!(self, Status::Solved | Status::SolvedToAcceptableLevel)
     }
+
+    /// The short name of the status in the command-line tools' JSON and the Python package:
+    /// "solved", "acceptable", "infeasible", "max_iterations", "max_time", "diverging",
+    /// "evaluation_error", "user_stop" or "failed".
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Solved => "solved",
+            Status::SolvedToAcceptableLevel => "acceptable",
+            Status::LocallyInfeasible => "infeasible",
+            Status::MaxIterations => "max_iterations",
+            Status::MaxTime => "max_time",
+            Status::Diverging => "diverging",
+            Status::EvaluationError => "evaluation_error",
+            Status::UserStop => "user_stop",
+            Status::Failed => "failed",
+        }
+    }
 }
 
 /// Counters and timings of a solve.

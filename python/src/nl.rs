@@ -11,7 +11,6 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 
 use crate::options::apply_nlp;
-use crate::solution::status_name;
 use crate::{ocp_error, without_gil};
 
 /// Reads the AMPL `.nl` file at `path` (text or binary) and solves it with ocp-nlp. Keywords
@@ -79,7 +78,7 @@ pub fn solve_nl<'py>(
     .map_err(ocp_error)?;
     let (sol, objective, duals, solve_s, n, m) = run;
     let d = PyDict::new(py);
-    d.set_item("status", status_name(sol.status))?;
+    d.set_item("status", sol.status.name())?;
     d.set_item("objective", objective)?;
     d.set_item("iterations", sol.stats.iterations)?;
     d.set_item("x", sol.x.into_pyarray(py))?;

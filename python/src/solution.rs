@@ -1,28 +1,12 @@
 //! `ocp.Solution`: an `OcpSolution` with numpy arrays out.
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
-use ocp_nlp::Status;
 use ocp_transcribe::OcpSolution;
 use pyo3::exceptions::{PyKeyError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::ocp_error;
-
-/// The status of a solve as a short name.
-pub fn status_name(s: Status) -> &'static str {
-    match s {
-        Status::Solved => "solved",
-        Status::SolvedToAcceptableLevel => "acceptable",
-        Status::LocallyInfeasible => "infeasible",
-        Status::MaxIterations => "max_iterations",
-        Status::MaxTime => "max_time",
-        Status::Diverging => "diverging",
-        Status::EvaluationError => "evaluation_error",
-        Status::UserStop => "user_stop",
-        Status::Failed => "failed",
-    }
-}
 
 /// The solution of an optimal control problem: status, optimum, trajectories on the knots
 /// (numpy arrays), interpolation between them, the verification and the time split.
@@ -77,7 +61,7 @@ impl PySolution {
     /// "max_time", "diverging", "evaluation_error", "user_stop" or "failed".
     #[getter]
     fn status(&self) -> &'static str {
-        status_name(self.sol.status)
+        self.sol.status.name()
     }
 
     /// True when the solve succeeded and the dense verification between the knots met the
@@ -234,7 +218,7 @@ impl PySolution {
         format!(
             "Solution(problem={:?}, status={:?}, verified={}, objective={:.6}, tf={:.6}, knots={}, iterations={})",
             self.sol.problem,
-            status_name(self.sol.status),
+            self.sol.status.name(),
             if self.verified { "True" } else { "False" },
             self.sol.objective,
             self.sol.tf,

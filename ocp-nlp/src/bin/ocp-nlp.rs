@@ -291,19 +291,6 @@ fn parse_args(args: &[String]) -> Result<Option<Invocation>, CliError> {
     Ok(Some(inv))
 }
 
-fn status_name(s: Status) -> &'static str {
-    match s {
-        Status::Solved => "solved",
-        Status::SolvedToAcceptableLevel => "acceptable",
-        Status::LocallyInfeasible => "infeasible",
-        Status::MaxIterations => "max_iterations",
-        Status::MaxTime => "max_time",
-        Status::Diverging => "diverging",
-        Status::EvaluationError => "evaluation_error",
-        Status::UserStop | Status::Failed => "failed",
-    }
-}
-
 fn status_message(s: Status) -> &'static str {
     match s {
         Status::Solved => "Optimal Solution Found",
@@ -402,7 +389,7 @@ fn write_outputs(
     }
     if let Some(path) = &inv.json {
         let v = json!({
-            "status": status_name(sol.status),
+            "status": sol.status.name(),
             "objective": objective,
             "iterations": sol.stats.iterations,
             "solve_time_s": solve_s,
